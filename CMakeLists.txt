@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(sarbench VERSION 0.1.0 DESCRIPTION "Benchmarks for the autonomy stack of a search-and-rescue UAV" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SARBENCH_WERROR "Treat warnings in project code as errors" OFF)
+option(SARBENCH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SARBENCH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+set(SARBENCH_DATA_DIR "" CACHE PATH "Shared data folder (../shared/data); the SARBENCH_DATA environment variable overrides it")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SarbenchHelpers)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(Open3D REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+
+# Version and git commit, regenerated at every build (not only at configure time).
+add_custom_target(sarbench_version_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/version_info.cpp
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}
+          "-DCXX_FLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GenerateVersion.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/version_info.cpp
+  COMMENT "Recording version and git commit")
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_subdirectory(core)
+add_subdirectory(maps)
+add_subdirectory(eval)
+add_subdirectory(cli)
+
+if(SARBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SARBENCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

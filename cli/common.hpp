@@ -1,0 +1,67 @@
+#pragma once
+// Shared pieces of the sarbench subcommands: exit codes, output, world options.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sarbench/maps/collision_map.hpp"
+#include "sarbench/maps/io.hpp"
+
+namespace sarbench::cli {
+
+/// Exit codes (README "Exit codes").
+enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitUsage = 2, kExitInput = 3 };
+
+/// Thrown by a subcommand to end with a code and a one-line message.
+struct Failure {
+  int code;
+  std::string where;
+  std::string what;
+};
+
+/// The process's argv, for provenance.
+const std::vector<std::string>& process_argv();
+void set_process_argv(int argc, char** argv);
+
+/// A number when `text` is one, else the string (for echoing key=value parameters).
+nlohmann::json json_scalar(const std::string& text);
+
+/// Writes a report to `path` atomically, or to stdout when `path` is empty or "-".
+void write_output(const std::string& path, const std::string& text);
+void write_json(const std::string& path, const nlohmann::json& report);
+
+/// Options every command that loads a world shares.
+struct WorldOptions {
+  std::string world;
+  std::optional<double> resolution_m;
+  double margin_m = 0.5;
+  double inflate_m = 0.0;
+  std::string kernel = "cube";
+  std::string unknown = "free";
+  double memory_budget_mib = 4096;
+
+  maps::LoadOptions load_options() const;
+  maps::InflationOptions inflation() const;
+  maps::UnknownPolicy unknown_policy() const;
+};
+
+/// Adds --resolution, --margin, --memory-budget (and, with `planning`, --inflate, --kernel, --unknown).
+void add_world_options(CLI::App& cmd, WorldOptions& o, bool planning);
+
+/// The world part of a report: geometry, counts, inflation, policy, load statistics, warnings.
+nlohmann::json world_json(const maps::LoadedWorld& w, const maps::CollisionMap* map, const WorldOptions& o);
+
+/// Parses "x,y,z" (metres).
+maps::Vec3 parse_vec3(const std::string& option, const std::string& text);
+
+/// Logs the warnings of a load on stderr.
+void log_warnings(const maps::LoadReport& r);
+
+// Subcommand registration, one per file.
+void register_world_commands(CLI::App& app);
+
+}  // namespace sarbench::cli

@@ -1,0 +1,22 @@
+# Warnings for project code only; third-party headers are included as SYSTEM by their imported targets.
+function(sarbench_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wcast-align -Woverloaded-virtual)
+  # GCC 12 reports false -Wrestrict positives inside std::string concatenation (GCC bug 105651).
+  target_compile_options(${target} PRIVATE -Wno-restrict)
+  if(SARBENCH_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# sarbench_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# Defines sarbench_<NAME> with the alias sarbench::<NAME>, public headers in <NAME>/include.
+function(sarbench_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(sarbench_${name} STATIC ${ARG_SOURCES})
+  add_library(sarbench::${name} ALIAS sarbench_${name})
+  target_include_directories(sarbench_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(sarbench_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  sarbench_set_warnings(sarbench_${name})
+endfunction()

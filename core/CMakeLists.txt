@@ -1,0 +1,3 @@
+sarbench_library(core
+  SOURCES src/atomic_file.cpp src/error.cpp
+  PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,23 @@
+#pragma once
+// Output files are written to a temporary file in the target's folder and renamed into place, so a
+// failure never leaves a partial file behind.
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+namespace sarbench {
+
+/// Writes `content` to `path` atomically. Throws InputError naming `path` when it cannot.
+void write_file_atomic(const std::string& path, std::string_view content);
+
+/// Calls `writer` with a stream on a temporary file, then renames it to `path`. If `writer` throws,
+/// the temporary file is removed and the exception propagates; `path` is untouched.
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
+
+/// Same, for writers that need a file name (libraries that open files themselves). The temporary
+/// name keeps the extension of `path`.
+void write_file_atomic_via_path(const std::string& path, const std::function<void(const std::string&)>& writer);
+
+}  // namespace sarbench

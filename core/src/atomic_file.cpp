@@ -1,0 +1,61 @@
+#include "sarbench/core/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench {
+namespace {
+
+std::string temporary_name(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string name = "." + p.stem().string() + ".tmp." + std::to_string(::getpid()) + p.extension().string();
+  return (dir / name).string();
+}
+
+void commit(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path, "cannot move the output into place: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  write_file_atomic(path, [&](std::ostream& os) { os.write(content.data(), static_cast<std::streamsize>(content.size())); });
+}
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  write_file_atomic_via_path(path, [&](const std::string& tmp) {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw InputError(path, std::string("cannot open for writing: ") + std::strerror(errno));
+    writer(os);
+    os.flush();
+    if (!os) throw InputError(path, "write failed (disk full?)");
+  });
+}
+
+void write_file_atomic_via_path(const std::string& path, const std::function<void(const std::string&)>& writer) {
+  const std::string tmp = temporary_name(path);
+  try {
+    writer(tmp);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  if (!std::filesystem::exists(tmp)) throw InputError(path, "the writer produced no file");
+  commit(tmp, path);
+}
+
+}  // namespace sarbench

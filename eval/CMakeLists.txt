@@ -1,0 +1,7 @@
+sarbench_library(eval
+  SOURCES
+    src/provenance.cpp
+    ${CMAKE_BINARY_DIR}/generated/version_info.cpp
+  PUBLIC_DEPS sarbench::core sarbench::maps nlohmann_json::nlohmann_json)
+add_dependencies(sarbench_eval sarbench_version_info)
+set_source_files_properties(${CMAKE_BINARY_DIR}/generated/version_info.cpp PROPERTIES GENERATED TRUE)

@@ -1,0 +1,50 @@
+#pragma once
+// The geometry of a bounded voxel grid: origin (the metric min corner), resolution and size.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+
+namespace sarbench::maps {
+
+using Vec3 = Eigen::Vector3d;
+using Index3 = Eigen::Vector3i;
+
+struct GridGeometry {
+  Vec3 origin = Vec3::Zero();  ///< metric position of the min corner of voxel (0, 0, 0), metres
+  double resolution = 0.1;     ///< voxel edge length, metres
+  Index3 size = Index3::Zero();  ///< voxels along x, y, z
+
+  std::int64_t num_voxels() const { return std::int64_t{size.x()} * size.y() * size.z(); }
+  Vec3 extent() const { return size.cast<double>() * resolution; }
+  Vec3 max_corner() const { return origin + extent(); }
+
+  bool in_bounds(const Index3& i) const {
+    return i.x() >= 0 && i.y() >= 0 && i.z() >= 0 && i.x() < size.x() && i.y() < size.y() && i.z() < size.z();
+  }
+  bool contains(const Vec3& p) const { return in_bounds(index_of(p)); }
+
+  /// Voxel containing p (floor); may be out of bounds.
+  Index3 index_of(const Vec3& p) const {
+    const Vec3 q = (p - origin) / resolution;
+    return Index3(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+                  static_cast<int>(std::floor(q.z())));
+  }
+  /// Metric centre of voxel i.
+  Vec3 center(const Index3& i) const { return origin + (i.cast<double>() + Vec3::Constant(0.5)) * resolution; }
+
+  /// x-fastest linear index of an in-bounds voxel.
+  std::int64_t linear(const Index3& i) const {
+    return (std::int64_t{i.z()} * size.y() + i.y()) * size.x() + i.x();
+  }
+  Index3 unlinear(std::int64_t l) const {
+    const std::int64_t sx = size.x(), sy = size.y();
+    return Index3(static_cast<int>(l % sx), static_cast<int>((l / sx) % sy), static_cast<int>(l / (sx * sy)));
+  }
+
+  bool operator==(const GridGeometry& o) const {
+    return origin == o.origin && resolution == o.resolution && size == o.size;
+  }
+};
+
+}  // namespace sarbench::maps

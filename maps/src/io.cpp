@@ -1,0 +1,111 @@
+#include "sarbench/maps/io.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "io_internal.hpp"
+#include "sarbench/core/error.hpp"
+#include "sarbench/maps/generators.hpp"
+
+namespace sarbench::maps {
+
+const char* to_string(WorldFormat f) {
+  switch (f) {
+    case WorldFormat::kOctomapBinary: return "octomap-bt";
+    case WorldFormat::kOctomapFull: return "octomap-ot";
+    case WorldFormat::kPcd: return "pcd";
+    case WorldFormat::kPly: return "ply";
+    case WorldFormat::kMovingAi: return "movingai-3dmap";
+    case WorldFormat::kGenerated: return "generated";
+  }
+  return "?";
+}
+
+std::optional<WorldFormat> format_from_path(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".bt") return WorldFormat::kOctomapBinary;
+  if (ext == ".ot") return WorldFormat::kOctomapFull;
+  if (ext == ".pcd") return WorldFormat::kPcd;
+  if (ext == ".ply") return WorldFormat::kPly;
+  if (ext == ".3dmap") return WorldFormat::kMovingAi;
+  return std::nullopt;
+}
+
+void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes) {
+  const std::size_t need = grid_memory_bytes(g);
+  if (need <= budget_bytes) return;
+  // Memory scales with 1/resolution^3: suggest the resolution that fits.
+  const double factor = std::cbrt(static_cast<double>(need) / static_cast<double>(budget_bytes));
+  std::ostringstream os;
+  os << "a grid of " << g.size.x() << " x " << g.size.y() << " x " << g.size.z() << " voxels at "
+     << g.resolution << " m needs " << need / (1024 * 1024) << " MiB, over the memory budget of "
+     << budget_bytes / (1024 * 1024) << " MiB; use a coarser --resolution (at least "
+     << std::ceil(g.resolution * factor * 1000.0) / 1000.0 << " m) or raise --memory-budget";
+  throw InputError(where, os.str());
+}
+
+namespace internal {
+
+GridGeometry aligned_geometry(const Vec3& lo, const Vec3& hi, double res) {
+  GridGeometry g;
+  g.resolution = res;
+  for (int k = 0; k < 3; ++k) {
+    const double a = std::floor(lo[k] / res + 1e-9);
+    const double b = std::ceil(hi[k] / res - 1e-9);
+    g.origin[k] = a * res;
+    g.size[k] = std::max(1, static_cast<int>(b - a));
+  }
+  return g;
+}
+
+}  // namespace internal
+
+LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadedWorld out;
+  out.report.source = world;
+  const bool exists = std::filesystem::exists(world);
+  if (!exists && is_generator_spec(world)) {
+    out.report.format = WorldFormat::kGenerated;
+    out.grid = generate_from_spec(world, &out.report.parameters);
+  } else {
+    if (!exists) throw InputError(world, "no such file (a world is a .bt, .ot, .pcd, .ply or .3dmap file, or a generator spec such as forest:seed=1)");
+    if (std::filesystem::is_directory(world)) throw InputError(world, "is a directory, expected a world file");
+    const auto format = format_from_path(world);
+    if (!format)
+      throw InputError(world, "unknown world format '" + std::filesystem::path(world).extension().string() +
+                                  "' (expected .bt, .ot, .pcd, .ply or .3dmap)");
+    out.report.format = *format;
+    switch (*format) {
+      case WorldFormat::kOctomapBinary:
+      case WorldFormat::kOctomapFull: out.grid = load_octomap(world, options, out.report); break;
+      case WorldFormat::kPcd:
+      case WorldFormat::kPly: out.grid = load_point_cloud(world, options, out.report); break;
+      case WorldFormat::kMovingAi: out.grid = load_movingai(world, options, out.report); break;
+      case WorldFormat::kGenerated: break;
+    }
+  }
+  const VoxelCounts c = out.grid.counts();
+  if (c.occupied > 0 && c.free == 0)
+    out.report.warnings.push_back("every known voxel is occupied: there is no free space to plan in (a broken map?)");
+  out.report.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void save_world(const VoxelGrid& grid, const std::string& path) {
+  const auto format = format_from_path(path);
+  if (!format || *format == WorldFormat::kOctomapFull || *format == WorldFormat::kPly)
+    throw InputError(path, "cannot write this format (writers: .bt, .pcd, .3dmap)");
+  switch (*format) {
+    case WorldFormat::kOctomapBinary: internal::save_octomap_bt(grid, path); break;
+    case WorldFormat::kPcd: internal::save_pcd(grid, path); break;
+    case WorldFormat::kMovingAi: internal::save_movingai(grid, path); break;
+    default: break;
+  }
+}
+
+}  // namespace sarbench::maps

@@ -1,0 +1,308 @@
+// OctoMap .bt / .ot reading with a strict parser of our own, and .bt writing through the OctoMap library.
+//
+// Why our own reader: OctoMap 1.9's readBinaryNode() does not check the stream after each read, so a
+// truncated or corrupted .bt builds a tree from uninitialised bytes (in the worst case 8^16 nodes).
+// This parser walks the same format with bounds checks, verifies the node count in the header, and
+// rasterises leaves directly. The tests compare it with OctoMap's own leaf iteration.
+//
+// Formats (OctoMap 1.9, OcTreeBaseImpl / OccupancyOcTreeBase):
+// - header lines: "# Octomap OcTree binary file" (.bt) or "# Octomap OcTree file" (.ot), comments,
+//   "id <TreeType>", "size <nodes>", "res <metres>", "data".
+// - .bt node: two bytes (children 0-3, 4-7), two bits per child: 00 none, 01 occupied leaf (bit 2i+1),
+//   10 free leaf (bit 2i), 11 inner node; then the inner children, recursively, in child order.
+// - .ot node: float log-odds, one byte of child-exists bits, then each existing child recursively.
+//   A node without children is a leaf, occupied when log-odds >= 0 (OcTree's default threshold 0.5).
+// - child index: bit 0 = x, bit 1 = y, bit 2 = z; 16 levels; key k covers [(k - 32768) r, (k - 32767) r).
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "io_internal.hpp"
+#include "sarbench/core/atomic_file.hpp"
+#include "sarbench/core/error.hpp"
+#include "sarbench/maps/io.hpp"
+
+namespace sarbench::maps {
+namespace {
+
+constexpr int kTreeDepth = 16;
+constexpr int kKeyOffset = 32768;
+
+struct Leaf {
+  std::array<std::uint16_t, 3> key;  // min key corner
+  std::uint8_t depth;
+  bool occupied;
+};
+
+struct Header {
+  std::string id;
+  long long size = -1;
+  double res = 0.0;
+  std::size_t data_offset = 0;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Header parse_header(const std::string& path, const std::string& bytes, bool binary) {
+  const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  std::size_t pos = 0;
+  long line_no = 0;
+  Header h;
+  auto next_line = [&](std::string& line) {
+    if (pos >= bytes.size()) return false;
+    const std::size_t nl = bytes.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? bytes.size() : nl;
+    line = bytes.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = nl == std::string::npos ? bytes.size() : nl + 1;
+    ++line_no;
+    return true;
+  };
+  std::string line;
+  if (!next_line(line) || line.rfind(magic, 0) != 0) {
+    const std::string other = binary ? "# Octomap OcTree file" : "# Octomap OcTree binary file";
+    if (line.rfind(other, 0) == 0)
+      throw InputError(at_line(path, 1), std::string("this is an OctoMap ") + (binary ? ".ot" : ".bt") +
+                                             " file; rename it to " + (binary ? ".ot" : ".bt"));
+    throw InputError(at_line(path, 1), "expected the OctoMap header '" + magic + "'");
+  }
+  bool data = false;
+  while (next_line(line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "data") {
+      data = true;
+      break;
+    }
+    if (key == "id") {
+      ls >> h.id;
+    } else if (key == "size") {
+      if (!(ls >> h.size) || h.size < 0) throw InputError(at_line(path, line_no), "bad 'size' line: expected a node count");
+    } else if (key == "res") {
+      if (!(ls >> h.res) || !(h.res > 0.0) || !std::isfinite(h.res))
+        throw InputError(at_line(path, line_no), "bad 'res' line: expected a positive resolution in metres");
+    } else {
+      throw InputError(at_line(path, line_no), "unexpected header line '" + line + "' (expected id, size, res or data)");
+    }
+  }
+  if (!data) throw InputError(path, "truncated header: no 'data' line");
+  if (h.id.empty()) h.id = "OcTree";  // legacy .bt headers have no id line
+  if (h.id != "OcTree")
+    throw InputError(path, "tree type '" + h.id + "' is not supported: sarbench reads OcTree (occupancy) maps only");
+  if (h.size < 0) throw InputError(path, "header has no 'size' line");
+  if (h.res <= 0.0) throw InputError(path, "header has no 'res' line");
+  h.data_offset = pos;
+  return h;
+}
+
+class TreeParser {
+ public:
+  TreeParser(const std::string& path, const std::string& bytes, std::size_t offset)
+      : path_(path), p_(bytes.data() + offset), end_(bytes.data() + bytes.size()) {}
+
+  void parse_bt(int depth, std::array<std::uint32_t, 3> lo) {
+    need(2, "node flags");
+    const auto c1 = static_cast<std::uint8_t>(p_[0]), c2 = static_cast<std::uint8_t>(p_[1]);
+    p_ += 2;
+    std::array<std::uint8_t, 8> kind{};
+    for (int i = 0; i < 8; ++i) {
+      const std::uint8_t c = i < 4 ? c1 : c2;
+      const int b = (i % 4) * 2;
+      kind[i] = static_cast<std::uint8_t>(((c >> b) & 1U) | (((c >> (b + 1)) & 1U) << 1));  // bit0: free, bit1: occ
+    }
+    const std::uint32_t half = std::uint32_t{1} << (kTreeDepth - depth - 1);
+    for (int i = 0; i < 8; ++i) {
+      if (kind[i] == 0) continue;
+      ++nodes_;
+      const auto child = child_lo(lo, i, half);
+      if (kind[i] == 3) {
+        if (depth + 1 >= kTreeDepth) corrupt("an inner node below the finest level");
+      } else {
+        leaves_.push_back(make_leaf(child, depth + 1, kind[i] == 2));
+      }
+    }
+    for (int i = 0; i < 8; ++i)
+      if (kind[i] == 3) parse_bt(depth + 1, child_lo(lo, i, half));
+  }
+
+  void parse_ot(int depth, std::array<std::uint32_t, 3> lo) {
+    need(5, "node data");
+    float value;
+    std::memcpy(&value, p_, sizeof(float));
+    const auto children = static_cast<std::uint8_t>(p_[4]);
+    p_ += 5;
+    ++nodes_;
+    if (!std::isfinite(value)) corrupt("a non-finite log-odds value");
+    if (children == 0) {
+      leaves_.push_back(make_leaf(lo, depth, value >= 0.0f));
+      return;
+    }
+    if (depth >= kTreeDepth) corrupt("children below the finest level");
+    const std::uint32_t half = std::uint32_t{1} << (kTreeDepth - depth - 1);
+    for (int i = 0; i < 8; ++i)
+      if (children & (1U << i)) parse_ot(depth + 1, child_lo(lo, i, half));
+  }
+
+  long long nodes() const { return nodes_; }
+  void add_root() { ++nodes_; }
+  std::vector<Leaf>& leaves() { return leaves_; }
+  std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
+
+ private:
+  static std::array<std::uint32_t, 3> child_lo(std::array<std::uint32_t, 3> lo, int i, std::uint32_t half) {
+    for (int k = 0; k < 3; ++k)
+      if (i & (1 << k)) lo[k] += half;
+    return lo;
+  }
+  static Leaf make_leaf(const std::array<std::uint32_t, 3>& lo, int depth, bool occ) {
+    return Leaf{{static_cast<std::uint16_t>(lo[0]), static_cast<std::uint16_t>(lo[1]), static_cast<std::uint16_t>(lo[2])},
+                static_cast<std::uint8_t>(depth), occ};
+  }
+  void need(std::size_t n, const char* what) {
+    if (static_cast<std::size_t>(end_ - p_) < n)
+      throw InputError(path_, std::string("truncated tree data: the file ends inside ") + what + " after " +
+                                  std::to_string(nodes_) + " nodes");
+  }
+  [[noreturn]] void corrupt(const std::string& what) {
+    throw InputError(path_, "corrupted tree data: " + what + " after " + std::to_string(nodes_) + " nodes");
+  }
+
+  std::string path_;
+  const char* p_;
+  const char* end_;
+  long long nodes_ = 0;
+  std::vector<Leaf> leaves_;
+};
+
+}  // namespace
+
+VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
+  const bool binary = format_from_path(path) == WorldFormat::kOctomapBinary;
+  const std::string bytes = read_file(path);
+  const Header h = parse_header(path, bytes, binary);
+  TreeParser parser(path, bytes, h.data_offset);
+  if (h.size > 0) {
+    if (binary) {
+      parser.add_root();
+      parser.parse_bt(0, {0, 0, 0});
+    } else {
+      parser.parse_ot(0, {0, 0, 0});
+    }
+  }
+  if (parser.nodes() != h.size)
+    throw InputError(path, "corrupted tree data: the header says " + std::to_string(h.size) + " nodes, the data holds " +
+                               std::to_string(parser.nodes()));
+  if (parser.remaining() > 0)
+    report.warnings.push_back(std::to_string(parser.remaining()) + " bytes after the tree data were ignored");
+  std::vector<Leaf>& leaves = parser.leaves();
+  if (leaves.empty()) throw InputError(path, "the tree has no leaves: nothing to rasterise");
+  report.tree_resolution_m = h.res;
+  report.tree_nodes = parser.nodes();
+  report.tree_leaves = static_cast<std::int64_t>(leaves.size());
+
+  std::array<std::int64_t, 3> kmin{INT64_MAX, INT64_MAX, INT64_MAX}, kmax{0, 0, 0};
+  for (const Leaf& l : leaves) {
+    const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
+    for (int k = 0; k < 3; ++k) {
+      kmin[k] = std::min<std::int64_t>(kmin[k], l.key[k]);
+      kmax[k] = std::max<std::int64_t>(kmax[k], l.key[k] + span);
+    }
+  }
+  const double res = options.resolution_m.value_or(h.res);
+  if (!(res > 0.0)) throw UsageError("--resolution", "must be positive");
+  const bool native = std::abs(res - h.res) <= 1e-12 * h.res;
+  GridGeometry g;
+  if (native) {
+    g.resolution = h.res;
+    for (int k = 0; k < 3; ++k) {
+      g.origin[k] = static_cast<double>(kmin[k] - kKeyOffset) * h.res;
+      g.size[k] = static_cast<int>(kmax[k] - kmin[k]);
+    }
+  } else {
+    Vec3 lo, hi;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = static_cast<double>(kmin[k] - kKeyOffset) * h.res;
+      hi[k] = static_cast<double>(kmax[k] - kKeyOffset) * h.res;
+    }
+    g = internal::aligned_geometry(lo, hi, res);
+  }
+  check_memory_budget(path, g, options.memory_budget_bytes);
+
+  VoxelGrid grid(g, VoxelState::kUnknown);
+  BitGrid& occ = grid.occupied_bits();
+  for (const Leaf& l : leaves) {
+    const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
+    std::array<int, 3> a{}, b{};
+    for (int k = 0; k < 3; ++k) {
+      if (native) {
+        a[k] = static_cast<int>(l.key[k] - kmin[k]);
+        b[k] = static_cast<int>(l.key[k] + span - kmin[k]);
+      } else {
+        const double lo = static_cast<double>(l.key[k] - kKeyOffset) * h.res;
+        const double hi = static_cast<double>(l.key[k] + span - kKeyOffset) * h.res;
+        a[k] = std::max(0, static_cast<int>(std::floor((lo - g.origin[k]) / res + 1e-9)));
+        b[k] = std::min(g.size[k], static_cast<int>(std::ceil((hi - g.origin[k]) / res - 1e-9)));
+      }
+    }
+    for (int z = a[2]; z < b[2]; ++z)
+      for (int y = a[1]; y < b[1]; ++y) {
+        grid.set_known_run(a[0], b[0], y, z);
+        if (l.occupied) occ.set_run(a[0], b[0], y, z);
+      }
+  }
+  if (grid.counts().unknown == 0) grid.mark_all_known();
+  return grid;
+}
+
+namespace internal {
+
+void save_octomap_bt(const VoxelGrid& grid, const std::string& path) {
+  const GridGeometry& g = grid.geometry();
+  for (int k = 0; k < 3; ++k) {
+    const double q = g.origin[k] / g.resolution;
+    if (std::abs(q - std::round(q)) > 1e-6)
+      throw InputError(path, "the grid origin is not a whole number of voxels from OctoMap's key origin; "
+                             "a .bt of this grid would shift it");
+  }
+  octomap::OcTree tree(g.resolution);
+  const float occ = tree.getClampingThresMaxLog(), fre = tree.getClampingThresMinLog();
+  const Index3 off(static_cast<int>(std::lround(g.origin.x() / g.resolution)),
+                   static_cast<int>(std::lround(g.origin.y() / g.resolution)),
+                   static_cast<int>(std::lround(g.origin.z() / g.resolution)));
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) {
+        const Index3 i(x, y, z);
+        const VoxelState s = grid.state(i);
+        if (s == VoxelState::kUnknown) continue;
+        const octomap::OcTreeKey key(static_cast<octomap::key_type>(x + off.x() + kKeyOffset),
+                                     static_cast<octomap::key_type>(y + off.y() + kKeyOffset),
+                                     static_cast<octomap::key_type>(z + off.z() + kKeyOffset));
+        tree.setNodeValue(key, s == VoxelState::kOccupied ? occ : fre, true);
+      }
+  tree.updateInnerOccupancy();
+  tree.toMaxLikelihood();
+  tree.prune();
+  write_file_atomic_via_path(path, [&](const std::string& tmp) {
+    if (!tree.writeBinary(tmp)) throw InputError(path, "OctoMap could not write the file");
+  });
+}
+
+}  // namespace internal
+}  // namespace sarbench::maps

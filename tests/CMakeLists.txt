@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# sarbench_test(NAME SOURCES... LIBS...): one GoogleTest executable; skipped tests show as skipped in ctest.
+function(sarbench_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_compile_definitions(${name} PRIVATE SARBENCH_DATA_DIR="${SARBENCH_DATA_DIR}"
+                                             SARBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  sarbench_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endfunction()
+
+sarbench_test(maps_tests
+  SOURCES
+    maps/bit_grid_test.cpp
+    maps/voxel_grid_test.cpp
+    maps/collision_map_test.cpp
+    maps/raycast_test.cpp
+    maps/distance_field_test.cpp
+    maps/generators_test.cpp
+    maps/io_test.cpp
+    maps/shared_data_test.cpp
+  LIBS sarbench::maps octomap octomath)
+target_include_directories(maps_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+add_subdirectory(cli)

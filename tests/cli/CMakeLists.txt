@@ -1,0 +1,34 @@
+# Runs the real sarbench binary (style lesson 9): exit codes, error lines, output shape, no partial files.
+set(SB $<TARGET_FILE:sarbench>)
+set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+file(MAKE_DIRECTORY ${OUT})
+
+# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] ARGS ...)
+function(sarbench_cli_test name)
+  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" args "${ARG_ARGS}")
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${SB}|${args}" -DEXIT=${ARG_EXIT} "-DSTDOUT=${ARG_STDOUT}"
+                   "-DSTDERR=${ARG_STDERR}" "-DNO_FILE=${ARG_NO_FILE}" "-DFILE=${ARG_FILE}" -P ${CHECK})
+endfunction()
+
+sarbench_cli_test(help EXIT 0 STDOUT "Subcommands:.*world" ARGS --help)
+sarbench_cli_test(version EXIT 0 STDOUT "sarbench [0-9]+\\.[0-9]+\\.[0-9]+ \\(git " ARGS --version)
+sarbench_cli_test(world_info_help EXIT 0 STDOUT "--inflate.*metres" ARGS world info --help)
+sarbench_cli_test(no_command EXIT 2 STDERR "sarbench: error: usage:" ARGS)
+sarbench_cli_test(bad_option EXIT 2 STDERR "sarbench: error: usage:" ARGS world info forest --bogus)
+sarbench_cli_test(world_info_generated EXIT 0
+  STDOUT "\"schema_version\": 1.*\"effective_m\": 0\\.1,.*\"unknown_policy\": \"free\""
+  ARGS world info forest:seed=2,pillars=20,hoops=5,size_x=8,size_y=8 --inflate 0.099)
+sarbench_cli_test(world_info_missing EXIT 3 STDERR "sarbench: error: .*nope\\.bt: no such file" ARGS world info nope.bt)
+sarbench_cli_test(world_info_bad_param EXIT 2 STDERR "sarbench: error: forest\\.bogus: unknown generator parameter"
+  ARGS world info forest:bogus=1)
+sarbench_cli_test(world_generate EXIT 0 FILE ${OUT}/gen.bt STDOUT "\"pillars\": 10"
+  ARGS world generate forest --seed 4 --param pillars=10 --param hoops=2 --param size_x=6 --param size_y=6 -o ${OUT}/gen.bt)
+sarbench_cli_test(world_generate_bad_ext EXIT 3 NO_FILE ${OUT}/gen.ply STDERR "gen\\.ply: cannot write"
+  ARGS world generate maze -o ${OUT}/gen.ply)
+sarbench_cli_test(world_convert_3dmap_needs_unit_grid EXIT 3 NO_FILE ${OUT}/forest.3dmap STDERR "resolution 1"
+  ARGS world convert forest:pillars=2,hoops=0,size_x=4,size_y=4 ${OUT}/forest.3dmap)
+sarbench_cli_test(world_render EXIT 0 FILE ${OUT}/slice.png ARGS world render maze:cells_z=1 --z 0.5 -o ${OUT}/slice.png)
+sarbench_cli_test(world_info_output_file EXIT 0 FILE ${OUT}/info.json ARGS world info maze -o ${OUT}/info.json)

@@ -1,0 +1,106 @@
+#include "sarbench/maps/generators.hpp"
+
+#include <gtest/gtest.h>
+
+#include <deque>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::maps {
+namespace {
+
+ForestOptions small_forest(std::uint64_t seed) {
+  ForestOptions o;
+  o.seed = seed;
+  o.size_x_m = 12;
+  o.size_y_m = 10;
+  o.pillars = 20;
+  o.hoops = 10;
+  o.start_x_m = -5;
+  o.goal_x_m = 5;
+  return o;
+}
+
+TEST(Generators, SameSeedSameWorldDifferentSeedDifferentWorld) {
+  EXPECT_EQ(generate_forest(small_forest(3)), generate_forest(small_forest(3)));
+  EXPECT_FALSE(generate_forest(small_forest(3)) == generate_forest(small_forest(4)));
+  PerlinOptions p;
+  p.size_x_m = p.size_y_m = 8;
+  EXPECT_EQ(generate_perlin(p), generate_perlin(p));
+  MazeOptions m;
+  EXPECT_EQ(generate_maze(m), generate_maze(m));
+}
+
+TEST(Generators, ForestGeometryAndClearZone) {
+  const ForestOptions o = small_forest(9);
+  const VoxelGrid g = generate_forest(o);
+  EXPECT_EQ(g.geometry().size, Index3(120, 100, 30));
+  EXPECT_NEAR(g.geometry().origin.x(), -6.0, 1e-12);
+  EXPECT_GT(g.counts().occupied, 0);
+  // Nothing within the clear radius minus the largest pillar half-width (and hoop radius) of the start.
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 100; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const Vec3 c = g.geometry().center(Index3(x, y, z));
+        if (std::hypot(c.x() - o.start_x_m, c.y() - o.start_y_m) < 0.7 && g.occupied(Index3(x, y, z)))
+          FAIL() << "obstacle in the clear zone at " << c.transpose();
+      }
+}
+
+TEST(Generators, ForestDefaultsMatchTheReferenceWorld) {
+  const VoxelGrid g = generate_forest(ForestOptions{});
+  EXPECT_EQ(g.geometry().size, Index3(400, 400, 30));
+  EXPECT_DOUBLE_EQ(g.geometry().resolution, 0.1);
+}
+
+TEST(Generators, PerlinFillFraction) {
+  PerlinOptions p;
+  p.size_x_m = p.size_y_m = 10;
+  const VoxelGrid g = generate_perlin(p);
+  const double frac = double(g.counts().occupied) / double(g.geometry().num_voxels());
+  EXPECT_NEAR(frac, 0.12, 1e-3);
+}
+
+TEST(Generators, MazeIsConnected) {
+  MazeOptions m;
+  m.cells_x = 5;
+  m.cells_y = 4;
+  m.cells_z = 2;
+  const VoxelGrid g = generate_maze(m);
+  const GridGeometry& geo = g.geometry();
+  // Flood fill the free space from the first cell centre: every free voxel is reached (a perfect maze).
+  std::vector<char> seen(static_cast<std::size_t>(geo.num_voxels()), 0);
+  const Index3 start = geo.index_of(Vec3(0.7, 0.7, 0.7));
+  ASSERT_FALSE(g.occupied(start));
+  std::deque<Index3> q{start};
+  seen[geo.linear(start)] = 1;
+  std::int64_t reached = 1;
+  const Index3 d6[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  while (!q.empty()) {
+    const Index3 c = q.front();
+    q.pop_front();
+    for (const Index3& d : d6) {
+      const Index3 n = c + d;
+      if (!geo.in_bounds(n) || g.occupied(n) || seen[geo.linear(n)]) continue;
+      seen[geo.linear(n)] = 1;
+      ++reached;
+      q.push_back(n);
+    }
+  }
+  EXPECT_EQ(reached, g.counts().free);
+}
+
+TEST(Generators, SpecParsingAndErrors) {
+  ParamList params;
+  const VoxelGrid g = generate_from_spec("forest:seed=5,pillars=3,hoops=0,size_x=6,size_y=6", &params);
+  EXPECT_EQ(g.geometry().size, Index3(60, 60, 30));
+  EXPECT_EQ(params.front().second, "forest");
+  EXPECT_THROW(generate_from_spec("forest:bogus=1"), UsageError);
+  EXPECT_THROW(generate_from_spec("forest:pillars=abc"), UsageError);
+  EXPECT_THROW(generate_from_spec("forest:seed=-1"), UsageError);
+  EXPECT_TRUE(is_generator_spec("maze"));
+  EXPECT_FALSE(is_generator_spec("maze.bt"));
+}
+
+}  // namespace
+}  // namespace sarbench::maps

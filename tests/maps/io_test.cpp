@@ -1,0 +1,236 @@
+#include "sarbench/maps/io.hpp"
+
+#include <gtest/gtest.h>
+#include <octomap/ColorOcTree.h>
+#include <octomap/OcTree.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/maps/generators.hpp"
+#include "tests/test_support.hpp"
+
+namespace sarbench::maps {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+
+VoxelGrid small_world() {
+  ForestOptions o;
+  o.size_x_m = 6;
+  o.size_y_m = 4;
+  o.size_z_m = 2;
+  o.pillars = 8;
+  o.hoops = 3;
+  o.start_x_m = -2;
+  o.goal_x_m = 2;
+  o.clear_radius_m = 0.5;
+  return generate_forest(o);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Expects InputError whose where() contains `where` and whose message contains `what`.
+template <class F>
+void expect_input_error(F&& f, const std::string& where, const std::string& what) {
+  try {
+    f();
+    FAIL() << "no error; expected '" << what << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.where().find(where), std::string::npos) << e.where();
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+TEST(WorldIo, RoundTripBt) {
+  TempDir tmp;
+  const VoxelGrid g = small_world();
+  save_world(g, tmp.file("w.bt"));
+  EXPECT_EQ(load_world(tmp.file("w.bt")).grid, g);
+}
+
+TEST(WorldIo, RoundTripPcd) {
+  TempDir tmp;
+  const VoxelGrid g = small_world();
+  save_world(g, tmp.file("w.pcd"));
+  EXPECT_EQ(load_world(tmp.file("w.pcd")).grid, g);
+}
+
+TEST(WorldIo, RoundTrip3dmap) {
+  TempDir tmp;
+  GridGeometry geo;
+  geo.resolution = 1.0;
+  geo.size = Index3(9, 7, 5);
+  VoxelGrid g(geo, VoxelState::kFree);
+  g.set_state(Index3(0, 0, 0), VoxelState::kOccupied);
+  g.set_state(Index3(8, 6, 4), VoxelState::kOccupied);
+  g.set_state(Index3(3, 2, 1), VoxelState::kOccupied);
+  save_world(g, tmp.file("w.3dmap"));
+  EXPECT_EQ(load_world(tmp.file("w.3dmap")).grid, g);
+  EXPECT_THROW(save_world(small_world(), tmp.file("x.3dmap")), InputError);
+  EXPECT_FALSE(fs::exists(tmp.file("x.3dmap")));
+}
+
+TEST(WorldIo, OtWrittenByOctomapReadsLikeItsLeaves) {
+  TempDir tmp;
+  octomap::OcTree tree(0.1);
+  for (int i = 0; i < 20; ++i) tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.05f, 0.05f), true);
+  for (int i = 0; i < 20; ++i) tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.15f, 0.05f), false);
+  ASSERT_TRUE(tree.write(tmp.file("t.ot")));
+  const LoadedWorld w = load_world(tmp.file("t.ot"));
+  EXPECT_EQ(w.grid.counts().occupied, 20);
+  EXPECT_EQ(w.grid.counts().free, 20);
+  EXPECT_EQ(w.report.tree_nodes, static_cast<std::int64_t>(tree.size()));
+}
+
+TEST(WorldIo, UnknownVoxelsStayUnknown) {
+  TempDir tmp;
+  GridGeometry geo;
+  geo.resolution = 0.1;
+  geo.size = Index3(8, 8, 8);
+  VoxelGrid g(geo, VoxelState::kFree);
+  g.set_state(Index3(3, 3, 3), VoxelState::kUnknown);
+  g.set_state(Index3(4, 3, 3), VoxelState::kOccupied);
+  save_world(g, tmp.file("u.bt"));
+  const VoxelGrid r = load_world(tmp.file("u.bt")).grid;
+  EXPECT_EQ(r, g);
+  EXPECT_EQ(r.state(Index3(3, 3, 3)), VoxelState::kUnknown);
+}
+
+TEST(WorldIo, CoarserResolutionFromOctree) {
+  TempDir tmp;
+  const VoxelGrid g = small_world();
+  save_world(g, tmp.file("w.bt"));
+  LoadOptions o;
+  o.resolution_m = 0.2;
+  const VoxelGrid c = load_world(tmp.file("w.bt"), o).grid;
+  EXPECT_DOUBLE_EQ(c.geometry().resolution, 0.2);
+  EXPECT_EQ(c.geometry().size, Index3(30, 20, 10));
+  // A coarse voxel is occupied iff one of its eight fine voxels is.
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 30; ++x) {
+        bool any = false;
+        for (int k = 0; k < 8; ++k) any = any || g.occupied(Index3(2 * x + (k & 1), 2 * y + ((k >> 1) & 1), 2 * z + (k >> 2)));
+        ASSERT_EQ(c.occupied(Index3(x, y, z)), any);
+      }
+}
+
+TEST(WorldIoErrors, MissingFileAndUnknownExtension) {
+  TempDir tmp;
+  expect_input_error([&] { load_world(tmp.file("nope.bt")); }, "nope.bt", "no such file");
+  write_text(tmp.file("w.xyz"), "1 2 3\n");
+  expect_input_error([&] { load_world(tmp.file("w.xyz")); }, "w.xyz", "unknown world format");
+}
+
+TEST(WorldIoErrors, TruncatedAndCorruptedBt) {
+  TempDir tmp;
+  save_world(small_world(), tmp.file("w.bt"));
+  const std::string bytes = read_bytes(tmp.file("w.bt"));
+  const std::size_t data = bytes.find("data\n") + 5;
+  for (const std::size_t cut : {data + 1, data + (bytes.size() - data) / 2, bytes.size() - 1}) {
+    write_text(tmp.file("t.bt"), bytes.substr(0, cut));
+    expect_input_error([&] { load_world(tmp.file("t.bt")); }, "t.bt", "truncated");
+  }
+  write_text(tmp.file("h.bt"), bytes.substr(0, data - 5));
+  expect_input_error([&] { load_world(tmp.file("h.bt")); }, "h.bt", "truncated header");
+  std::string corrupt = bytes;
+  for (std::size_t i = data; i < corrupt.size(); i += 7) corrupt[i] = static_cast<char>(0xFF);
+  write_text(tmp.file("c.bt"), corrupt);
+  EXPECT_THROW(load_world(tmp.file("c.bt")), InputError);
+  write_text(tmp.file("g.bt"), "garbage\n");
+  expect_input_error([&] { load_world(tmp.file("g.bt")); }, "g.bt:1", "OctoMap header");
+}
+
+TEST(WorldIoErrors, TruncatedOtAndOtherTreeType) {
+  TempDir tmp;
+  octomap::OcTree tree(0.1);
+  for (int i = 0; i < 50; ++i) tree.updateNode(octomap::point3d(0.1f * i, 0.3f, 0.2f), true);
+  ASSERT_TRUE(tree.write(tmp.file("t.ot")));
+  const std::string bytes = read_bytes(tmp.file("t.ot"));
+  write_text(tmp.file("cut.ot"), bytes.substr(0, bytes.size() - 3));
+  expect_input_error([&] { load_world(tmp.file("cut.ot")); }, "cut.ot", "truncated");
+  octomap::ColorOcTree color(0.1);
+  color.updateNode(octomap::point3d(0.1f, 0.1f, 0.1f), true);
+  ASSERT_TRUE(color.write(tmp.file("color.ot")));
+  expect_input_error([&] { load_world(tmp.file("color.ot")); }, "color.ot", "ColorOcTree");
+}
+
+const char* kPcdHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+
+TEST(WorldIoErrors, PcdBrokenHeaderAndCountMismatch) {
+  TempDir tmp;
+  write_text(tmp.file("ok.pcd"), std::string(kPcdHeader) + "0 0 0\n1 1 1\nnan 0 0\n");
+  const LoadedWorld w = load_world(tmp.file("ok.pcd"));
+  EXPECT_EQ(w.report.points_read, 3);
+  EXPECT_EQ(w.report.points_dropped_nonfinite, 1);
+  EXPECT_EQ(w.grid.counts().occupied, 2);
+  write_text(tmp.file("short.pcd"), std::string(kPcdHeader) + "0 0 0\n1 1 1\n");
+  expect_input_error([&] { load_world(tmp.file("short.pcd")); }, "short.pcd", "POINTS says 3");
+  write_text(tmp.file("nofields.pcd"), "VERSION 0.7\nSIZE 4 4 4\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0 0\n");
+  expect_input_error([&] { load_world(tmp.file("nofields.pcd")); }, "nofields.pcd", "FIELDS");
+  write_text(tmp.file("nodata.pcd"), "VERSION 0.7\nFIELDS x y z\n");
+  expect_input_error([&] { load_world(tmp.file("nodata.pcd")); }, "nodata.pcd", "no DATA");
+  write_text(tmp.file("wh.pcd"), "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n");
+  expect_input_error([&] { load_world(tmp.file("wh.pcd")); }, "wh.pcd", "WIDTH x HEIGHT");
+  // Binary data shorter than announced.
+  save_world(small_world(), tmp.file("b.pcd"));
+  const std::string bin = read_bytes(tmp.file("b.pcd"));
+  write_text(tmp.file("bcut.pcd"), bin.substr(0, bin.size() - 5));
+  expect_input_error([&] { load_world(tmp.file("bcut.pcd")); }, "bcut.pcd", "binary data has");
+}
+
+TEST(WorldIoErrors, MovingAiMalformedAndOutOfBounds) {
+  TempDir tmp;
+  write_text(tmp.file("a.3dmap"), "voxel 4 4 4\n1 2 3\n1 2\n");
+  expect_input_error([&] { load_world(tmp.file("a.3dmap")); }, "a.3dmap:3", "malformed");
+  write_text(tmp.file("b.3dmap"), "voxel 4 4 4\n1 2 3\n4 0 0\n");
+  expect_input_error([&] { load_world(tmp.file("b.3dmap")); }, "b.3dmap:3", "outside the map");
+  write_text(tmp.file("c.3dmap"), "voxels 4 4\n");
+  expect_input_error([&] { load_world(tmp.file("c.3dmap")); }, "c.3dmap:1", "voxel W H D");
+  write_text(tmp.file("d.3dmap"), "voxel 4 4 4\n1 x 3\n");
+  expect_input_error([&] { load_world(tmp.file("d.3dmap")); }, "d.3dmap:2", "malformed");
+}
+
+TEST(WorldIoErrors, MemoryBudgetSuggestsCoarserResolution) {
+  TempDir tmp;
+  write_text(tmp.file("big.3dmap"), "voxel 1000 1000 1000\n");
+  LoadOptions o;
+  o.memory_budget_bytes = 64 << 20;
+  expect_input_error([&] { load_world(tmp.file("big.3dmap"), o); }, "big.3dmap", "coarser --resolution");
+  save_world(small_world(), tmp.file("w.bt"));
+  o.resolution_m = 0.001;
+  expect_input_error([&] { load_world(tmp.file("w.bt"), o); }, "w.bt", "memory budget");
+}
+
+TEST(WorldIoErrors, AllOccupiedWorldLoadsWithAWarning) {
+  TempDir tmp;
+  GridGeometry geo;
+  geo.size = Index3(4, 4, 4);
+  save_world(VoxelGrid(geo, VoxelState::kOccupied), tmp.file("full.bt"));
+  const LoadedWorld w = load_world(tmp.file("full.bt"));
+  EXPECT_EQ(w.grid.counts().free, 0);
+  ASSERT_EQ(w.report.warnings.size(), 1U);
+  EXPECT_NE(w.report.warnings[0].find("every known voxel is occupied"), std::string::npos);
+}
+
+TEST(WorldIoErrors, FailedWriteLeavesNoFile) {
+  TempDir tmp;
+  EXPECT_THROW(save_world(small_world(), tmp.file("w.ply")), InputError);
+  EXPECT_THROW(save_world(small_world(), tmp.file("nodir/w.bt")), InputError);
+  for (const auto& e : fs::directory_iterator(tmp.path())) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace sarbench::maps
