@@ -63,5 +63,8 @@ void log_warnings(const maps::LoadReport& r);
 
 // Subcommand registration, one per file.
 void register_world_commands(CLI::App& app);
+void register_planners_command(CLI::App& app);
+void register_plan_command(CLI::App& app);
+void register_bench_command(CLI::App& app);
 
 }  // namespace sarbench::cli

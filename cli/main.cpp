@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
     spdlog::set_level(quiet ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
   });
   register_world_commands(app);
+  register_planners_command(app);
+  register_plan_command(app);
+  register_bench_command(app);
 
   try {
     app.parse(argc, argv);

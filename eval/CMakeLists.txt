@@ -1,7 +1,10 @@
 sarbench_library(eval
   SOURCES
     src/provenance.cpp
+    src/queries.cpp
+    src/benchmark.cpp
     ${CMAKE_BINARY_DIR}/generated/version_info.cpp
-  PUBLIC_DEPS sarbench::core sarbench::maps nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
+  PRIVATE_DEPS TBB::tbb)
 add_dependencies(sarbench_eval sarbench_version_info)
 set_source_files_properties(${CMAKE_BINARY_DIR}/generated/version_info.cpp PROPERTIES GENERATED TRUE)

@@ -26,4 +26,18 @@ sarbench_test(maps_tests
   LIBS sarbench::maps octomap octomath)
 target_include_directories(maps_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
+
+
+sarbench_test(planners_tests
+  SOURCES
+    planners/grid_search_test.cpp
+    planners/kinodynamic_astar_test.cpp
+    planners/registry_test.cpp
+  LIBS sarbench::planners sarbench::eval)
+
+sarbench_test(eval_tests
+  SOURCES
+    eval/queries_test.cpp
+    eval/benchmark_test.cpp
+  LIBS sarbench::eval)
 add_subdirectory(cli)

@@ -1,0 +1,79 @@
+// sarbench plan: one query with one planner.
+#include "common.hpp"
+#include "sarbench/core/error.hpp"
+#include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/provenance.hpp"
+#include "sarbench/planners/registry.hpp"
+
+namespace sarbench::cli {
+namespace {
+
+struct PlanArgs {
+  WorldOptions world;
+  std::string start, goal, planner = "astar", output;
+  std::vector<std::string> params;
+  double time_limit_s = 10.0;
+  std::int64_t budget = -1;
+  double snap_m = 0.0;
+  std::uint64_t seed = 1;
+};
+
+int run_plan(const PlanArgs& a) {
+  const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
+  auto planner = planners::default_registry().create(a.planner);
+  for (const std::string& s : a.params)
+    if (!planners::apply_setting(*planner, s))
+      throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
+  const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
+  log_warnings(w.report);
+  const maps::CollisionMap map(w.grid, a.world.inflation(), a.world.unknown_policy());
+  planners::PlanningProblem prob;
+  prob.map = &map;
+  prob.start = start;
+  prob.goal = goal;
+  prob.snap_radius_m = a.snap_m;
+  prob.seed = a.seed;
+  planners::Termination term = planners::Termination::after_seconds(a.time_limit_s);
+  if (a.budget >= 0) term.set_budget(a.budget);
+  const planners::PlanResult r = planner->solve(prob, term);
+  eval::BenchmarkOptions bo;
+  bo.planners.push_back({a.planner, a.planner, a.params});
+  nlohmann::json report = {{"schema_version", 1},
+                           {"kind", "plan"},
+                           {"provenance", eval::provenance(process_argv())},
+                           {"world", world_json(w, &map, a.world)},
+                           {"planner", eval::planner_configs_json(bo)[0]},
+                           {"problem",
+                            {{"start", {start.x(), start.y(), start.z()}},
+                             {"goal", {goal.x(), goal.y(), goal.z()}},
+                             {"snap_radius_m", a.snap_m},
+                             {"time_limit_s", a.time_limit_s},
+                             {"expansion_budget", a.budget},
+                             {"seed", a.seed}}},
+                           {"result", eval::plan_result_json(r, true)}};
+  write_json(a.output, report);
+  if (!r.solved()) throw Failure{kExitFailed, a.planner, std::string(planners::to_string(r.status)) + ": " + r.message};
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_plan_command(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan one query with one front end; exit 1 if it finds no path");
+  cmd->add_option("--world", a->world.world, "World file or generator spec")->required();
+  cmd->add_option("--start", a->start, "Start x,y,z in metres")->required();
+  cmd->add_option("--goal", a->goal, "Goal x,y,z in metres")->required();
+  cmd->add_option("--planner", a->planner, "Planner name (see sarbench planners)")->capture_default_str();
+  cmd->add_option("--param", a->params, "Planner parameter planner.name=value (repeatable), e.g. astar.weight=1.5");
+  cmd->add_option("--time-limit", a->time_limit_s, "Wall-clock limit, seconds")->capture_default_str();
+  cmd->add_option("--budget", a->budget, "Expansion budget (-1: none)")->capture_default_str();
+  cmd->add_option("--snap-radius", a->snap_m, "Move a blocked start/goal to the nearest free voxel within this, metres")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed for randomised planners")->capture_default_str();
+  add_world_options(*cmd, a->world, true);
+  cmd->add_option("-o,--output", a->output, "Write the JSON here (atomically) instead of stdout");
+  cmd->callback([a] { run_plan(*a); });
+}
+
+}  // namespace sarbench::cli

@@ -1,0 +1,79 @@
+#pragma once
+// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, and bidirectional A*.
+//
+// Cost model (the MovingAI 3-D benchmark's, Brewer & Sturtevant 2018): 6-, 18- or 26-connected moves
+// (default 26) costing their Euclidean length (1, sqrt2, sqrt3 voxels, times the resolution). Without
+// corner cutting (the default), a move is legal only if every voxel of the box spanned by the two cells is
+// free. Heuristic: the 3-D octile distance sqrt3*d1 + sqrt2*(d2-d1) + (d3-d2) (d1 <= d2 <= d3 the sorted
+// |deltas|) for 18/26-connectivity, Manhattan for 6; both are consistent under their move sets.
+//
+// Open lists are binary heaps with lazy re-push: a node whose g improves is pushed again and the stale
+// entry is skipped when popped (EGO's in-place update without re-push leaves the heap out of order).
+// Ties in f are broken toward the larger g (deeper nodes first) by default.
+//
+// Memory grows with the nodes a search touches: node records live in 8x8x8 blocks allocated on first
+// touch, found through a table with one 4-byte entry per block (BA3: 490,000 blocks, 2 MB).
+
+#include <memory>
+#include <string>
+
+#include "sarbench/planners/planner.hpp"
+
+namespace sarbench::planners {
+
+struct GridSearchOptions {
+  int connectivity = 26;       ///< 6, 18 or 26
+  bool corner_cutting = false; ///< allow diagonal moves past blocked box voxels (off: MovingAI rule)
+  double weight = 1.0;         ///< heuristic weight; > 1 is weighted A* (bounded suboptimal, not optimal)
+  std::string tie_break = "high_g";  ///< among equal f: high_g (deeper first) or low_g
+  double snap_radius_m = 0.0;  ///< overrides the problem's snap radius when > 0
+};
+
+/// A* (heuristic on) or Dijkstra (heuristic off), single-target, stopping when the goal is expanded.
+class AStarPlanner : public Planner {
+ public:
+  /// use_heuristic = false gives Dijkstra.
+  explicit AStarPlanner(bool use_heuristic);
+  ~AStarPlanner() override;
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
+  bool optimal_with_current_params() const override { return options_.weight <= 1.0; }
+  GridSearchOptions& options() { return options_; }
+
+ private:
+  struct Impl;
+  PlannerSpec spec_;
+  GridSearchOptions options_;
+  bool use_heuristic_;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct BidirectionalOptions {
+  GridSearchOptions grid;
+  /// Which side to expand next: alternate (F, B, F, ...), smaller_open (the side with fewer open entries,
+  /// Pohl's cardinality criterion) or lower_f (the side whose best f is lower).
+  std::string alternation = "alternate";
+  /// optimal: stop when mu <= max(min f_F, min f_B) (proof in bidirectional_astar.cpp);
+  /// first_meet: stop at the first meeting (faster, NOT optimal: what many implementations do).
+  std::string stop = "optimal";
+};
+
+class BidirectionalAStarPlanner : public Planner {
+ public:
+  BidirectionalAStarPlanner();
+  ~BidirectionalAStarPlanner() override;
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
+  bool optimal_with_current_params() const override {
+    return options_.grid.weight <= 1.0 && options_.stop == "optimal";
+  }
+  BidirectionalOptions& options() { return options_; }
+
+ private:
+  struct Impl;
+  PlannerSpec spec_;
+  BidirectionalOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sarbench::planners

@@ -1,0 +1,417 @@
+#pragma once
+// The engine shared by A*, Dijkstra and bidirectional A*: move tables, the neighbourhood bit mask,
+// block-sparse node storage and a binary-heap open list with lazy re-push. Private to planners/.
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "sarbench/maps/collision_map.hpp"
+
+namespace sarbench::planners::detail {
+
+using maps::CollisionMap;
+using maps::GridGeometry;
+using maps::Index3;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kSqrt3 = 1.7320508075688772;
+
+/// Bit of neighbourhood cell (dx, dy, dz) in {-1, 0, 1}^3.
+constexpr int nbit(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+
+struct Move {
+  int dx, dy, dz;
+  double cost;             ///< metres
+  std::uint32_t required;  ///< neighbourhood cells that must be free
+};
+
+/// Moves for a connectivity; `required` holds the box the move spans (or only the target cell with
+/// corner cutting). Index in the table is the parent code stored in nodes.
+std::vector<Move> make_moves(int connectivity, bool corner_cutting, double resolution);
+
+/// 27-bit mask of blocked cells around (x, y, z); out-of-bounds cells are blocked.
+inline std::uint32_t neighbourhood_mask(const CollisionMap& map, int x, int y, int z) {
+  const Index3& s = map.geometry().size;
+  std::uint32_t m = 0;
+  if (x >= 1 && y >= 1 && z >= 1 && x + 1 < s.x() && y + 1 < s.y() && z + 1 < s.z()) {
+    const maps::BitGrid& b = map.bits();
+    int bit = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy, bit += 3) m |= b.get3(x, y + dy, z + dz) << bit;
+    return m;
+  }
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (map.blocked(x + dx, y + dy, z + dz)) m |= 1U << nbit(dx, dy, dz);
+  return m;
+}
+
+/// A node record: 16 bytes, coordinates included so that a heap entry needs only the node's slot.
+struct Node {
+  double g;
+  std::uint16_t x, y, z;
+  std::uint8_t parent;  ///< move index that reached this node; 255 = source
+  std::uint8_t state;   ///< bit 0: closed, bit 1: expanded at least once
+};
+static_assert(sizeof(Node) == 16);
+constexpr std::uint8_t kNoParent = 255;
+constexpr std::uint8_t kClosed = 1, kExpanded = 2;
+
+/// Node records in 8x8x8 blocks allocated on first touch; reset() between queries clears only the
+/// blocks the last query touched. A slot is (block id << 9) | index in block.
+class NodeStore {
+ public:
+  static constexpr int kShift = 3, kSide = 1 << kShift, kMask = kSide - 1, kBlock = kSide * kSide * kSide;
+  static constexpr int kLocalBits = 3 * kShift;
+  struct Block {
+    std::array<Node, kBlock> nodes;
+  };
+
+  void reset(const GridGeometry& g) {
+    const Index3 nb((g.size.x() + kMask) >> kShift, (g.size.y() + kMask) >> kShift, (g.size.z() + kMask) >> kShift);
+    if (nb != blocks_dim_) {
+      blocks_dim_ = nb;
+      table_.assign(static_cast<std::size_t>(nb.x()) * nb.y() * nb.z(), 0);
+    } else {
+      for (const std::uint32_t t : touched_) table_[t] = 0;
+    }
+    touched_.clear();
+    used_ = 0;
+  }
+
+  Node& at(std::uint32_t slot) { return pool_[slot >> kLocalBits]->nodes[slot & (kBlock - 1)]; }
+  Block& block_of(std::uint32_t slot) { return *pool_[slot >> kLocalBits]; }
+
+  /// The node at (x, y, z), or nullptr if its block was never touched.
+  Node* find(int x, int y, int z) {
+    const std::uint32_t b = table_[block_index(x, y, z)];
+    return b == 0 ? nullptr : &pool_[b - 1]->nodes[local(x, y, z)];
+  }
+  /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
+  std::uint32_t touch(int x, int y, int z) {
+    const std::size_t bi = block_index(x, y, z);
+    std::uint32_t b = table_[bi];
+    if (b == 0) b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
+    return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
+  }
+  static int local(int x, int y, int z) { return (x & kMask) | ((y & kMask) << kShift) | ((z & kMask) << (2 * kShift)); }
+  std::int64_t memory_bytes() const {
+    return static_cast<std::int64_t>(table_.capacity() * sizeof(std::uint32_t) + used_ * sizeof(Block) +
+                                     touched_.capacity() * sizeof(std::uint32_t));
+  }
+
+ private:
+  std::size_t block_index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z >> kShift) * blocks_dim_.y() + static_cast<std::size_t>(y >> kShift)) *
+               blocks_dim_.x() +
+           static_cast<std::size_t>(x >> kShift);
+  }
+  std::uint32_t allocate(std::size_t bi, int x0, int y0, int z0) {
+    if (used_ == pool_.size()) pool_.push_back(std::make_unique<Block>());
+    Block& blk = *pool_[used_];
+    for (int i = 0; i < kBlock; ++i)
+      blk.nodes[i] = Node{kInf, static_cast<std::uint16_t>(x0 + (i & kMask)),
+                          static_cast<std::uint16_t>(y0 + ((i >> kShift) & kMask)),
+                          static_cast<std::uint16_t>(z0 + (i >> (2 * kShift))), kNoParent, 0};
+    ++used_;
+    table_[bi] = static_cast<std::uint32_t>(used_);
+    touched_.push_back(static_cast<std::uint32_t>(bi));
+    return static_cast<std::uint32_t>(used_);
+  }
+
+  Index3 blocks_dim_ = Index3::Constant(-1);
+  std::vector<std::uint32_t> table_;
+  std::vector<std::unique_ptr<Block>> pool_;
+  std::size_t used_ = 0;
+  std::vector<std::uint32_t> touched_;
+};
+
+/// 16-byte open-list entry: f, a tie-break key (smaller first) and the node's slot.
+struct OpenEntry {
+  double f;
+  float tie;
+  std::uint32_t slot;
+};
+static_assert(sizeof(OpenEntry) == 16);
+
+/// 4-ary min-heap on (f, tie): four children share a cache line, half the levels of a binary heap.
+class OpenList {
+ public:
+  void clear() { heap_.clear(); }
+  bool empty() const { return heap_.empty(); }
+  std::size_t size() const { return heap_.size(); }
+  const OpenEntry& top() const { return heap_.front(); }
+  void push(const OpenEntry& e) {
+    std::size_t i = heap_.size();
+    heap_.push_back(e);
+    while (i > 0) {
+      const std::size_t p = (i - 1) >> 2;
+      if (!less(e, heap_[p])) break;
+      heap_[i] = heap_[p];
+      i = p;
+    }
+    heap_[i] = e;
+  }
+  void pop() {
+    const OpenEntry last = heap_.back();
+    heap_.pop_back();
+    const std::size_t n = heap_.size();
+    if (n == 0) return;
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t c = 4 * i + 1;
+      if (c >= n) break;
+      std::size_t best = c;
+      const std::size_t end = std::min(c + 4, n);
+      for (std::size_t k = c + 1; k < end; ++k)
+        if (less(heap_[k], heap_[best])) best = k;
+      if (!less(heap_[best], last)) break;
+      heap_[i] = heap_[best];
+      i = best;
+    }
+    heap_[i] = last;
+  }
+  std::int64_t memory_bytes() const { return static_cast<std::int64_t>(heap_.capacity() * sizeof(OpenEntry)); }
+
+ private:
+  static bool less(const OpenEntry& a, const OpenEntry& b) { return a.f < b.f || (a.f == b.f && a.tie < b.tie); }
+  std::vector<OpenEntry> heap_;
+};
+
+/// Monotone priority queue for consistent heuristics (a radix heap, Ahuja et al. 1990, over the bit
+/// patterns of non-negative doubles, which order like the doubles). Keys below the last minimum (a
+/// rounding error of one ulp when f(child) is computed as g + c + h) are raised to it. Entries with the
+/// current minimum key wait in bucket 0, a binary heap on the tie key, so tie-breaking is exact.
+class RadixHeap {
+ public:
+  void clear() {
+    for (auto& b : buckets_) b.clear();
+    last_ = 0;
+    size_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return size_; }
+  const OpenEntry& top() {
+    settle();
+    return buckets_[0].front();
+  }
+  void push(OpenEntry e) {
+    std::uint64_t k = key(e.f);
+    if (k < last_) {
+      k = last_;
+      e.f = std::bit_cast<double>(k);
+    }
+    place(e, k);
+    ++size_;
+  }
+  void pop() {
+    settle();
+    std::pop_heap(buckets_[0].begin(), buckets_[0].end(), tie_greater);
+    buckets_[0].pop_back();
+    --size_;
+  }
+  std::int64_t memory_bytes() const {
+    std::size_t n = 0;
+    for (const auto& b : buckets_) n += b.capacity();
+    return static_cast<std::int64_t>(n * sizeof(OpenEntry));
+  }
+
+ private:
+  static std::uint64_t key(double f) { return std::bit_cast<std::uint64_t>(f); }
+  static bool tie_greater(const OpenEntry& a, const OpenEntry& b) { return a.tie > b.tie; }
+  void place(const OpenEntry& e, std::uint64_t k) {
+    if (k == last_) {
+      buckets_[0].push_back(e);
+      std::push_heap(buckets_[0].begin(), buckets_[0].end(), tie_greater);
+    } else {
+      buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
+    }
+  }
+  // Makes bucket 0 non-empty (size_ > 0 required): moves the lowest non-empty bucket down around its minimum.
+  void settle() {
+    if (!buckets_[0].empty()) return;
+    std::size_t b = 1;
+    while (buckets_[b].empty()) ++b;
+    std::vector<OpenEntry>& src = buckets_[b];
+    std::uint64_t m = key(src[0].f);
+    for (const OpenEntry& e : src) m = std::min(m, key(e.f));
+    last_ = m;
+    scratch_.swap(src);
+    for (const OpenEntry& e : scratch_) place(e, key(e.f));
+    scratch_.clear();
+  }
+  std::array<std::vector<OpenEntry>, 65> buckets_;
+  std::vector<OpenEntry> scratch_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
+
+struct SearchConfig {
+  const CollisionMap* map = nullptr;
+  const std::vector<Move>* moves = nullptr;
+  bool heuristic = true;
+  bool manhattan = false;  ///< 6-connectivity
+  double weight = 1.0;
+  bool high_g = true;
+  bool reopen_closed = false;  ///< weighted A*: closed nodes may improve
+};
+
+/// One direction of a search: node store, open list (RadixHeap for consistent heuristics, OpenList for
+/// weighted A*), heuristic toward `target`.
+template <class Open>
+class SearchSide {
+ public:
+  using Config = SearchConfig;
+
+  void start(const Config& c, const Index3& source, const Index3& target) {
+    cfg_ = c;
+    res_ = c.map->geometry().resolution;
+    target_ = target;
+    store_.reset(c.map->geometry());
+    open_.clear();
+    expansions_ = generated_ = reexpansions_ = 0;
+    peak_open_ = 0;
+    // Offsets of each move inside a block, for nodes whose neighbours all lie in their own block.
+    offsets_.clear();
+    for (const Move& m : *c.moves) offsets_.push_back(m.dx + m.dy * NodeStore::kSide + m.dz * NodeStore::kSide * NodeStore::kSide);
+    const std::uint32_t slot = store_.touch(source.x(), source.y(), source.z());
+    Node& n = store_.at(slot);
+    n.g = 0.0;
+    n.parent = kNoParent;
+    push(slot, 0.0, h(source.x(), source.y(), source.z()));
+  }
+
+  /// Admissible, consistent distance to the target in metres (unweighted).
+  double h(int x, int y, int z) const {
+    if (!cfg_.heuristic) return 0.0;
+    const double a = std::abs(x - target_.x()), b = std::abs(y - target_.y()), c = std::abs(z - target_.z());
+    if (cfg_.manhattan) return (a + b + c) * res_;
+    const double lo = std::min({a, b, c}), hi = std::max({a, b, c}), mid = a + b + c - lo - hi;
+    return (kSqrt3 * lo + kSqrt2 * (mid - lo) + (hi - mid)) * res_;
+  }
+
+  /// Drops entries of closed nodes from the top. Returns false if the open list is empty.
+  /// Stale entries (pushed before the node's g improved) need no test of their own: the improved entry
+  /// has a lower f and leaves the open list first, closing the node, so a stale entry always meets a
+  /// closed node. (This also holds with reopening in weighted A*, and it keeps entries whose key the
+  /// radix heap raised by an ulp.)
+  bool clean_top() {
+    while (!open_.empty()) {
+      const OpenEntry& e = open_.top();
+      const Node& n = store_.at(e.slot);
+      if (n.state & kClosed) {
+        open_.pop();
+        continue;
+      }
+      return true;
+    }
+    return false;
+  }
+  /// Best f on the open list (infinity when empty).
+  double top_f() { return clean_top() ? open_.top().f : kInf; }
+
+  /// Pops the best open node and closes it. Returns false when the open list is empty.
+  bool pop(std::uint32_t& slot) {
+    if (!clean_top()) return false;
+    slot = open_.top().slot;
+    open_.pop();
+    Node& n = store_.at(slot);
+    if (n.state & kExpanded) ++reexpansions_;
+    n.state |= kClosed | kExpanded;
+    ++expansions_;
+    return true;
+  }
+
+  /// Generates the neighbours of the node in `slot`. on_improve(node) is called for every node whose g
+  /// improved.
+  template <class OnImprove>
+  void expand(std::uint32_t slot, OnImprove&& on_improve) {
+    const Node cur = store_.at(slot);
+    const int x = cur.x, y = cur.y, z = cur.z;
+    const std::uint32_t blocked = neighbourhood_mask(*cfg_.map, x, y, z);
+    const std::vector<Move>& moves = *cfg_.moves;
+    const bool inside = static_cast<unsigned>((x & NodeStore::kMask) - 1) < NodeStore::kSide - 2 &&
+                        static_cast<unsigned>((y & NodeStore::kMask) - 1) < NodeStore::kSide - 2 &&
+                        static_cast<unsigned>((z & NodeStore::kMask) - 1) < NodeStore::kSide - 2;
+    NodeStore::Block& blk = store_.block_of(slot);
+    const std::uint32_t base = slot & ~static_cast<std::uint32_t>(NodeStore::kBlock - 1);
+    const int local = static_cast<int>(slot & (NodeStore::kBlock - 1));
+    for (std::size_t m = 0; m < moves.size(); ++m) {
+      const Move& mv = moves[m];
+      if (blocked & mv.required) continue;
+      std::uint32_t ns;
+      Node* n;
+      if (inside) {
+        const int nl = local + offsets_[m];
+        ns = base | static_cast<std::uint32_t>(nl);
+        n = &blk.nodes[nl];
+      } else {
+        ns = store_.touch(x + mv.dx, y + mv.dy, z + mv.dz);
+        n = &store_.at(ns);
+      }
+      const double ng = cur.g + mv.cost;
+      if (ng >= n->g) continue;
+      if (n->state & kClosed) {
+        if (!cfg_.reopen_closed) continue;
+        n->state &= static_cast<std::uint8_t>(~kClosed);
+      }
+      n->g = ng;
+      n->parent = static_cast<std::uint8_t>(m);
+      push(ns, ng, h(n->x, n->y, n->z));
+      on_improve(*n);
+    }
+  }
+
+  const Node& node(std::uint32_t slot) { return store_.at(slot); }
+  /// g of a node, infinity if never reached.
+  double g_of(int x, int y, int z) {
+    const Node* n = store_.find(x, y, z);
+    return n ? n->g : kInf;
+  }
+  /// Voxels from the source to (x, y, z).
+  std::vector<Index3> path_to(int x, int y, int z) {
+    std::vector<Index3> out;
+    Index3 c(x, y, z);
+    for (;;) {
+      out.push_back(c);
+      const Node* n = store_.find(c.x(), c.y(), c.z());
+      if (n->parent == kNoParent) break;
+      const Move& mv = (*cfg_.moves)[n->parent];
+      c -= Index3(mv.dx, mv.dy, mv.dz);
+    }
+    std::reverse(out.begin(), out.end());
+    return out;
+  }
+
+  std::int64_t expansions() const { return expansions_; }
+  std::int64_t generated() const { return generated_; }
+  std::int64_t reexpansions() const { return reexpansions_; }
+  std::int64_t peak_open() const { return peak_open_; }
+  std::size_t open_size() const { return open_.size(); }
+  std::int64_t memory_bytes() const { return store_.memory_bytes() + open_.memory_bytes(); }
+
+ private:
+  void push(std::uint32_t slot, double g, double hv) {
+    open_.push(OpenEntry{g + cfg_.weight * hv, static_cast<float>(cfg_.high_g ? -g : g), slot});
+    ++generated_;
+    if (static_cast<std::int64_t>(open_.size()) > peak_open_) peak_open_ = static_cast<std::int64_t>(open_.size());
+  }
+
+  Config cfg_;
+  double res_ = 1.0;
+  Index3 target_ = Index3::Zero();
+  NodeStore store_;
+  Open open_;
+  std::vector<int> offsets_;
+  std::int64_t expansions_ = 0, generated_ = 0, reexpansions_ = 0, peak_open_ = 0;
+};
+
+}  // namespace sarbench::planners::detail

@@ -1,0 +1,60 @@
+#include "sarbench/planners/registry.hpp"
+
+#include <algorithm>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/planners/grid_search.hpp"
+#include "sarbench/planners/kinodynamic_astar.hpp"
+
+namespace sarbench::planners {
+
+void PlannerRegistry::add(const std::string& name, Factory factory) {
+  entries_.emplace_back(name, std::move(factory));
+}
+
+bool PlannerRegistry::has(const std::string& name) const {
+  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == name; });
+}
+
+std::unique_ptr<Planner> PlannerRegistry::create(const std::string& name) const {
+  for (const auto& [n, f] : entries_)
+    if (n == name) return f();
+  std::string known;
+  for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.first;
+  throw UsageError(name, "unknown planner (known: " + known + ")");
+}
+
+std::vector<std::string> PlannerRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_) out.push_back(e.first);
+  return out;
+}
+
+void register_builtin_planners(PlannerRegistry& registry) {
+  registry.add("astar", [] { return std::make_unique<AStarPlanner>(true); });
+  registry.add("dijkstra", [] { return std::make_unique<AStarPlanner>(false); });
+  registry.add("bidir_astar", [] { return std::make_unique<BidirectionalAStarPlanner>(); });
+  registry.add("kino_astar", [] { return std::make_unique<KinodynamicAStarPlanner>(); });
+}
+
+const PlannerRegistry& default_registry() {
+  static const PlannerRegistry registry = [] {
+    PlannerRegistry r;
+    register_builtin_planners(r);
+    return r;
+  }();
+  return registry;
+}
+
+bool apply_setting(Planner& planner, const std::string& setting) {
+  const auto eq = setting.find('=');
+  const auto dot = setting.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw UsageError("--param " + setting, "expected planner.parameter=value, e.g. astar.weight=1.5");
+  const std::string prefix = setting.substr(0, dot);
+  if (prefix != planner.spec().name) return false;
+  planner.params().set(setting.substr(dot + 1, eq - dot - 1), setting.substr(eq + 1), "--param " + setting);
+  return true;
+}
+
+}  // namespace sarbench::planners

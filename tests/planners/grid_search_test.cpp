@@ -1,0 +1,253 @@
+// A*, Dijkstra and bidirectional A* against an independent brute-force Dijkstra on many small random
+// worlds, plus statuses, snapping, termination and the MovingAI optimal costs.
+#include "sarbench/planners/grid_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <queue>
+
+#include "sarbench/core/rng.hpp"
+#include "sarbench/eval/queries.hpp"
+#include "sarbench/maps/io.hpp"
+#include "sarbench/planners/registry.hpp"
+#include "tests/test_support.hpp"
+
+namespace sarbench::planners {
+namespace {
+
+maps::VoxelGrid random_world(std::uint64_t seed, const Index3& size, double fill, double res = 0.5) {
+  maps::GridGeometry g;
+  g.origin = Vec3(-1.0, 2.0, 0.0);
+  g.resolution = res;
+  g.size = size;
+  maps::VoxelGrid grid(g, maps::VoxelState::kFree);
+  Rng rng(seed);
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y)
+      for (int x = 0; x < size.x(); ++x)
+        if (rng.uniform() < fill) grid.set_state(Index3(x, y, z), maps::VoxelState::kOccupied);
+  return grid;
+}
+
+// Is the move a -> b legal under the connectivity and corner rule? (written independently of the engine)
+bool legal(const maps::CollisionMap& m, const Index3& a, const Index3& b, int conn, bool cc) {
+  const Index3 d = b - a;
+  if (d.cwiseAbs().maxCoeff() != 1) return false;
+  const int nnz = (d.array() != 0).count();
+  if ((conn == 6 && nnz > 1) || (conn == 18 && nnz > 2)) return false;
+  if (m.blocked(b)) return false;
+  if (cc) return true;
+  for (int z = std::min(a.z(), b.z()); z <= std::max(a.z(), b.z()); ++z)
+    for (int y = std::min(a.y(), b.y()); y <= std::max(a.y(), b.y()); ++y)
+      for (int x = std::min(a.x(), b.x()); x <= std::max(a.x(), b.x()); ++x)
+        if (m.blocked(Index3(x, y, z))) return false;
+  return true;
+}
+
+double brute_dijkstra(const maps::CollisionMap& m, const Index3& s, const Index3& t, int conn, bool cc) {
+  const maps::GridGeometry& g = m.geometry();
+  std::vector<double> dist(static_cast<std::size_t>(g.num_voxels()), std::numeric_limits<double>::infinity());
+  using E = std::pair<double, std::int64_t>;
+  std::priority_queue<E, std::vector<E>, std::greater<E>> pq;
+  dist[g.linear(s)] = 0;
+  pq.push({0, g.linear(s)});
+  while (!pq.empty()) {
+    const auto [d, l] = pq.top();
+    pq.pop();
+    if (d > dist[l]) continue;
+    const Index3 a = g.unlinear(l);
+    if (a == t) return d;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Index3 b = a + Index3(dx, dy, dz);
+          if (b == a || !g.in_bounds(b) || !legal(m, a, b, conn, cc)) continue;
+          const double nd = d + (b - a).cast<double>().norm() * g.resolution;
+          if (nd < dist[g.linear(b)]) {
+            dist[g.linear(b)] = nd;
+            pq.push({nd, g.linear(b)});
+          }
+        }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+void expect_valid_path(const maps::CollisionMap& m, const PlanResult& r, const Index3& s, const Index3& t, int conn,
+                       bool cc) {
+  ASSERT_FALSE(r.voxels.empty());
+  EXPECT_EQ(r.voxels.front(), s);
+  EXPECT_EQ(r.voxels.back(), t);
+  double cost = 0;
+  for (std::size_t i = 1; i < r.voxels.size(); ++i) {
+    ASSERT_TRUE(legal(m, r.voxels[i - 1], r.voxels[i], conn, cc)) << "illegal step " << i;
+    cost += (r.voxels[i] - r.voxels[i - 1]).cast<double>().norm() * m.geometry().resolution;
+  }
+  EXPECT_NEAR(cost, r.cost, 1e-9 * std::max(1.0, cost));
+  EXPECT_NEAR(r.length_m, r.cost, 1e-9 * std::max(1.0, cost));
+}
+
+std::vector<std::unique_ptr<Planner>> optimal_planners(int conn, bool cc) {
+  std::vector<std::unique_ptr<Planner>> out;
+  const std::vector<std::pair<std::string, std::string>> configs = {
+      {"astar", ""},         {"dijkstra", ""},         {"astar", "astar.tie_break=low_g"},
+      {"bidir_astar", ""},   {"bidir_astar", "bidir_astar.alternation=smaller_open"},
+      {"bidir_astar", "bidir_astar.alternation=lower_f"}};
+  for (const auto& [name, setting] : configs) {
+    auto p = default_registry().create(name);
+    p->params().set("connectivity", std::to_string(conn), "test");
+    p->params().set("corner_cutting", cc ? "true" : "false", "test");
+    if (!setting.empty()) apply_setting(*p, setting);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+class RandomWorlds : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+
+TEST_P(RandomWorlds, AllOptimalPlannersMatchBruteForceDijkstra) {
+  const auto [conn, cc] = GetParam();
+  auto planners = optimal_planners(conn, cc);
+  int solved = 0, unsolvable = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const maps::VoxelGrid grid = random_world(seed, Index3(9 + seed % 5, 8, 5 + seed % 3), 0.05 + 0.07 * (seed % 10));
+    const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
+    Rng rng(seed * 77);
+    for (int q = 0; q < 4; ++q) {
+      const maps::GridGeometry& g = map.geometry();
+      Index3 s, t;
+      do {
+        s = g.unlinear(static_cast<std::int64_t>(rng.below(g.num_voxels())));
+        t = g.unlinear(static_cast<std::int64_t>(rng.below(g.num_voxels())));
+      } while (map.blocked(s) || map.blocked(t));
+      const double ref = brute_dijkstra(map, s, t, conn, cc);
+      PlanningProblem prob;
+      prob.map = &map;
+      prob.start = g.center(s);
+      prob.goal = g.center(t);
+      for (auto& p : planners) {
+        SCOPED_TRACE(p->spec().name + " " + p->params().values()["tie_break"] + " seed " + std::to_string(seed));
+        const PlanResult r = p->solve(prob, Termination());
+        if (std::isinf(ref)) {
+          EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
+          continue;
+        }
+        ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+        EXPECT_NEAR(r.cost, ref, 1e-9 * std::max(1.0, ref));
+        expect_valid_path(map, r, s, t, conn, cc);
+      }
+      (std::isinf(ref) ? unsolvable : solved)++;
+    }
+  }
+  EXPECT_GT(solved, 150);  // the worlds are not all trivially blocked
+  if (!cc) {
+    EXPECT_GT(unsolvable, 0);  // some instances are disconnected (corner cutting connects them all)
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Connectivity, RandomWorlds,
+                         ::testing::Values(std::make_tuple(26, false), std::make_tuple(26, true),
+                                           std::make_tuple(18, false), std::make_tuple(6, false)));
+
+TEST(GridSearch, WeightedAStarIsBoundedSuboptimalAndSaysSo) {
+  auto p = default_registry().create("astar");
+  apply_setting(*p, "astar.weight=2");
+  EXPECT_FALSE(p->optimal_with_current_params());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const maps::VoxelGrid grid = random_world(seed, Index3(14, 12, 6), 0.2);
+    const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
+    const maps::GridGeometry& g = map.geometry();
+    const Index3 s(0, 0, 0), t(13, 11, 5);
+    if (map.blocked(s) || map.blocked(t)) continue;
+    const double ref = brute_dijkstra(map, s, t, 26, false);
+    PlanningProblem prob{&map, g.center(s), g.center(t)};
+    const PlanResult r = p->solve(prob, Termination());
+    if (std::isinf(ref)) continue;
+    ASSERT_TRUE(r.solved());
+    EXPECT_GE(r.cost, ref - 1e-9);
+    EXPECT_LE(r.cost, 2 * ref + 1e-9);
+  }
+}
+
+TEST(GridSearch, FirstMeetIsLabelledNotOptimal) {
+  auto p = default_registry().create("bidir_astar");
+  EXPECT_TRUE(p->optimal_with_current_params());
+  apply_setting(*p, "bidir_astar.stop=first_meet");
+  EXPECT_FALSE(p->optimal_with_current_params());
+}
+
+TEST(GridSearch, StatusesForInvalidEndpointsSnappingAndTermination) {
+  maps::GridGeometry g;
+  g.size = Index3(20, 20, 3);
+  g.resolution = 1.0;
+  maps::VoxelGrid grid(g, maps::VoxelState::kFree);
+  for (int y = 0; y < 20; ++y)
+    for (int z = 0; z < 3; ++z) grid.set_state(Index3(10, y, z), maps::VoxelState::kOccupied);  // full wall
+  grid.set_state(Index3(2, 2, 1), maps::VoxelState::kOccupied);
+  const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
+  for (const std::string name : {"astar", "dijkstra", "bidir_astar", "kino_astar"}) {
+    SCOPED_TRACE(name);
+    auto p = default_registry().create(name);
+    PlanningProblem prob{&map, Vec3(2.5, 2.5, 1.5), Vec3(5.5, 5.5, 1.5)};
+    EXPECT_EQ(p->solve(prob, Termination()).status, PlanStatus::kStartInvalid);
+    prob.start = Vec3(-3, 2, 1);
+    EXPECT_EQ(p->solve(prob, Termination()).status, PlanStatus::kStartInvalid);
+    prob.start = Vec3(1.5, 1.5, 1.5);
+    prob.goal = Vec3(10.5, 5.5, 1.5);
+    EXPECT_EQ(p->solve(prob, Termination()).status, PlanStatus::kGoalInvalid);
+    prob.goal = Vec3(15.5, 5.5, 1.5);
+    EXPECT_EQ(p->solve(prob, Termination()).status, PlanStatus::kNoPath);
+  }
+  auto a = default_registry().create("astar");
+  PlanningProblem snap{&map, Vec3(2.5, 2.5, 1.5), Vec3(8.5, 15.5, 1.5)};
+  snap.snap_radius_m = 1.5;
+  const PlanResult r = a->solve(snap, Termination());
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_TRUE(r.start_snapped);
+  EXPECT_FALSE(r.goal_snapped);
+  EXPECT_NEAR((r.start_used - Vec3(2.5, 2.5, 1.5)).norm(), 1.0, 1e-12);
+  PlanningProblem far{&map, Vec3(0.5, 0.5, 0.5), Vec3(9.5, 19.5, 2.5)};
+  EXPECT_EQ(a->solve(far, Termination::after_expansions(5)).status, PlanStatus::kBudgetExhausted);
+  auto b = default_registry().create("bidir_astar");
+  EXPECT_EQ(b->solve(far, Termination::after_expansions(5)).status, PlanStatus::kBudgetExhausted);
+}
+
+TEST(GridSearch, MemoryGrowsWithTouchedNodesNotTheMap) {
+  maps::GridGeometry g;
+  g.size = Index3(1000, 1000, 250);  // 2.5e8 voxels, like BA3
+  g.resolution = 1.0;
+  const maps::VoxelGrid grid(g, maps::VoxelState::kFree);
+  const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
+  auto p = default_registry().create("astar");
+  PlanningProblem prob{&map, Vec3(10.5, 10.5, 10.5), Vec3(60.5, 40.5, 20.5)};
+  const PlanResult r = p->solve(prob, Termination());
+  ASSERT_TRUE(r.solved());
+  // The block table costs 4 bytes per 512 voxels (2 MB here); node blocks only where the search went.
+  EXPECT_LT(r.counters.peak_memory_bytes, 16 << 20);
+}
+
+TEST(MovingAi, SampledScenariosHaveTheOptimalCost) {
+  SARBENCH_REQUIRE_DATA(data);
+  for (const std::string map_name : {"Simple", "Complex", "DA1"}) {
+    SCOPED_TRACE(map_name);
+    const std::string base = data + "/worlds/movingai3d/" + map_name + ".3dmap";
+    const maps::LoadedWorld w = maps::load_world(base);
+    const maps::CollisionMap map(w.grid, {}, maps::UnknownPolicy::kFree);
+    const auto queries = eval::load_3dscen(base + ".3dscen", w.grid.geometry());
+    ASSERT_GT(queries.size(), 1000U);
+    for (const std::string name : {"astar", "bidir_astar", "dijkstra"}) {
+      auto p = default_registry().create(name);
+      if (name == "dijkstra" && map_name == "DA1") continue;  // seconds per query: the benchmark covers it
+      const std::size_t stride = name == "dijkstra" ? 1000 : 250;
+      for (std::size_t i = 0; i < queries.size(); i += stride) {
+        PlanningProblem prob{&map, queries[i].start, queries[i].goal};
+        const PlanResult r = p->solve(prob, Termination());
+        ASSERT_TRUE(r.solved()) << name << " query " << i << ": " << r.message;
+        EXPECT_LT(std::abs(r.cost - *queries[i].reference_cost) / *queries[i].reference_cost, 1e-9)
+            << name << " query " << i << " cost " << r.cost << " reference " << *queries[i].reference_cost;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sarbench::planners
