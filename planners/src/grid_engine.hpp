@@ -226,7 +226,10 @@ class RadixHeap {
 
  private:
   static std::uint64_t key(double f) { return std::bit_cast<std::uint64_t>(f); }
-  static bool tie_greater(const OpenEntry& a, const OpenEntry& b) { return a.tie > b.tie; }
+  struct TieGreater {
+    bool operator()(const OpenEntry& a, const OpenEntry& b) const { return a.tie > b.tie; }
+  };
+  static constexpr TieGreater tie_greater{};
   void place(const OpenEntry& e, std::uint64_t k) {
     if (k == last_) {
       buckets_[0].push_back(e);
@@ -244,12 +247,12 @@ class RadixHeap {
     std::uint64_t m = key(src[0].f);
     for (const OpenEntry& e : src) m = std::min(m, key(e.f));
     last_ = m;
-    scratch_.swap(src);
-    for (const OpenEntry& e : scratch_) place(e, key(e.f));
-    scratch_.clear();
+    // Every entry lands in a bucket below b (its key agrees with the new minimum above bit b), so src can
+    // be read in place and cleared, keeping its capacity for the next query.
+    for (const OpenEntry& e : src) place(e, key(e.f));
+    src.clear();
   }
   std::array<std::vector<OpenEntry>, 65> buckets_;
-  std::vector<OpenEntry> scratch_;
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;
 };
@@ -344,19 +347,31 @@ class SearchSide {
     NodeStore::Block& blk = store_.block_of(slot);
     const std::uint32_t base = slot & ~static_cast<std::uint32_t>(NodeStore::kBlock - 1);
     const int local = static_cast<int>(slot & (NodeStore::kBlock - 1));
+    // First pass: find the legal neighbours and prefetch their records, so the cache misses overlap;
+    // second pass: relax them.
+    std::array<std::uint32_t, 26> slots;
+    std::array<std::uint8_t, 26> which;
+    int count = 0;
     for (std::size_t m = 0; m < moves.size(); ++m) {
       const Move& mv = moves[m];
       if (blocked & mv.required) continue;
       std::uint32_t ns;
-      Node* n;
       if (inside) {
         const int nl = local + offsets_[m];
         ns = base | static_cast<std::uint32_t>(nl);
-        n = &blk.nodes[nl];
+        __builtin_prefetch(&blk.nodes[nl], 1);
       } else {
         ns = store_.touch(x + mv.dx, y + mv.dy, z + mv.dz);
-        n = &store_.at(ns);
+        __builtin_prefetch(&store_.at(ns), 1);
       }
+      slots[count] = ns;
+      which[count++] = static_cast<std::uint8_t>(m);
+    }
+    for (int k = 0; k < count; ++k) {
+      const std::size_t m = which[k];
+      const Move& mv = moves[m];
+      const std::uint32_t ns = slots[k];
+      Node* n = &store_.at(ns);
       const double ng = cur.g + mv.cost;
       if (ng >= n->g) continue;
       if (n->state & kClosed) {

@@ -1,0 +1,162 @@
+// Micro-benchmarks of the grid searches (Google Benchmark; not part of ctest). Expansions per second
+// are reported as a counter, next to a straightforward dense-array A* with std::priority_queue measured
+// in the same run, so the two can be compared as a ratio on a noisy shared machine.
+//
+//   build/bench/planners_bench --benchmark_counters_tabular=true [--benchmark_filter=...]
+// Needs SARBENCH_DATA (the shared data folder) for the MovingAI maps; the forest world is generated.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <queue>
+
+#include "sarbench/eval/queries.hpp"
+#include "sarbench/maps/generators.hpp"
+#include "sarbench/maps/io.hpp"
+#include "sarbench/planners/registry.hpp"
+
+namespace {
+
+using namespace sarbench;
+
+struct World {
+  maps::VoxelGrid grid;
+  maps::CollisionMap map;
+  std::vector<eval::Query> queries;
+};
+
+const World* world(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<World>> cache;
+  auto& w = cache[name];
+  if (w) return w.get();
+  auto nw = std::make_unique<World>();
+  if (name == "forest") {
+    nw->grid = maps::generate_forest(maps::ForestOptions{});
+    nw->map = maps::CollisionMap(nw->grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+    nw->queries = eval::random_queries(nw->map, 100, 1, 10.0);
+  } else {
+    const char* data = std::getenv("SARBENCH_DATA");
+    if (!data) return nullptr;
+    const std::string path = std::string(data) + "/worlds/movingai3d/" + name + ".3dmap";
+    nw->grid = maps::load_world(path).grid;
+    nw->map = maps::CollisionMap(nw->grid, {}, maps::UnknownPolicy::kFree);
+    auto all = eval::load_3dscen(path + ".3dscen", nw->grid.geometry());
+    for (std::size_t i = 0; i < all.size(); i += 50) nw->queries.push_back(all[i]);  // 200 queries
+  }
+  w = std::move(nw);
+  return w.get();
+}
+
+void run_planner(benchmark::State& state, const std::string& map, const std::string& planner) {
+  const World* w = world(map);
+  if (!w) {
+    state.SkipWithError("SARBENCH_DATA not set");
+    return;
+  }
+  auto p = planners::default_registry().create(planner);
+  std::int64_t expansions = 0, queries = 0;
+  for (auto _ : state) {
+    for (const auto& q : w->queries) {
+      planners::PlanningProblem prob{&w->map, q.start, q.goal};
+      const auto r = p->solve(prob, planners::Termination::after_seconds(10));
+      expansions += r.counters.expansions;
+      ++queries;
+      benchmark::DoNotOptimize(r.cost);
+    }
+  }
+  state.counters["expansions_per_s"] = benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+  state.counters["queries_per_s"] = benchmark::Counter(static_cast<double>(queries), benchmark::Counter::kIsRate);
+}
+
+// The baseline the issue quotes: dense per-voxel arrays, std::priority_queue, same cost model.
+void run_dense_baseline(benchmark::State& state, const std::string& map) {
+  const World* w = world(map);
+  if (!w) {
+    state.SkipWithError("SARBENCH_DATA not set");
+    return;
+  }
+  const maps::GridGeometry& g = w->map.geometry();
+  const std::size_t n = static_cast<std::size_t>(g.num_voxels());
+  // Per-voxel arrays stamped with a query number, so that no query pays for clearing the whole map.
+  std::vector<double> dist_raw(n);
+  std::vector<std::uint32_t> seen(n, 0), closed(n, 0);
+  std::uint32_t stamp = 0;
+  std::int64_t expansions = 0;
+  for (auto _ : state) {
+    for (const auto& q : w->queries) {
+      ++stamp;
+      auto dist_at = [&](std::int64_t l) -> double& {
+        if (seen[l] != stamp) {
+          seen[l] = stamp;
+          dist_raw[l] = INFINITY;
+        }
+        return dist_raw[l];
+      };
+      const maps::Index3 s = g.index_of(q.start), t = g.index_of(q.goal);
+      auto h = [&](const maps::Index3& a) {
+        const double d0 = std::abs(a.x() - t.x()), d1 = std::abs(a.y() - t.y()), d2 = std::abs(a.z() - t.z());
+        const double lo = std::min({d0, d1, d2}), hi = std::max({d0, d1, d2}), mid = d0 + d1 + d2 - lo - hi;
+        return (std::sqrt(3.0) * lo + std::sqrt(2.0) * (mid - lo) + (hi - mid)) * g.resolution;
+      };
+      using E = std::pair<double, std::int64_t>;
+      std::priority_queue<E, std::vector<E>, std::greater<E>> pq;
+      dist_at(g.linear(s)) = 0;
+      pq.push({h(s), g.linear(s)});
+      while (!pq.empty()) {
+        const auto [f, l] = pq.top();
+        pq.pop();
+        if (closed[l] == stamp) continue;
+        closed[l] = stamp;
+        ++expansions;
+        const maps::Index3 a = g.unlinear(l);
+        if (a == t) break;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (!dx && !dy && !dz) continue;
+              bool ok = true;
+              for (int bz = std::min(0, dz); bz <= std::max(0, dz) && ok; ++bz)
+                for (int by = std::min(0, dy); by <= std::max(0, dy) && ok; ++by)
+                  for (int bx = std::min(0, dx); bx <= std::max(0, dx) && ok; ++bx)
+                    if ((bx || by || bz) && w->map.blocked(a.x() + bx, a.y() + by, a.z() + bz)) ok = false;
+              if (!ok) continue;
+              const maps::Index3 b = a + maps::Index3(dx, dy, dz);
+              const std::int64_t lb = g.linear(b);
+              const double nd = dist_at(l) + std::sqrt(double(dx * dx + dy * dy + dz * dz)) * g.resolution;
+              if (nd < dist_at(lb)) {
+                dist_at(lb) = nd;
+                pq.push({nd + h(b), lb});
+              }
+            }
+      }
+    }
+  }
+  state.counters["expansions_per_s"] = benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+}
+
+void register_all() {
+  for (const std::string map : {"DA1", "Complex", "forest"}) {
+    for (const std::string planner : {"astar", "bidir_astar", "dijkstra"}) {
+      if (planner == "dijkstra" && map != "Complex") continue;  // seconds per query elsewhere
+      benchmark::RegisterBenchmark(("search/" + map + "/" + planner).c_str(),
+                                   [=](benchmark::State& s) { run_planner(s, map, planner); })
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(planner == "dijkstra" ? 1 : 3);
+    }
+    benchmark::RegisterBenchmark(("search/" + map + "/dense_pq_astar_baseline").c_str(),
+                                 [=](benchmark::State& s) { run_dense_baseline(s, map); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
