@@ -66,6 +66,7 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
     rec.trial = static_cast<int>(t);
     rec.seed = run_seed(options.seed, rec.query, rec.planner, rec.trial);
     rec.reference_cost = queries[q].reference_cost;
+    rec.reference_rounding = queries[q].reference_rounding;
     planners::PlanningProblem prob;
     prob.map = &map;
     prob.start = queries[q].start;
@@ -90,6 +91,10 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
     }
   });
   return runs;
+}
+
+bool matches_reference(double cost, double reference, double rounding, double relative) {
+  return std::abs(cost - reference) <= std::max(relative * std::abs(reference), rounding);
 }
 
 nlohmann::json plan_result_json(const PlanResult& r, bool with_path) {
@@ -163,7 +168,8 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       if (r.result.solved()) {
         const double gap = (r.result.cost - *r.reference_cost) / std::max(*r.reference_cost, 1e-300);
         j["relative_gap"] = gap;
-        j["matches_reference"] = std::abs(gap) < options.optimal_tolerance;
+        j["matches_reference"] =
+            matches_reference(r.result.cost, *r.reference_cost, r.reference_rounding, options.optimal_tolerance);
       }
     }
     jr.push_back(j);
@@ -174,7 +180,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
   for (const PlannerConfig& c : options.planners) {
     const std::string label = c.label.empty() ? c.name : c.label;
     std::vector<double> times, exps, solved_times;
-    std::int64_t n = 0, solved = 0, with_ref = 0, matched = 0;
+    std::int64_t n = 0, solved = 0, with_ref = 0, matched = 0, peak_memory = 0;
     std::map<std::string, std::int64_t> statuses;
     for (const RunRecord& r : runs) {
       if (r.planner != label) continue;
@@ -183,6 +189,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       if (r.trial == 0) by_label[label][r.query] = &r;
       times.push_back(r.result.wall_seconds);
       exps.push_back(static_cast<double>(r.result.counters.expansions));
+      peak_memory = std::max(peak_memory, r.result.counters.peak_memory_bytes);
       if (r.result.solved()) {
         ++solved;
         solved_times.push_back(r.result.wall_seconds);
@@ -190,7 +197,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       if (r.reference_cost) {
         ++with_ref;
         if (r.result.solved() &&
-            std::abs(r.result.cost - *r.reference_cost) < options.optimal_tolerance * std::max(*r.reference_cost, 1e-300))
+            matches_reference(r.result.cost, *r.reference_cost, r.reference_rounding, options.optimal_tolerance))
           ++matched;
       }
     }
@@ -209,6 +216,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       total_t += times[k];
     }
     s["expansions_per_second"] = total_t > 0 ? total_exp / total_t : 0.0;
+    s["peak_memory_bytes_max"] = peak_memory;
     if (with_ref) s["matched_reference"] = double(matched) / double(with_ref);
     summary.push_back(s);
   }

@@ -1,6 +1,7 @@
 #include "sarbench/eval/queries.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,13 +27,23 @@ std::vector<Query> load_3dscen(const std::string& path, const maps::GridGeometry
     if (n == 2 || line.find_first_not_of(" \t") == std::string::npos) continue;  // the map name
     std::istringstream ls(line);
     int v[6];
-    double cost, ratio;
-    if (!(ls >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> cost >> ratio))
+    std::string cost_text;
+    double ratio;
+    if (!(ls >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> cost_text >> ratio))
       throw InputError(at_line(path, n), "expected 'sx sy sz gx gy gz optimal_cost ratio'");
+    double cost;
+    try {
+      cost = std::stod(cost_text);
+    } catch (...) {
+      throw InputError(at_line(path, n), "optimal_cost '" + cost_text + "' is not a number");
+    }
+    const std::size_t dot = cost_text.find('.');
+    const int decimals = dot == std::string::npos ? 0 : static_cast<int>(cost_text.size() - dot - 1);
     Query q;
     q.start = g.center(maps::Index3(v[0], v[1], v[2]));
     q.goal = g.center(maps::Index3(v[3], v[4], v[5]));
     q.reference_cost = cost * g.resolution;
+    q.reference_rounding = 0.5 * std::pow(10.0, -decimals) * g.resolution;
     q.source_line = n;
     out.push_back(q);
   }

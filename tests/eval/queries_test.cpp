@@ -21,6 +21,7 @@ TEST(Queries, MovingAiScenarioInVoxelCentres) {
   EXPECT_EQ(q[0].start, maps::Vec3(1.5, 2.5, 3.5));
   EXPECT_EQ(q[0].goal, maps::Vec3(4.5, 5.5, 6.5));
   EXPECT_DOUBLE_EQ(*q[0].reference_cost, 7.5);
+  EXPECT_DOUBLE_EQ(q[0].reference_rounding, 0.05);
   std::ofstream(tmp.file("bad.3dscen")) << "version 1\nm\n1 2 3 4 5\n";
   try {
     load_queries(tmp.file("bad.3dscen"), g, -1);

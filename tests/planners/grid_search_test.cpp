@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "sarbench/core/rng.hpp"
+#include "sarbench/eval/benchmark.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/io.hpp"
 #include "sarbench/planners/registry.hpp"
@@ -242,7 +243,8 @@ TEST(MovingAi, SampledScenariosHaveTheOptimalCost) {
         PlanningProblem prob{&map, queries[i].start, queries[i].goal};
         const PlanResult r = p->solve(prob, Termination());
         ASSERT_TRUE(r.solved()) << name << " query " << i << ": " << r.message;
-        EXPECT_LT(std::abs(r.cost - *queries[i].reference_cost) / *queries[i].reference_cost, 1e-9)
+        // Relative error below 1e-9, or within the 8-decimal rounding of the printed reference.
+        EXPECT_TRUE(eval::matches_reference(r.cost, *queries[i].reference_cost, queries[i].reference_rounding, 1e-9))
             << name << " query " << i << " cost " << r.cost << " reference " << *queries[i].reference_cost;
       }
     }

@@ -32,6 +32,7 @@ struct BenchmarkOptions {
   std::uint64_t seed = 1;
   double snap_radius_m = 0.0;
   double optimal_tolerance = 1e-9;  ///< relative cost gap under which a run matches the reference cost
+                                    ///< (or the reference's printed rounding, whichever is larger)
   bool save_paths = false;
 };
 
@@ -43,7 +44,12 @@ struct RunRecord {
   std::uint64_t seed = 0;
   planners::PlanResult result;
   std::optional<double> reference_cost;
+  double reference_rounding = 0.0;
 };
+
+/// True if a solved cost matches the reference: within `relative` of it, or within the reference's
+/// printed rounding.
+bool matches_reference(double cost, double reference, double rounding, double relative);
 
 /// Progress callback: (runs done, runs total).
 using ProgressFn = std::function<void(std::size_t, std::size_t)>;

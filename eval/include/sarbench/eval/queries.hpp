@@ -14,6 +14,9 @@ struct Query {
   maps::Vec3 start = maps::Vec3::Zero();  ///< metres
   maps::Vec3 goal = maps::Vec3::Zero();
   std::optional<double> reference_cost;   ///< optimal cost from the query file (metres), when given
+  /// Half a unit in the last printed decimal of the reference cost (metres): .3dscen files print 8
+  /// decimals, so a cost within 5e-9 of the printed value matches it.
+  double reference_rounding = 0.0;
   int source_line = 0;                    ///< line in the query file (0 for generated queries)
 };
 

@@ -1,0 +1,52 @@
+#!/usr/bin/python3
+"""Compact summaries of sarbench benchmark reports.
+
+summarize_bench.py REPORT.json            -> the report without its per-run rows (stdout)
+summarize_bench.py --markdown S.json ...  -> a Markdown table of summaries and ratios (stdout)
+"""
+import json
+import sys
+
+
+def compact(path):
+    with open(path) as f:
+        r = json.load(f)
+    r.pop("runs", None)
+    r["world"].pop("warnings", None)
+    return r
+
+
+def markdown(paths):
+    out = ["# Front-end benchmark results", "",
+           "Produced by `scripts/bench_frontends ../shared/data` (one job; times are wall-clock medians on the machine",
+           "in each file's provenance). `matched` = share of runs whose cost equals the reference optimal cost to 1e-9.",
+           "Ratios: bidir_astar / astar per query (solved by both), median and geometric mean.", "",
+           "| set | world | planner | runs | solved | matched | median ms | p95 ms | median expansions | expansions/s | peak memory MiB (max) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    ratios = []
+    for p in paths:
+        with open(p) as f:
+            r = json.load(f)
+        name = p.split("/")[-1].replace(".json", "")
+        world = r["world"]["source"].split("/")[-1]
+        for s in r["summary"]:
+            m = s.get("matched_reference")
+            out.append("| %s | %s | %s | %d | %d | %s | %.3f | %.3f | %.0f | %.3g | %s |" % (
+                name, world, s["planner"], s["runs"], s["solved"], "-" if m is None else "%.4f" % m,
+                1e3 * s["time_s"]["median"], 1e3 * s["time_s"]["p95"], s["expansions"]["median"],
+                s["expansions_per_second"], "%.1f" % (s.get("peak_memory_bytes_max", 0) / 2**20)))
+        for q in r.get("ratios", []):
+            ratios.append("| %s | %s / %s | %d | %.3f | %.3f | %.3f | %.3f |" % (
+                name, q["planner"], q["baseline"], q["queries"], q["expansions_ratio"]["median"],
+                q["expansions_ratio"]["geometric_mean"], q["time_ratio"]["median"], q["time_ratio"]["geometric_mean"]))
+    out += ["", "| set | ratio | queries | expansions median | expansions geo-mean | time median | time geo-mean |",
+            "|---|---|---|---|---|---|---|"] + ratios
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "--markdown":
+        sys.stdout.write(markdown(sys.argv[2:]))
+    else:
+        json.dump(compact(sys.argv[1]), sys.stdout, indent=2)
+        sys.stdout.write("\n")
