@@ -25,6 +25,9 @@ struct BenchArgs {
   std::vector<std::string> params;
   eval::BenchmarkOptions opt;
   bool no_progress = false;
+  std::string optimizer = "none", init = "frontend";
+  int local_queries = 0;
+  double query_length_m = 7.5, query_height_m = 1.0;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -67,6 +70,9 @@ void run_bench(BenchArgs& a) {
   if (!a.queries.empty()) {
     queries = eval::load_queries(a.queries, w.grid.geometry(), a.map_id);
     qinfo = {{"file", a.queries}, {"map_id", a.map_id}};
+  } else if (a.local_queries > 0) {
+    queries = eval::random_local_queries(map, a.local_queries, a.opt.seed, a.query_length_m, a.query_height_m);
+    qinfo = {{"local", a.local_queries}, {"seed", a.opt.seed}, {"length_m", a.query_length_m}, {"height_m", a.query_height_m}};
   } else if (a.random_queries > 0) {
     queries = eval::random_queries(map, a.random_queries, a.opt.seed, a.min_distance_m);
     qinfo = {{"random", a.random_queries}, {"seed", a.opt.seed}, {"min_distance_m", a.min_distance_m}};
@@ -80,6 +86,10 @@ void run_bench(BenchArgs& a) {
   }
   qinfo["count"] = picked.size();
   qinfo["stride"] = a.query_stride;
+  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
+  a.opt.ego = a.optimizer == "ego";
+  a.opt.polynomial_init = a.init == "polynomial";
+  a.opt.raw_occupied = &w.grid.occupied_bits();
   for (const std::string& name : split(a.planners)) {
     eval::PlannerConfig c{name, name, {}};
     for (const std::string& s : a.params)
@@ -88,6 +98,11 @@ void run_bench(BenchArgs& a) {
   }
   for (const std::string& s : a.params) {
     const std::string prefix = s.substr(0, s.find('.'));
+    if (prefix == "ego") {
+      if (!a.opt.ego) throw UsageError("--param " + s, "ego.* parameters need --optimizer ego");
+      a.opt.ego_settings.push_back(s);
+      continue;
+    }
     bool used = false;
     for (const auto& c : a.opt.planners) used = used || c.name == prefix;
     if (!used) throw UsageError("--param " + s, "names no planner of --planners");
@@ -111,16 +126,25 @@ void run_bench(BenchArgs& a) {
                              {"snap_radius_m", a.opt.snap_radius_m},
                              {"optimal_tolerance", a.opt.optimal_tolerance}}},
                            {"planners", configs},
+                           {"optimizer", a.opt.ego ? nlohmann::json{{"name", "ego"}, {"init", a.init},
+                                                                    {"settings", a.opt.ego_settings},
+                                                                    {"segment_search", a.opt.polynomial_init ? "the configuration's planner" : (a.opt.segment_search.empty() ? "bidir_astar" : a.opt.segment_search)}}
+                                                   : nlohmann::json(nullptr)},
                            {"wall_seconds", wall}};
   report.update(eval::benchmark_results_json(runs, a.opt, a.ratio_baseline));
   write_json(a.output, report);
-  for (const auto& s : report["summary"])
+  for (const auto& s : report["summary"]) {
+    if (s.contains("optimizer"))
+      spdlog::info("{} into EGO: {}/{} succeeded, median optimizer {:.3f} ms, median plan {:.3f} ms", s["planner"].get<std::string>(),
+                   s["solved"].get<std::int64_t>(), s["runs"].get<std::int64_t>(),
+                   1e3 * s["optimizer"]["time_s"]["median"].get<double>(), 1e3 * s["optimizer"]["plan_time_s"]["median"].get<double>());
     spdlog::info("{}: {}/{} solved, median {:.3g} ms, median {} expansions{}", s["planner"].get<std::string>(),
                  s["solved"].get<std::int64_t>(), s["runs"].get<std::int64_t>(),
                  1e3 * s["time_s"]["median"].get<double>(), s["expansions"]["median"].get<double>(),
                  s.contains("matched_reference")
                      ? fmt::format(", {:.4f} matched the reference cost", s["matched_reference"].get<double>())
                      : std::string());
+  }
 }
 
 }  // namespace
@@ -150,6 +174,17 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--ratio-baseline", a->ratio_baseline, "Planner the per-query ratios are computed against")
       ->capture_default_str();
   cmd->add_flag("--save-paths", a->opt.save_paths, "Keep every path in the report");
+  cmd->add_option("--optimizer", a->optimizer, "none, or ego: every front end's path into the EGO optimizer")
+      ->capture_default_str();
+  cmd->add_option("--init", a->init,
+                  "EGO initialisation: frontend (each planner's path) or polynomial (EGO's own; each planner is then "
+                  "the segment search)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frontend", "polynomial"}));
+  cmd->add_option("--segment-search", a->opt.segment_search, "EGO segment search with --init frontend (default bidir_astar)");
+  cmd->add_option("--local-queries", a->local_queries, "Generate N local queries (EGO replanning): free start, goal --query-length away");
+  cmd->add_option("--query-length", a->query_length_m, "Local queries: start-goal distance, metres")->capture_default_str();
+  cmd->add_option("--query-height", a->query_height_m, "Local queries: height, metres")->capture_default_str();
   cmd->add_flag("--no-progress", a->no_progress, "No progress lines on stderr");
   add_world_options(*cmd, a->world, true);
   cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically) instead of stdout");

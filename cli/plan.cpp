@@ -2,6 +2,7 @@
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/provenance.hpp"
 #include "sarbench/planners/registry.hpp"
 
@@ -16,14 +17,47 @@ struct PlanArgs {
   std::int64_t budget = -1;
   double snap_m = 0.0;
   std::uint64_t seed = 1;
+  std::string optimizer = "none", segment_search, init = "frontend";
+  double sample_rate_hz = 20.0;
 };
+
+// --param settings for the optimizer ("ego.name=value").
+void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& params) {
+  for (const std::string& s : params) {
+    if (s.rfind("ego.", 0) != 0) continue;
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw UsageError("--param " + s, "expected ego.name=value");
+    ego.params().set(s.substr(4, eq - 4), s.substr(eq + 1), "--param " + s);
+  }
+}
+
+int run_plan_ego(const PlanArgs& a, const maps::LoadedWorld& w, const maps::CollisionMap& map,
+                 planners::Planner* front, const nlohmann::json& base) {
+  planners::trajopt::EgoOptimizer ego;
+  apply_ego_settings(ego, a.params);
+  if (!a.segment_search.empty()) ego.params().set("segment_search", a.segment_search, "--segment-search");
+  const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
+  const eval::PipelineResult r = eval::run_pipeline(a.init == "polynomial" ? nullptr : front, ego, map,
+                                                    w.grid.occupied_bits(), start, goal, a.time_limit_s);
+  nlohmann::json report = base;
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : ego.params().values()) params[k] = v;
+  report["optimizer"] = {{"name", "ego"}, {"params", params}};
+  report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
+  write_json(a.output, report);
+  if (!r.success) throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
+  return kExitOk;
+}
 
 int run_plan(const PlanArgs& a) {
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
   auto planner = planners::default_registry().create(a.planner);
   for (const std::string& s : a.params)
-    if (!planners::apply_setting(*planner, s))
+    if (s.rfind("ego.", 0) != 0 && !planners::apply_setting(*planner, s))
       throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
+  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
+  if (a.optimizer == "none" && std::any_of(a.params.begin(), a.params.end(), [](const std::string& s) { return s.rfind("ego.", 0) == 0; }))
+    throw UsageError("--param", "ego.* parameters need --optimizer ego");
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
   log_warnings(w.report);
   const maps::CollisionMap map(w.grid, a.world.inflation(), a.world.unknown_policy());
@@ -35,9 +69,25 @@ int run_plan(const PlanArgs& a) {
   prob.seed = a.seed;
   planners::Termination term = planners::Termination::after_seconds(a.time_limit_s);
   if (a.budget >= 0) term.set_budget(a.budget);
-  const planners::PlanResult r = planner->solve(prob, term);
   eval::BenchmarkOptions bo;
-  bo.planners.push_back({a.planner, a.planner, a.params});
+  std::vector<std::string> planner_params;
+  for (const std::string& s : a.params)
+    if (s.rfind("ego.", 0) != 0) planner_params.push_back(s);
+  bo.planners.push_back({a.planner, a.planner, planner_params});
+  if (a.optimizer == "ego") {
+    const nlohmann::json base = {{"schema_version", 1},
+                                 {"kind", "plan"},
+                                 {"provenance", eval::provenance(process_argv())},
+                                 {"world", world_json(w, &map, a.world)},
+                                 {"planner", eval::planner_configs_json(bo)[0]},
+                                 {"problem",
+                                  {{"start", {start.x(), start.y(), start.z()}},
+                                   {"goal", {goal.x(), goal.y(), goal.z()}},
+                                   {"time_limit_s", a.time_limit_s},
+                                   {"init", a.init}}}};
+    return run_plan_ego(a, w, map, planner.get(), base);
+  }
+  const planners::PlanResult r = planner->solve(prob, term);
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "plan"},
                            {"provenance", eval::provenance(process_argv())},
@@ -71,6 +121,17 @@ void register_plan_command(CLI::App& app) {
   cmd->add_option("--snap-radius", a->snap_m, "Move a blocked start/goal to the nearest free voxel within this, metres")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed for randomised planners")->capture_default_str();
+  cmd->add_option("--optimizer", a->optimizer,
+                  "none, or ego: the front end's path into EGO's B-spline optimizer (parameters: --param ego.NAME=V; "
+                  "smoothness/feasibility = paper (default) or reference)")
+      ->capture_default_str();
+  cmd->add_option("--segment-search", a->segment_search,
+                  "Grid search that resolves colliding segments in EGO: bidir_astar (paper, default), astar (EGO), dijkstra");
+  cmd->add_option("--init", a->init, "EGO initial trajectory: frontend (the planner's path) or polynomial (EGO's own)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frontend", "polynomial"}));
+  cmd->add_option("--sample-rate", a->sample_rate_hz, "Trajectory samples per second in the report (0: none)")
+      ->capture_default_str();
   add_world_options(*cmd, a->world, true);
   cmd->add_option("-o,--output", a->output, "Write the JSON here (atomically) instead of stdout");
   cmd->callback([a] { run_plan(*a); });

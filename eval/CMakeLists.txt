@@ -3,6 +3,7 @@ sarbench_library(eval
     src/provenance.cpp
     src/queries.cpp
     src/benchmark.cpp
+    src/pipeline.cpp
     ${CMAKE_BINARY_DIR}/generated/version_info.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)

@@ -8,4 +8,7 @@ sarbench_library(planners
     src/astar.cpp
     src/bidirectional_astar.cpp
     src/kinodynamic_astar.cpp
+    src/trajopt/bspline.cpp
+    src/trajopt/costs.cpp
+    src/trajopt/ego_optimizer.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps Eigen3::Eigen)

@@ -33,6 +33,9 @@ sarbench_test(planners_tests
     planners/grid_search_test.cpp
     planners/kinodynamic_astar_test.cpp
     planners/registry_test.cpp
+    planners/trajopt/bspline_test.cpp
+    planners/trajopt/costs_test.cpp
+    planners/trajopt/ego_optimizer_test.cpp
   LIBS sarbench::planners sarbench::eval)
 
 sarbench_test(eval_tests

@@ -46,10 +46,33 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
   const std::size_t np = options.planners.size(), nq = queries.size(), nt = static_cast<std::size_t>(options.trials);
   const std::size_t total = nq * np * nt;
   std::vector<RunRecord> runs(total);
-  using PlannerSet = std::vector<std::unique_ptr<Planner>>;
+  struct PlannerSet {
+    std::vector<std::unique_ptr<Planner>> planners;
+    std::vector<std::unique_ptr<planners::trajopt::EgoOptimizer>> egos;
+  };
+  auto make_ego = [&](const PlannerConfig& c) {
+    auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
+    for (const std::string& s : options.ego_settings) {
+      const auto eq = s.find('=');
+      if (s.rfind("ego.", 0) != 0 || eq == std::string::npos) throw UsageError("--param " + s, "expected ego.name=value");
+      e->params().set(s.substr(4, eq - 4), s.substr(eq + 1), "--param " + s);
+    }
+    if (options.polynomial_init)
+      e->params().set("segment_search", c.name, "--planners " + c.name);
+    else if (!options.segment_search.empty())
+      e->params().set("segment_search", options.segment_search, "--segment-search");
+    return e;
+  };
+  if (options.ego) {
+    if (!options.raw_occupied) throw UsageError("bench", "the EGO pipeline needs the raw occupancy");
+    for (const PlannerConfig& c : options.planners) make_ego(c);
+  }
   tbb::enumerable_thread_specific<PlannerSet> per_thread([&] {
     PlannerSet s;
-    for (const PlannerConfig& c : options.planners) s.push_back(make_planner(c));
+    for (const PlannerConfig& c : options.planners) {
+      s.planners.push_back(make_planner(c));
+      if (options.ego) s.egos.push_back(make_ego(c));
+    }
     return s;
   });
   std::atomic<std::size_t> done{0};
@@ -75,7 +98,17 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
     prob.seed = rec.seed;
     planners::Termination term = planners::Termination::after_seconds(options.time_limit_s);
     if (options.expansion_budget >= 0) term.set_budget(options.expansion_budget);
-    rec.result = per_thread.local()[p]->solve(prob, term);
+    PlannerSet& set = per_thread.local();
+    if (options.ego) {
+      rec.pipeline = run_pipeline(options.polynomial_init ? nullptr : set.planners[p].get(), *set.egos[p], map,
+                                  *options.raw_occupied, queries[q].start, queries[q].goal, options.time_limit_s);
+      if (rec.pipeline->front) rec.result = *rec.pipeline->front;
+      rec.result.status = rec.pipeline->success ? planners::PlanStatus::kSolved : planners::PlanStatus::kError;
+      rec.result.message = rec.pipeline->status;
+      rec.result.wall_seconds = rec.pipeline->total_s;
+    } else {
+      rec.result = set.planners[p]->solve(prob, term);
+    }
     if (!options.save_paths) {
       rec.result.voxels.clear();
       rec.result.voxels.shrink_to_fit();
@@ -163,6 +196,10 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
   for (const RunRecord& r : runs) {
     nlohmann::json j = {{"run", r.index}, {"query", r.query}, {"planner", r.planner}, {"trial", r.trial}, {"seed", r.seed}};
     j.update(plan_result_json(r.result, options.save_paths));
+    if (r.pipeline) {
+      j["status"] = r.pipeline->status;
+      j["optimizer"] = pipeline_json(*r.pipeline, 0.0);
+    }
     if (r.reference_cost) {
       j["reference_cost"] = *r.reference_cost;
       if (r.result.solved()) {
@@ -216,6 +253,42 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       total_t += times[k];
     }
     s["expansions_per_second"] = total_t > 0 ? total_exp / total_t : 0.0;
+    if (options.ego) {
+      std::vector<double> opt_t, tot_t, dur, speed, rebounds, evals;
+      std::int64_t free_full = 0, free_23 = 0, ran = 0, refined = 0;
+      std::map<std::string, std::int64_t> st;
+      for (const RunRecord& r : runs) {
+        if (r.planner != label || !r.pipeline) continue;
+        const PipelineResult& pr = *r.pipeline;
+        ++st[pr.status];
+        if (!pr.ran_optimizer) continue;
+        ++ran;
+        opt_t.push_back(pr.ego.stats.total_s);
+        tot_t.push_back(pr.total_s);
+        rebounds.push_back(pr.ego.stats.rebounds);
+        evals.push_back(static_cast<double>(pr.ego.stats.evaluations));
+        refined += pr.ego.stats.refined;
+        if (pr.ego.ok()) {
+          free_full += pr.metrics.collision_free_full;
+          free_23 += pr.metrics.collision_free_two_thirds;
+        }
+        if (pr.success) {
+          dur.push_back(pr.metrics.duration_s);
+          speed.push_back(pr.metrics.mean_speed_mps);
+        }
+      }
+      s["statuses"] = st;
+      s["optimizer"] = {{"runs", ran},
+                        {"time_s", {{"median", quantile(opt_t, 0.5)}, {"p95", quantile(opt_t, 0.95)}}},
+                        {"plan_time_s", {{"median", quantile(tot_t, 0.5)}, {"p95", quantile(tot_t, 0.95)}}},
+                        {"collision_free_full", free_full},
+                        {"collision_free_first_two_thirds", free_23},
+                        {"refined", refined},
+                        {"rebounds_median", quantile(rebounds, 0.5)},
+                        {"evaluations_median", quantile(evals, 0.5)},
+                        {"duration_s_median", quantile(dur, 0.5)},
+                        {"mean_speed_mps_median", quantile(speed, 0.5)}};
+    }
     s["peak_memory_bytes_max"] = peak_memory;
     if (with_ref) s["matched_reference"] = double(matched) / double(with_ref);
     summary.push_back(s);

@@ -122,4 +122,25 @@ std::vector<Query> random_queries(const maps::CollisionMap& map, int count, std:
   return out;
 }
 
+std::vector<Query> random_local_queries(const maps::CollisionMap& map, int count, std::uint64_t seed, double length_m,
+                                        double z_m) {
+  const maps::GridGeometry& g = map.geometry();
+  const maps::Vec3 lo = g.origin, hi = g.max_corner();
+  Rng rng(seed);
+  std::vector<Query> out;
+  for (int i = 0; i < count; ++i) {
+    bool ok = false;
+    for (int attempt = 0; attempt < 100000 && !ok; ++attempt) {
+      const maps::Vec3 s(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), z_m);
+      const double th = rng.uniform(0, 6.283185307179586);
+      const maps::Vec3 e = s + length_m * maps::Vec3(std::cos(th), std::sin(th), 0);
+      if (!g.contains(s) || !g.contains(e) || map.blocked_at(s) || map.blocked_at(e)) continue;
+      out.push_back(Query{s, e, std::nullopt, 0});
+      ok = true;
+    }
+    if (!ok) throw InputError("--local-queries", "could not find free local start/goal pairs");
+  }
+  return out;
+}
+
 }  // namespace sarbench::eval

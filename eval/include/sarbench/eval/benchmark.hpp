@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/planners/planner.hpp"
 
@@ -34,6 +35,13 @@ struct BenchmarkOptions {
   double optimal_tolerance = 1e-9;  ///< relative cost gap under which a run matches the reference cost
                                     ///< (or the reference's printed rounding, whichever is larger)
   bool save_paths = false;
+  /// Front end into the EGO optimizer (`--optimizer ego`).
+  bool ego = false;
+  /// EGO's polynomial initialisation: each configuration's planner is then the segment search.
+  bool polynomial_init = false;
+  std::vector<std::string> ego_settings;  ///< "ego.name=value"
+  std::string segment_search;             ///< empty: the optimizer's default (bidir_astar)
+  const maps::BitGrid* raw_occupied = nullptr;  ///< uninflated occupancy for clearance (required with ego)
 };
 
 struct RunRecord {
@@ -43,6 +51,7 @@ struct RunRecord {
   int trial = 0;
   std::uint64_t seed = 0;
   planners::PlanResult result;
+  std::optional<PipelineResult> pipeline;  ///< with BenchmarkOptions::ego
   std::optional<double> reference_cost;
   double reference_rounding = 0.0;
 };

@@ -37,4 +37,10 @@ std::vector<Query> load_queries(const std::string& path, const maps::GridGeometr
 /// free and far enough apart, up to 100000 attempts per query.
 std::vector<Query> random_queries(const maps::CollisionMap& map, int count, std::uint64_t seed, double min_distance_m);
 
+/// Local queries as in EGO's replanning: a free start at height z, and a free goal exactly `length_m` away
+/// at the same height in a uniformly drawn direction, both inside the map. Draw order per attempt: start
+/// x, start y (uniform in the map), heading angle.
+std::vector<Query> random_local_queries(const maps::CollisionMap& map, int count, std::uint64_t seed, double length_m,
+                                        double z_m);
+
 }  // namespace sarbench::eval

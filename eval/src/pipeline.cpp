@@ -1,0 +1,130 @@
+#include "sarbench/eval/pipeline.hpp"
+
+#include <chrono>
+
+#include "sarbench/eval/benchmark.hpp"
+
+namespace sarbench::eval {
+
+using planners::trajopt::EgoProblem;
+using planners::trajopt::EgoStatus;
+
+PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
+                            const maps::CollisionMap& map, const maps::BitGrid& raw, const maps::Vec3& start,
+                            const maps::Vec3& goal, double time_limit_s, double verify_dt_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PipelineResult out;
+  out.polynomial_init = front == nullptr;
+  const planners::Termination term = planners::Termination::after_seconds(time_limit_s);
+  EgoProblem prob;
+  prob.map = &map;
+  prob.start = start;
+  prob.goal = goal;
+  if (front) {
+    planners::PlanningProblem pp;
+    pp.map = &map;
+    pp.start = start;
+    pp.goal = goal;
+    out.front = front->solve(pp, term);
+    out.front_s = out.front->wall_seconds;
+    if (!out.front->solved()) {
+      out.status = "front_end_failed";
+      out.ego.status = EgoStatus::kFrontEndFailed;
+      out.ego.message = out.front->message;
+      out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    }
+    if (!out.front->trajectory.empty()) {
+      prob.guide_trajectory = out.front->trajectory;
+    } else {
+      prob.guide = out.front->waypoints;
+      prob.guide.front() = start;  // grid paths join voxel centres: keep the exact endpoints
+      prob.guide.back() = goal;
+    }
+  }
+  out.ran_optimizer = true;
+  out.ego = ego.optimize(prob, term);
+  out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.status = planners::trajopt::to_string(out.ego.status);
+  const auto tv = std::chrono::steady_clock::now();
+  if (out.ego.trajectory.size() >= 4) {
+    out.metrics = planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(), verify_dt_s);
+    if (out.ego.ok()) {
+      if (!out.metrics.collision_free_full) out.status = "collides";
+      else if (!out.metrics.feasible) out.status = "infeasible";
+      out.success = out.metrics.collision_free_full && out.metrics.feasible;
+    }
+  }
+  out.verification_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+  return out;
+}
+
+namespace {
+nlohmann::json v3(const maps::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
+  const auto& st = r.ego.stats;
+  const auto& m = r.metrics;
+  nlohmann::json j = {
+      {"status", r.status},
+      {"success", r.success},
+      {"message", r.ego.message},
+      {"init", r.polynomial_init ? "polynomial" : "frontend"},
+      {"times_s",
+       {{"front_end", r.front_s},
+        {"init", st.init_s},
+        {"rebound", st.rebound_s},
+        {"refine", st.refine_s},
+        {"optimizer", st.total_s},
+        {"segment_search", st.segment_search_s},
+        {"total", r.total_s},
+        {"verification", r.verification_s}}},
+      {"counters",
+       {{"iterations", st.iterations},
+        {"evaluations", st.evaluations},
+        {"rebounds", st.rebounds},
+        {"restarts", st.restarts},
+        {"refined", st.refined},
+        {"refine_retries", st.refine_retries},
+        {"segment_searches", st.segment_searches},
+        {"segment_expansions", st.segment_expansions},
+        {"control_points", st.control_points}}},
+      {"final_costs",
+       {{"smoothness", st.final_smoothness},
+        {"collision", st.final_collision},
+        {"feasibility", st.final_feasibility},
+        {"fitness", st.final_fitness}}},
+  };
+  if (r.front) j["front_end"] = plan_result_json(*r.front, false);
+  if (r.ran_optimizer && r.ego.trajectory.size() >= 4) {
+    j["metrics"] = {{"duration_s", m.duration_s},
+                    {"length_m", m.length_m},
+                    {"mean_speed_mps", m.mean_speed_mps},
+                    {"max_speed_mps", m.max_speed},
+                    {"max_acc_mps2", m.max_acc},
+                    {"max_jerk_mps3", m.max_jerk},
+                    {"max_vel_axis", v3(m.max_vel_axis)},
+                    {"max_acc_axis", v3(m.max_acc_axis)},
+                    {"max_jerk_axis", v3(m.max_jerk_axis)},
+                    {"integrated_squared_jerk", m.integrated_squared_jerk},
+                    {"min_clearance_m", m.min_clearance_m},
+                    {"collision_free_full", m.collision_free_full},
+                    {"collision_free_first_two_thirds", m.collision_free_two_thirds},
+                    {"feasible", m.feasible}};
+  }
+  if (rate > 0 && r.ego.trajectory.size() >= 4) {
+    const auto& b = r.ego.trajectory;
+    nlohmann::json cps = nlohmann::json::array();
+    for (int i = 0; i < b.size(); ++i) cps.push_back(v3(b.control_points().row(i).transpose()));
+    nlohmann::json samples = nlohmann::json::array();
+    const double T = b.duration();
+    for (double t = 0; t <= T + 1e-12; t += 1.0 / rate)
+      samples.push_back({{"t", t}, {"p", v3(b.position(t))}, {"v", v3(b.velocity(t))}, {"a", v3(b.acceleration(t))},
+                         {"j", v3(b.jerk(t))}});
+    j["trajectory"] = {{"degree", 3}, {"knot_span_s", b.dt()}, {"duration_s", T}, {"control_points", cps}, {"samples", samples}};
+  }
+  return j;
+}
+
+}  // namespace sarbench::eval

@@ -1,0 +1,123 @@
+#pragma once
+// EGO-Planner's ESDF-free gradient-based optimizer (Zhou et al., RA-L 2021; the seed paper, section IV)
+// with the collision-resolving search replaceable: bidirectional A* (the seed paper, default), A* (EGO) or
+// any registered grid front end. Specification: ego-planner-reference.md section 1.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sarbench/maps/collision_map.hpp"
+#include "sarbench/planners/params.hpp"
+#include "sarbench/planners/planner.hpp"
+#include "sarbench/planners/termination.hpp"
+#include "sarbench/planners/trajopt/bspline.hpp"
+#include "sarbench/planners/trajopt/costs.hpp"
+
+namespace sarbench::planners::trajopt {
+
+/// Every bound and weight of the optimizer (defaults: the reference's, except where marked).
+struct EgoOptions {
+  double ctrl_pt_dist_m = 0.4;     ///< control-point spacing
+  double max_vel = 2.0;            ///< m/s
+  double max_acc = 3.0;            ///< m/s^2
+  double max_jerk = 4.0;           ///< m/s^3 (read but unused by the reference; used by the paper's terms)
+  double lambda_smooth = 1.0, lambda_collision = 0.5, lambda_feasibility = 0.1, lambda_fitness = 1.0;
+  double clearance_m = 0.5;        ///< s_f of eq. 5
+  SmoothnessModel smoothness = SmoothnessModel::kPaper;      ///< paper (default) or reference
+  FeasibilityModel feasibility = FeasibilityModel::kPaper;   ///< paper (default) or reference
+  double feasibility_lambda = 1.0; ///< eq. 8's lambda
+  bool time_ratio_jerk = true;     ///< eq. 11 with the jerk term (paper, default); false: the reference
+  int lbfgs_memory = 16;
+  int max_iterations = 200;        ///< per L-BFGS run
+  double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||)
+  int max_rebounds = 20;
+  int max_restarts = 3;            ///< collision restarts (l_c doubled each time)
+  int max_refine_retries = 3;      ///< refined curve collides: retry with l_f doubled (the reference never retries)
+  std::int64_t max_evaluations = 20000;  ///< cost evaluations over the whole plan
+  double rebound_check_fraction = 1.0;  ///< share of control points checked for new obstacles (reference: 2/3)
+  double smooth_enough = 0.1;      ///< rebound checks start when the reference jerk cost / (N - 6) is below this
+  double refine_tolerance = 0.05;  ///< refine only when a limit is exceeded by more than this share
+  double fitness_a2 = 25.0, fitness_b2 = 1.0;
+  double feasibility_tolerance = 0.05;  ///< verification: sampled |v|, |a| per axis within (1 + this) x limit
+  std::string segment_search = "bidir_astar";  ///< grid front end that resolves colliding segments
+  double segment_snap_m = 0.5;     ///< blocked segment endpoints snap to free voxels within this radius
+};
+
+enum class EgoStatus {
+  kSuccess,
+  kFrontEndFailed,       ///< the initial path could not be found
+  kEndpointInCollision,  ///< start or goal blocked
+  kOptimizerFailed,      ///< rebounds, restarts or a segment search exhausted
+  kCollidesAfterRefinement,
+  kInfeasible,           ///< collision-free but beyond the limits after refinement
+  kTimeout,
+};
+const char* to_string(EgoStatus s);
+
+struct EgoProblem {
+  const maps::CollisionMap* map = nullptr;
+  Vec3 start = Vec3::Zero(), goal = Vec3::Zero();
+  Vec3 start_vel = Vec3::Zero(), start_acc = Vec3::Zero(), goal_vel = Vec3::Zero(), goal_acc = Vec3::Zero();
+  /// Initial path from a front end (metric waypoints); empty: EGO's polynomial initialisation.
+  std::vector<Vec3> guide;
+  /// Time-parameterised guide (kinodynamic front end): used instead of `guide`, boundary states included.
+  std::vector<StateSample> guide_trajectory;
+};
+
+struct EgoStats {
+  double init_s = 0, rebound_s = 0, refine_s = 0, total_s = 0;
+  int iterations = 0;        ///< L-BFGS iterations over all runs
+  std::int64_t evaluations = 0;
+  int rebounds = 0, restarts = 0, refine_retries = 0;
+  bool refined = false;
+  int segment_searches = 0;
+  double segment_search_s = 0;
+  std::int64_t segment_expansions = 0;
+  double final_smoothness = 0, final_collision = 0, final_feasibility = 0, final_fitness = 0;
+  int control_points = 0;
+};
+
+struct EgoResult {
+  EgoStatus status = EgoStatus::kOptimizerFailed;
+  std::string message;
+  UniformBspline trajectory;
+  EgoStats stats;
+  bool ok() const { return status == EgoStatus::kSuccess; }
+};
+
+class EgoOptimizer {
+ public:
+  EgoOptimizer();
+  ~EgoOptimizer();
+  EgoOptions& options() { return options_; }
+  ParamSet& params() { return params_; }
+  EgoResult optimize(const EgoProblem& problem, const Termination& termination);
+
+ private:
+  struct Impl;
+  EgoOptions options_;
+  ParamSet params_;
+  std::string smoothness_name_ = "paper", feasibility_name_ = "paper";
+  std::unique_ptr<Impl> impl_;
+};
+
+/// What the verification measures on a trajectory (all at fine sampling).
+struct TrajectoryMetrics {
+  double duration_s = 0, length_m = 0, mean_speed_mps = 0;
+  double max_speed = 0, max_acc = 0, max_jerk = 0;  ///< norms
+  Vec3 max_vel_axis = Vec3::Zero(), max_acc_axis = Vec3::Zero(), max_jerk_axis = Vec3::Zero();
+  double integrated_squared_jerk = 0;
+  double min_clearance_m = 0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance
+  bool collision_free_full = false;  ///< every sample and chord free in the planning (inflated) map
+  bool collision_free_two_thirds = false;  ///< EGO's own criterion: the first 2/3 of the duration
+  bool feasible = false;
+  double first_collision_s = -1;
+};
+
+/// Samples the trajectory every `dt_s` and checks it against `map` (inflated; chords through the exact
+/// voxel traversal) and `raw_occupied` (clearance, exact EDT).
+TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::CollisionMap& map,
+                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits, double dt_s);
+
+}  // namespace sarbench::planners::trajopt

@@ -1,0 +1,596 @@
+#include "sarbench/planners/trajopt/ego_optimizer.hpp"
+
+#include <LBFGS.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "sarbench/maps/distance_field.hpp"
+#include "sarbench/maps/raycast.hpp"
+#include "sarbench/planners/registry.hpp"
+
+namespace sarbench::planners::trajopt {
+
+const char* to_string(EgoStatus s) {
+  switch (s) {
+    case EgoStatus::kSuccess: return "success";
+    case EgoStatus::kFrontEndFailed: return "front_end_failed";
+    case EgoStatus::kEndpointInCollision: return "start_or_goal_in_collision";
+    case EgoStatus::kOptimizerFailed: return "optimizer_failed";
+    case EgoStatus::kCollidesAfterRefinement: return "collides_after_refinement";
+    case EgoStatus::kInfeasible: return "infeasible";
+    case EgoStatus::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Rebound {};      // thrown from the cost function to cancel L-BFGS (EGO's "rebound")
+struct OutOfBudget {};  // evaluations or time exhausted
+
+}  // namespace
+
+struct EgoOptimizer::Impl {
+  std::unique_ptr<Planner> search;
+  std::string search_name;
+};
+
+EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
+  EgoOptions& o = options_;
+  params_.declare_double("ctrl_pt_dist", &o.ctrl_pt_dist_m, "control-point spacing, m", 0.01, 10);
+  params_.declare_double("max_vel", &o.max_vel, "velocity limit, m/s", 0.01, 100);
+  params_.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
+  params_.declare_double("max_jerk", &o.max_jerk, "jerk limit, m/s^3 (paper terms only)", 0.01, 1000);
+  params_.declare_double("lambda_smooth", &o.lambda_smooth, "smoothness weight", 0, 1e6);
+  params_.declare_double("lambda_collision", &o.lambda_collision, "collision weight", 0, 1e6);
+  params_.declare_double("lambda_feasibility", &o.lambda_feasibility, "feasibility weight", 0, 1e6);
+  params_.declare_double("lambda_fitness", &o.lambda_fitness, "refinement fitness weight", 0, 1e6);
+  params_.declare_double("clearance", &o.clearance_m, "safety clearance s_f, m", 0.01, 10);
+  params_.declare_choice("smoothness", &smoothness_name_,
+                         "paper: sum |A|^2 + |J|^2 (eq. 3); reference: EGO's jerk-only, unscaled", {"paper", "reference"});
+  params_.declare_choice("feasibility", &feasibility_name_,
+                         "paper: piecewise cubic on V, A, J (eq. 8); reference: quadratic on V and A",
+                         {"paper", "reference"});
+  params_.declare_double("feasibility_lambda", &o.feasibility_lambda, "eq. 8 lambda", 0.1, 2);
+  params_.declare_bool("time_ratio_jerk", &o.time_ratio_jerk, "eq. 11 with the jerk term (false: the reference)");
+  params_.declare_int("lbfgs_memory", &o.lbfgs_memory, "L-BFGS memory", 1, 100);
+  params_.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
+  params_.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
+  params_.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
+  params_.declare_int("max_rebounds", &o.max_rebounds, "rebounds per plan", 0, 10000);
+  params_.declare_int("max_restarts", &o.max_restarts, "collision restarts per plan", 0, 1000);
+  params_.declare_int("max_refine_retries", &o.max_refine_retries, "refinement retries with doubled fitness weight", 0, 100);
+  params_.declare_double("rebound_check_fraction", &o.rebound_check_fraction,
+                         "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
+  params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more", 0, 10);
+  params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance, "verification tolerance on limits", 0, 10);
+  params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
+                         {"bidir_astar", "astar", "dijkstra"});
+}
+
+EgoOptimizer::~EgoOptimizer() = default;
+
+namespace {
+
+// State of one optimize() call.
+class Run {
+ public:
+  Run(const EgoOptions& o, const EgoProblem& p, Planner& search, const Termination& term, EgoStats& stats)
+      : o_(o), p_(p), map_(*p.map), search_(search), term_(term), stats_(stats), res_(map_.geometry().resolution) {}
+
+  bool blocked(const Vec3& x) const { return map_.blocked_at(x); }
+
+  // Colliding runs of the control polygon (in_id, out_id): march each edge in half-voxel steps; a run starts
+  // at the first occupied sample and ends after more than 2 free samples.
+  std::vector<std::pair<int, int>> colliding_runs(const ControlPoints& q, double fraction) const {
+    std::vector<std::pair<int, int>> runs;
+    const int n = static_cast<int>(q.rows());
+    const int last = std::max(3, static_cast<int>(std::ceil((n - 3) * fraction)));
+    bool occ = false;
+    int in_id = 0, free_count = 0;
+    for (int i = 3; i <= std::min(n - 3, last); ++i) {
+      const Vec3 a = q.row(i - 1).transpose(), b = q.row(i).transpose();
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_))));
+      for (int s = 1; s <= steps; ++s) {
+        const bool hit = blocked(a + (b - a) * (double(s) / steps));
+        if (hit && !occ) {
+          occ = true;
+          in_id = i - 1;
+          free_count = 0;
+        } else if (occ) {
+          free_count = hit ? 0 : free_count + 1;
+          if (free_count > 2) {
+            occ = false;
+            runs.emplace_back(in_id, i);
+          }
+        }
+      }
+    }
+    if (occ) runs.emplace_back(in_id, n - 3);
+    return runs;
+  }
+
+  // {p, v} pairs for the control points of one run (paper section III-B). False if the search fails.
+  bool add_pairs(const ControlPoints& q, int in_id, int out_id, std::vector<std::vector<PvPair>>& pairs) {
+    const auto t0 = Clock::now();
+    PlanningProblem sp;
+    sp.map = &map_;
+    sp.start = q.row(in_id).transpose();
+    sp.goal = q.row(out_id).transpose();
+    sp.snap_radius_m = o_.segment_snap_m;
+    const PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
+    ++stats_.segment_searches;
+    stats_.segment_expansions += path.counters.expansions;
+    stats_.segment_search_s += since(t0);
+    if (!path.solved() || path.waypoints.size() < 2) return false;
+    const std::vector<Vec3>& g = path.waypoints;
+    const int n = static_cast<int>(q.rows());
+    auto pair_for = [&](const Vec3& qj, const Vec3& normal) -> std::optional<PvPair> {
+      // Intersection of the plane through qj with normal `normal` and the path; the one nearest qj.
+      std::optional<Vec3> best;
+      double best_d = INFINITY;
+      for (std::size_t k = 1; k < g.size(); ++k) {
+        const double s0 = (g[k - 1] - qj).dot(normal), s1 = (g[k] - qj).dot(normal);
+        if ((s0 > 0) == (s1 > 0) && s0 != 0 && s1 != 0) continue;
+        const double t = s0 == s1 ? 0.0 : s0 / (s0 - s1);
+        const Vec3 x = g[k - 1] + t * (g[k] - g[k - 1]);
+        const double d = (x - qj).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = x;
+        }
+      }
+      if (!best || best_d < 1e-9) return std::nullopt;
+      const Vec3 dir = (qj - *best) / best_d;
+      // Step from the intersection toward qj one voxel at a time; at the first blocked voxel back off.
+      for (double s = res_; s <= best_d + res_; s += res_) {
+        if (blocked(*best + dir * s)) return PvPair{*best + dir * (s - res_), -dir};
+      }
+      return std::nullopt;
+    };
+    auto add = [&](int j, const PvPair& pv) {
+      if (j < 3 || j > n - 4) return;  // fixed control points
+      for (const PvPair& e : pairs[j])
+        if (e.v.dot(pv.v) > 0.95 && (e.p - pv.p).norm() < res_) return;  // already known
+      pairs[j].push_back(pv);
+    };
+    if (out_id - in_id < 2) {  // no control point inside the run: use the midpoint
+      const Vec3 a = q.row(in_id).transpose(), b = q.row(out_id).transpose();
+      if (auto pv = pair_for(0.5 * (a + b), b - a)) {
+        add(in_id, *pv);
+        add(out_id, *pv);
+      }
+      return true;
+    }
+    std::vector<int> got;
+    for (int j = in_id + 1; j < out_id; ++j) {
+      const Vec3 qj = q.row(j).transpose();
+      const Vec3 normal = (q.row(j + 1) - q.row(j - 1)).transpose();
+      if (auto pv = pair_for(qj, normal)) {
+        add(j, *pv);
+        got.push_back(j);
+      }
+    }
+    if (got.empty()) return true;
+    for (int j = in_id + 1; j < out_id; ++j) {  // points without a pair copy the nearest neighbour's
+      if (!pairs[j].empty() || j < 3 || j > n - 4) continue;
+      int nearest = got.front();
+      for (const int k : got)
+        if (std::abs(k - j) < std::abs(nearest - j)) nearest = k;
+      for (const PvPair& pv : pairs[nearest]) pairs[j].push_back(pv);
+    }
+    return true;
+  }
+
+  // The curve collides at time t but its control polygon may not: pairs for the four control points of
+  // that span, built around the colliding curve point (a sarbench addition; EGO restarts with the same
+  // pairs and a doubled weight only). False if the segment search fails.
+  bool pairs_for_curve_hit(const UniformBspline& b, double t, std::vector<std::vector<PvPair>>& pairs) {
+    const ControlPoints& q = b.control_points();
+    const int n = static_cast<int>(q.rows());
+    const int s = std::clamp(static_cast<int>(std::floor(t / b.dt())), 0, n - 4);
+    const int in_id = std::max(2, s - 1), out_id = std::min(n - 3, s + 4);
+    PlanningProblem sp;
+    sp.map = &map_;
+    sp.start = q.row(in_id).transpose();
+    sp.goal = q.row(out_id).transpose();
+    sp.snap_radius_m = o_.segment_snap_m;
+    const auto t0 = Clock::now();
+    const PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
+    ++stats_.segment_searches;
+    stats_.segment_expansions += path.counters.expansions;
+    stats_.segment_search_s += since(t0);
+    if (!path.solved()) return false;
+    const Vec3 c = b.position(t), tangent = b.velocity(t);
+    // Nearest path point in the normal plane of the curve at c.
+    std::optional<Vec3> best;
+    double best_d = INFINITY;
+    const auto& g = path.waypoints;
+    for (std::size_t k = 1; k < g.size(); ++k) {
+      const double s0 = (g[k - 1] - c).dot(tangent), s1 = (g[k] - c).dot(tangent);
+      if ((s0 > 0) == (s1 > 0) && s0 != 0 && s1 != 0) continue;
+      const double u = s0 == s1 ? 0.0 : s0 / (s0 - s1);
+      const Vec3 x = g[k - 1] + u * (g[k] - g[k - 1]);
+      if ((x - c).norm() < best_d) {
+        best_d = (x - c).norm();
+        best = x;
+      }
+    }
+    if (!best || best_d < 1e-9) return true;
+    const Vec3 dir = (c - *best) / best_d;
+    std::optional<PvPair> pv;
+    for (double d = res_; d <= best_d + res_ && !pv; d += res_)
+      if (blocked(*best + dir * d)) pv = PvPair{*best + dir * (d - res_), -dir};
+    if (!pv) return true;
+    for (int j = std::max(3, s); j <= std::min(n - 4, s + 3); ++j) pairs[j].push_back(*pv);
+    return true;
+  }
+
+  // Adds pairs for every colliding run of q. False if a segment search fails.
+  bool pairs_for_runs(const ControlPoints& q, double fraction, std::vector<std::vector<PvPair>>& pairs) {
+    for (const auto& [a, b] : colliding_runs(q, fraction))
+      if (!add_pairs(q, a, b, pairs)) return false;
+    return true;
+  }
+
+  // A blocked control point that no known pair pushes: a new obstacle (EGO's rebound trigger).
+  bool has_new_obstacle(const ControlPoints& q, const std::vector<std::vector<PvPair>>& pairs) const {
+    const int n = static_cast<int>(q.rows());
+    const int last = std::min(n - 4, static_cast<int>(std::ceil((n - 1) * o_.rebound_check_fraction)));
+    for (int i = 3; i <= last; ++i) {
+      const Vec3 qi = q.row(i).transpose();
+      if (!blocked(qi)) continue;
+      bool known = false;
+      for (const PvPair& pv : pairs[i]) known = known || (qi - pv.p).dot(pv.v) < res_;
+      if (!known) return true;
+    }
+    return false;
+  }
+
+  // First time the curve (sampled about every half voxel, chords traversed exactly) is blocked, or -1.
+  double first_collision(const UniformBspline& b) const {
+    const double T = b.duration();
+    const double dt = 0.5 * res_ / std::max(o_.max_vel, 1e-3);
+    Vec3 prev = b.position(0);
+    for (double t = dt; t < T + dt; t += dt) {
+      const double tt = std::min(t, T);
+      const Vec3 p = b.position(tt);
+      if (!maps::segment_free(map_, prev, p)) return tt;
+      prev = p;
+    }
+    return -1;
+  }
+
+  void check_budget() const {
+    if (stats_.evaluations >= o_.max_evaluations) throw OutOfBudget{};
+    if ((stats_.evaluations & 15) == 0 && term_.check(0) == StopReason::kDeadline) throw OutOfBudget{};
+  }
+
+  // Runs L-BFGS on the free rows (3 .. N-4) of q with cost `f(q, grad) -> value`.
+  template <class F>
+  void minimize(ControlPoints& q, double gtol, F&& f) {
+    const int n = static_cast<int>(q.rows());
+    const int m = n - 6;
+    Eigen::VectorXd x(3 * m);
+    for (int i = 0; i < m; ++i) x.segment<3>(3 * i) = q.row(i + 3).transpose();
+    LBFGSpp::LBFGSParam<double> param;
+    param.m = o_.lbfgs_memory;
+    param.epsilon = gtol;
+    param.epsilon_rel = gtol;
+    param.max_iterations = o_.max_iterations;
+    param.max_linesearch = 64;
+    param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+    // Strong-Wolfe line search (LBFGSpp 0.2 has More-Thuente only for L-BFGS-B; Nocedal-Wright zoom here).
+    LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
+    ControlPoints work = q, grad;
+    auto fun = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
+      check_budget();
+      ++stats_.evaluations;
+      for (int i = 0; i < m; ++i) work.row(i + 3) = xv.segment<3>(3 * i).transpose();
+      const double v = f(work, grad);
+      g.resize(3 * m);
+      for (int i = 0; i < m; ++i) g.segment<3>(3 * i) = grad.row(i + 3).transpose();
+      return v;
+    };
+    double fx;
+    try {
+      stats_.iterations += solver.minimize(fun, x, fx);
+      for (int i = 0; i < m; ++i) q.row(i + 3) = x.segment<3>(3 * i).transpose();
+    } catch (const Rebound&) {
+      q = work;  // continue from where the rebound was found
+      throw;
+    } catch (const std::runtime_error&) {
+      // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
+      q = work;
+    }
+  }
+
+ private:
+  const EgoOptions& o_;
+  const EgoProblem& p_;
+  const maps::CollisionMap& map_;
+  Planner& search_;
+  const Termination& term_;
+  EgoStats& stats_;
+  double res_;
+};
+
+// Initial samples and boundary derivatives (EGO's polynomial, a front-end path or a kinodynamic trajectory).
+bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out, std::string& why) {
+  std::vector<Vec3> pts;
+  double ts = o.ctrl_pt_dist_m / o.max_vel * 1.2;
+  Vec3 v0 = p.start_vel, a0 = p.start_acc, v1 = p.goal_vel, a1 = p.goal_acc;
+  if (!p.guide_trajectory.empty()) {
+    const auto& tr = p.guide_trajectory;
+    const double T = tr.back().t - tr.front().t;
+    const int K = std::max(7, static_cast<int>(std::ceil(T / ts)) + 1);
+    ts = T / (K - 1);
+    std::size_t k = 0;
+    for (int i = 0; i < K; ++i) {
+      const double t = tr.front().t + i * ts;
+      while (k + 1 < tr.size() && tr[k + 1].t <= t) ++k;
+      const StateSample& s = tr[k];
+      pts.push_back(s.p + s.v * (t - s.t) + 0.5 * s.a * (t - s.t) * (t - s.t));
+    }
+    pts.back() = tr.back().p;
+    v0 = tr.front().v;
+    a0 = tr.front().a;
+    v1 = tr.back().v;
+    a1 = Vec3::Zero();
+  } else if (!p.guide.empty()) {
+    std::vector<double> cum{0};
+    for (std::size_t i = 1; i < p.guide.size(); ++i) cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
+    const double L = cum.back();
+    const int K = std::max(7, static_cast<int>(std::ceil(L / o.ctrl_pt_dist_m)) + 1);
+    const double step = L / (K - 1);
+    ts = step / o.max_vel * 1.2;
+    std::size_t k = 0;
+    for (int i = 0; i < K; ++i) {
+      const double s = i * step;
+      while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
+      const double seg = cum[k + 1] - cum[k];
+      const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
+      pts.push_back(p.guide[k] + u * (p.guide[k + 1] - p.guide[k]));
+    }
+  } else {
+    const double dist = (p.goal - p.start).norm();
+    if (dist < 1e-6) {
+      why = "start and goal coincide";
+      return false;
+    }
+    const QuinticSegment poly(p.start, p.start_vel, p.start_acc, p.goal, p.goal_vel, p.goal_acc,
+                              ego_initial_time(dist, o.max_vel, o.max_acc));
+    // EGO: shrink ts by 1.5 until consecutive samples are <= 1.5 x spacing apart and there are >= 7.
+    ts *= 1.5;
+    bool too_far;
+    double t_last = 0;
+    do {
+      ts /= 1.5;
+      pts.clear();
+      too_far = false;
+      Vec3 last = poly.derivative(0, 0);
+      double t = 0;
+      for (; t < poly.duration(); t += ts) {
+        const Vec3 pt = poly.derivative(t, 0);
+        if ((last - pt).norm() > o.ctrl_pt_dist_m * 1.5) {
+          too_far = true;
+          break;
+        }
+        last = pt;
+        pts.push_back(pt);
+      }
+      t_last = t - ts;
+    } while (too_far || pts.size() < 7);
+    a1 = poly.derivative(t_last, 2);
+  }
+  out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+  return true;
+}
+
+}  // namespace
+
+EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& termination) {
+  const auto t0 = Clock::now();
+  EgoOptions o = options_;
+  o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
+  o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
+  EgoResult r;
+  EgoStats& st = r.stats;
+  auto done = [&](EgoStatus s, const std::string& msg) {
+    r.status = s;
+    r.message = msg;
+    st.total_s = since(t0);
+    return r;
+  };
+  const maps::CollisionMap& map = *problem.map;
+  if (map.blocked_at(problem.start) || map.blocked_at(problem.goal))
+    return done(EgoStatus::kEndpointInCollision, map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
+  if (!impl_->search || impl_->search_name != o.segment_search) {
+    impl_->search = default_registry().create(o.segment_search);
+    impl_->search_name = o.segment_search;
+  }
+  UniformBspline curve;
+  std::string why;
+  if (!initial_curve(o, problem, curve, why)) return done(EgoStatus::kOptimizerFailed, why);
+  ControlPoints q = curve.control_points();
+  const double dt = curve.dt();
+  const int n = static_cast<int>(q.rows());
+  st.control_points = n;
+  Run run(o, problem, *impl_->search, termination, st);
+  std::vector<std::vector<PvPair>> pairs(n);
+  st.init_s = since(t0);
+
+  const FeasibilityLimits lim{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda};
+  // ---- Rebound phase: f = l_s J_s + l_c J_c + l_d J_d.
+  const auto t_rebound = Clock::now();
+  double lambda_c = o.lambda_collision;
+  try {
+    if (!run.pairs_for_runs(q, 1.0, pairs)) return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+    bool success = false;
+    for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
+      st.restarts = restart;
+      for (;;) {
+        auto cost = [&](const ControlPoints& w, ControlPoints& g) {
+          ControlPoints gs, gc, gd;
+          const double js = smoothness_cost(w, dt, o.smoothness, &gs);
+          const double jc = collision_cost(w, pairs, o.clearance_m, &gc);
+          const double jd = feasibility_cost(w, dt, lim, o.feasibility, &gd);
+          g = o.lambda_smooth * gs + lambda_c * gc + o.lambda_feasibility * gd;
+          st.final_smoothness = js;
+          st.final_collision = jc;
+          st.final_feasibility = jd;
+          // Rebound: once smooth enough (measured with the reference's jerk sum), new obstacles met by the
+          // control points get pairs and cancel this L-BFGS run.
+          if (st.evaluations > 3 &&
+              smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr) / std::max(1, n - 6) < o.smooth_enough &&
+              run.has_new_obstacle(w, pairs)) {
+            std::size_t before = 0, after = 0;
+            for (const auto& v : pairs) before += v.size();
+            if (!run.pairs_for_runs(w, o.rebound_check_fraction, pairs)) throw OutOfBudget{};
+            for (const auto& v : pairs) after += v.size();
+            if (after > before) throw Rebound{};  // restart only when the new obstacle got pairs
+          }
+          return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
+        };
+        try {
+          run.minimize(q, o.gtol_rebound, cost);
+          break;
+        } catch (const Rebound&) {
+          if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
+        }
+      }
+      const double hit = run.first_collision(UniformBspline(q, dt));
+      if (hit < 0) {
+        success = true;
+        break;
+      }
+      if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
+      std::size_t before = 0, after = 0;
+      for (const auto& v : pairs) before += v.size();
+      if (!run.pairs_for_runs(q, 1.0, pairs)) return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+      for (const auto& v : pairs) after += v.size();
+      if (after == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
+        return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+      lambda_c *= 2;
+    }
+    st.rebound_s = since(t_rebound);
+    if (!success) return done(EgoStatus::kOptimizerFailed, "collision restarts exhausted");
+
+    // ---- Refinement: time reallocation (eq. 11) and anisotropic fitting (eq. 12).
+    const auto t_refine = Clock::now();
+    UniformBspline safe(q, dt);
+    const ControlPoints V = safe.derivative_points(1), A = safe.derivative_points(2), J = safe.derivative_points(3);
+    const double rv = V.cwiseAbs().maxCoeff() / o.max_vel, ra = A.cwiseAbs().maxCoeff() / o.max_acc,
+                 rj = J.cwiseAbs().maxCoeff() / o.max_jerk;
+    double ratio = std::max({rv, std::sqrt(ra), o.time_ratio_jerk ? std::cbrt(rj) : 0.0, 1.0});
+    const bool exceeded = rv > 1 + o.refine_tolerance || ra > 1 + o.refine_tolerance ||
+                          (o.time_ratio_jerk && rj > 1 + o.refine_tolerance);
+    r.trajectory = safe;
+    if (exceeded) {
+      st.refined = true;
+      const double T = safe.duration();
+      const int K = n - 2;
+      std::vector<Vec3> ref(K), tan(K);
+      for (int k = 0; k < K; ++k) {
+        const double t = T * k / (K - 1);
+        ref[k] = safe.position(t);
+        Vec3 v = safe.velocity(t);
+        if (v.norm() < 1e-9) v = safe.position(std::min(T, t + 1e-3)) - safe.position(std::max(0.0, t - 1e-3));
+        tan[k] = v.norm() > 1e-12 ? Vec3(v.normalized()) : Vec3::UnitX();
+      }
+      double lambda_f = o.lambda_fitness;
+      bool refined_ok = false;
+      for (int attempt = 0; attempt <= o.max_refine_retries && !refined_ok; ++attempt) {
+        st.refine_retries = attempt;
+        const double ndt = ratio * dt;
+        UniformBspline fitted = UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
+                                                    safe.velocity(T), problem.goal_acc);
+        ControlPoints qr = fitted.control_points();
+        auto cost = [&](const ControlPoints& w, ControlPoints& g) {
+          ControlPoints gs, gd, gf;
+          const double js = smoothness_cost(w, ndt, o.smoothness, &gs);
+          const double jd = feasibility_cost(w, ndt, lim, o.feasibility, &gd);
+          const double jf = fitness_cost(w, ref, tan, o.fitness_a2, o.fitness_b2, &gf);
+          g = o.lambda_smooth * gs + o.lambda_feasibility * gd + lambda_f * gf;
+          st.final_fitness = jf;
+          return o.lambda_smooth * js + o.lambda_feasibility * jd + lambda_f * jf;
+        };
+        run.minimize(qr, o.gtol_refine, cost);
+        UniformBspline cand(qr, ndt);
+        if (run.first_collision(cand) < 0) {
+          r.trajectory = cand;
+          refined_ok = true;
+        } else {
+          lambda_f *= 2;
+        }
+      }
+      st.refine_s = since(t_refine);
+      if (!refined_ok) return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
+    }
+  } catch (const OutOfBudget&) {
+    return done(termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
+                "evaluation budget or deadline exhausted");
+  }
+  // Verification: limits on the final curve's derivative control points (convex hull bound).
+  const UniformBspline& fin = r.trajectory;
+  const double tol = 1 + o.feasibility_tolerance;
+  if (fin.derivative_points(1).cwiseAbs().maxCoeff() > o.max_vel * tol ||
+      fin.derivative_points(2).cwiseAbs().maxCoeff() > o.max_acc * tol)
+    return done(EgoStatus::kInfeasible, "the trajectory exceeds the velocity or acceleration limit");
+  return done(EgoStatus::kSuccess, "");
+}
+
+TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::CollisionMap& map,
+                                      const maps::BitGrid& raw, const EgoOptions& o, double dt_s) {
+  TrajectoryMetrics m;
+  const double T = b.duration();
+  m.duration_s = T;
+  const maps::GridGeometry& g = map.geometry();
+  Vec3 lo = b.position(0), hi = lo;
+  std::vector<double> ts;
+  for (double t = 0; t < T; t += dt_s) ts.push_back(t);
+  ts.push_back(T);
+  std::vector<Vec3> ps;
+  for (const double t : ts) {
+    const Vec3 p = b.position(t);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    ps.push_back(p);
+  }
+  const double max_d = 2.0;
+  const maps::DistanceField df(g, raw, g.index_of(lo), g.index_of(hi), max_d);
+  m.min_clearance_m = max_d;
+  m.collision_free_full = m.collision_free_two_thirds = true;
+  double jerk2 = 0;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const Vec3 v = b.velocity(ts[i]), a = b.acceleration(ts[i]), j = b.jerk(ts[i]);
+    m.max_speed = std::max(m.max_speed, v.norm());
+    m.max_acc = std::max(m.max_acc, a.norm());
+    m.max_jerk = std::max(m.max_jerk, j.norm());
+    m.max_vel_axis = m.max_vel_axis.cwiseMax(v.cwiseAbs());
+    m.max_acc_axis = m.max_acc_axis.cwiseMax(a.cwiseAbs());
+    m.max_jerk_axis = m.max_jerk_axis.cwiseMax(j.cwiseAbs());
+    if (i > 0) {
+      const double h = ts[i] - ts[i - 1];
+      jerk2 += j.squaredNorm() * h;
+      m.length_m += (ps[i] - ps[i - 1]).norm();
+      if (!maps::segment_free(map, ps[i - 1], ps[i])) {
+        if (m.collision_free_full) m.first_collision_s = ts[i];
+        m.collision_free_full = false;
+        if (ts[i] <= 2.0 * T / 3.0) m.collision_free_two_thirds = false;
+      }
+    }
+    m.min_clearance_m = std::min(m.min_clearance_m, df.at_point(ps[i]));
+  }
+  m.integrated_squared_jerk = jerk2;
+  m.mean_speed_mps = T > 0 ? m.length_m / T : 0;
+  const double tol = 1 + o.feasibility_tolerance;
+  m.feasible = m.max_vel_axis.maxCoeff() <= o.max_vel * tol && m.max_acc_axis.maxCoeff() <= o.max_acc * tol;
+  return m;
+}
+
+}  // namespace sarbench::planners::trajopt

@@ -1,0 +1,60 @@
+#include "sarbench/planners/trajopt/bspline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sarbench/core/rng.hpp"
+
+namespace sarbench::planners::trajopt {
+namespace {
+
+UniformBspline random_spline(std::uint64_t seed, int n) {
+  Rng rng(seed);
+  ControlPoints q(n, 3);
+  for (int i = 0; i < n; ++i) q.row(i) = Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0, 2)).transpose();
+  return UniformBspline(q, 0.3);
+}
+
+TEST(UniformBspline, DerivativesMatchFiniteDifferencesOfItself) {
+  const UniformBspline b = random_spline(1, 12);
+  const double h = 1e-5;
+  for (double t = 0.01; t < b.duration() - 0.01; t += 0.037)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 fd = (b.derivative(t + h, k) - b.derivative(t - h, k)) / (2 * h);
+      EXPECT_NEAR((fd - b.derivative(t, k + 1)).norm(), 0.0, 1e-5 * (1 + fd.norm())) << "t " << t << " k " << k;
+    }
+}
+
+TEST(UniformBspline, DerivativeControlPointsBoundTheCurve) {
+  const UniformBspline b = random_spline(2, 15);
+  const double vmax = b.derivative_points(1).cwiseAbs().maxCoeff(), amax = b.derivative_points(2).cwiseAbs().maxCoeff();
+  for (double t = 0; t <= b.duration(); t += 0.01) {
+    EXPECT_LE(b.velocity(t).cwiseAbs().maxCoeff(), vmax + 1e-9);  // convex hull property
+    EXPECT_LE(b.acceleration(t).cwiseAbs().maxCoeff(), amax + 1e-9);
+  }
+}
+
+TEST(UniformBspline, FitReproducesSamplesAndBoundaryStates) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 12; ++i) pts.emplace_back(0.4 * i, 0.1 * i * i / 10.0, 1.0);
+  const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0, 0, 0);
+  const UniformBspline b = UniformBspline::fit(pts, 0.25, v0, a0, v1, a1);
+  EXPECT_EQ(b.size(), 14);
+  EXPECT_NEAR(b.duration(), 11 * 0.25, 1e-12);
+  EXPECT_LT((b.position(0) - pts.front()).norm(), 0.05);
+  EXPECT_LT((b.position(b.duration()) - pts.back()).norm(), 0.05);
+  EXPECT_LT((b.velocity(0) - v0).norm(), 0.2);
+  EXPECT_LT((b.velocity(b.duration()) - v1).norm(), 0.2);
+}
+
+TEST(QuinticSegment, MeetsBoundaryConditions) {
+  const QuinticSegment q(Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(5, 2, 1), Vec3(0, 0, 0), Vec3(0, 0, 0), 4.0);
+  EXPECT_LT((q.derivative(0, 0) - Vec3(0, 0, 1)).norm(), 1e-12);
+  EXPECT_LT((q.derivative(0, 1) - Vec3(1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((q.derivative(4, 0) - Vec3(5, 2, 1)).norm(), 1e-9);
+  EXPECT_LT(q.derivative(4, 1).norm(), 1e-9);
+  EXPECT_LT(q.derivative(4, 2).norm(), 1e-9);
+  EXPECT_NEAR(ego_initial_time(7.5, 2, 3), (7.5 - 4.0 / 3) / 2 + 4.0 / 3, 1e-12);
+}
+
+}  // namespace
+}  // namespace sarbench::planners::trajopt

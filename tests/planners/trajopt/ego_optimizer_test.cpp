@@ -1,0 +1,94 @@
+#include "sarbench/planners/trajopt/ego_optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sarbench/eval/pipeline.hpp"
+
+namespace sarbench::planners::trajopt {
+namespace {
+
+maps::VoxelGrid box_world(bool wall) {
+  maps::GridGeometry g;
+  g.origin = Vec3(-1, -4, 0);
+  g.resolution = 0.1;
+  g.size = maps::Index3(100, 80, 30);
+  maps::VoxelGrid grid(g, maps::VoxelState::kFree);
+  if (wall)  // a wall across the straight line: x = 4, y in [-1.2, 0.4], full height
+    for (int y = 28; y < 44; ++y)
+      for (int z = 0; z < 30; ++z)
+        for (int x = 49; x < 51; ++x) grid.set_state(maps::Index3(x, y, z), maps::VoxelState::kOccupied);
+  return grid;
+}
+
+void use_reference_models(EgoOptimizer& ego) {
+  ego.params().set("smoothness", "reference", "test");
+  ego.params().set("feasibility", "reference", "test");
+  ego.params().set("time_ratio_jerk", "false", "test");
+}
+
+TEST(EgoOptimizer, FreeSpaceStraightLineStaysStraightAndFeasible) {
+  const maps::VoxelGrid grid = box_world(false);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  for (const bool reference : {false, true}) {
+    EgoOptimizer ego;
+    if (reference) use_reference_models(ego);
+    const eval::PipelineResult r =
+        eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7, 0, 1.5), 1.0);
+    ASSERT_TRUE(r.success) << r.status << " " << r.ego.message;
+    const UniformBspline& b = r.ego.trajectory;
+    for (double t = 0; t <= b.duration(); t += 0.01) {
+      EXPECT_LT(std::abs(b.position(t).y()), 1e-6);
+      EXPECT_LT(std::abs(b.position(t).z() - 1.5), 1e-6);
+    }
+    EXPECT_LT((b.position(b.duration()) - Vec3(7, 0, 1.5)).norm(), 0.05);
+    EXPECT_TRUE(r.metrics.feasible);
+    EXPECT_EQ(r.ego.stats.rebounds, 0);
+  }
+}
+
+TEST(EgoOptimizer, WallAcrossTheLineIsResolvedByRebound) {
+  const maps::VoxelGrid grid = box_world(true);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  for (const std::string search : {"astar", "bidir_astar"}) {
+    EgoOptimizer ego;
+    use_reference_models(ego);
+    ego.params().set("segment_search", search, "test");
+    const eval::PipelineResult r =
+        eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5), 1.0);
+    ASSERT_TRUE(r.success) << search << ": " << r.status << " " << r.ego.message << " rebounds " << r.ego.stats.rebounds
+                           << " restarts " << r.ego.stats.restarts << " searches " << r.ego.stats.segment_searches
+                           << " evals " << r.ego.stats.evaluations << " cps " << r.ego.stats.control_points
+                           << " Jc " << r.ego.stats.final_collision;
+    EXPECT_TRUE(r.metrics.collision_free_full);
+    EXPECT_GT(r.ego.stats.segment_searches, 0);
+    EXPECT_GT(r.metrics.min_clearance_m, 0.0);
+  }
+}
+
+TEST(EgoOptimizer, DeterministicAndStatusesForBlockedEndpoints) {
+  const maps::VoxelGrid grid = box_world(true);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  EgoOptimizer a, b;
+  use_reference_models(a);
+  use_reference_models(b);
+  EgoProblem p;
+  p.map = &map;
+  p.start = Vec3(0, 0.3, 1.2);
+  p.goal = Vec3(7.5, -0.4, 1.4);
+  const EgoResult ra = a.optimize(p, Termination::after_seconds(1)), rb = b.optimize(p, Termination::after_seconds(1));
+  EXPECT_EQ(ra.status, rb.status);
+  ASSERT_EQ(ra.trajectory.size(), rb.trajectory.size());
+  EXPECT_EQ(ra.trajectory.control_points(), rb.trajectory.control_points());
+  EXPECT_EQ(ra.stats.evaluations, rb.stats.evaluations);
+  p.goal = Vec3(4.0, 0.0, 1.0);  // inside the wall
+  EXPECT_EQ(a.optimize(p, Termination()).status, EgoStatus::kEndpointInCollision);
+}
+
+TEST(EgoOptimizer, UnknownParameterIsAnError) {
+  EgoOptimizer ego;
+  EXPECT_THROW(ego.params().set("bogus", "1", "test"), std::exception);
+  EXPECT_THROW(ego.params().set("smoothness", "fancy", "test"), std::exception);
+}
+
+}  // namespace
+}  // namespace sarbench::planners::trajopt
