@@ -44,8 +44,32 @@ def markdown(paths):
     return "\n".join(out) + "\n"
 
 
+def ego_markdown(paths):
+    out = ["# EGO local-replanning results", "",
+           "Produced by `scripts/bench_ego` (one job; see each file's provenance for the machine). A run succeeds",
+           "only if its trajectory is collision-free over its FULL length (inflated map, 0.01 s samples, chords",
+           "traversed exactly) and within the limits (5 % tolerance). `own check` = collision-free over the first",
+           "2/3 (EGO's criterion) among runs the optimizer itself reported as successful. Times: the full replan",
+           "(initialisation + rebound + refinement, segment searches included), median and p95.", "",
+           "| set | segment search | runs | success | own check (2/3) | median ms | p95 ms | refined | median rebounds | median duration s | median mean speed m/s |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        with open(p) as f:
+            r = json.load(f)
+        name = p.split("/")[-1].replace(".json", "")
+        for s in r["summary"]:
+            o = s["optimizer"]
+            out.append("| %s | %s | %d | %.3f | %d | %.3f | %.3f | %d | %.0f | %.2f | %.2f |" % (
+                name, s["planner"], s["runs"], s["success_rate"], o["collision_free_first_two_thirds"],
+                1e3 * o["time_s"]["median"], 1e3 * o["time_s"]["p95"], o["refined"], o["rebounds_median"],
+                o["duration_s_median"] or 0, o["mean_speed_mps_median"] or 0))
+    return "\n".join(out) + "\n"
+
+
 if __name__ == "__main__":
-    if sys.argv[1] == "--markdown":
+    if sys.argv[1] == "--ego":
+        sys.stdout.write(ego_markdown(sys.argv[2:]))
+    elif sys.argv[1] == "--markdown":
         sys.stdout.write(markdown(sys.argv[2:]))
     else:
         json.dump(compact(sys.argv[1]), sys.stdout, indent=2)
