@@ -21,20 +21,10 @@ struct PlanArgs {
   double sample_rate_hz = 20.0;
 };
 
-// --param settings for the optimizer ("ego.name=value").
-void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& params) {
-  for (const std::string& s : params) {
-    if (s.rfind("ego.", 0) != 0) continue;
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw UsageError("--param " + s, "expected ego.name=value");
-    ego.params().set(s.substr(4, eq - 4), s.substr(eq + 1), "--param " + s);
-  }
-}
-
 int run_plan_ego(const PlanArgs& a, const maps::LoadedWorld& w, const maps::CollisionMap& map,
                  planners::Planner* front, const nlohmann::json& base) {
   planners::trajopt::EgoOptimizer ego;
-  apply_ego_settings(ego, a.params);
+  eval::apply_ego_settings(ego, a.params);
   if (!a.segment_search.empty()) ego.params().set("segment_search", a.segment_search, "--segment-search");
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
   const eval::PipelineResult r = eval::run_pipeline(a.init == "polynomial" ? nullptr : front, ego, map,
@@ -74,20 +64,6 @@ int run_plan(const PlanArgs& a) {
   for (const std::string& s : a.params)
     if (s.rfind("ego.", 0) != 0) planner_params.push_back(s);
   bo.planners.push_back({a.planner, a.planner, planner_params});
-  if (a.optimizer == "ego") {
-    const nlohmann::json base = {{"schema_version", 1},
-                                 {"kind", "plan"},
-                                 {"provenance", eval::provenance(process_argv())},
-                                 {"world", world_json(w, &map, a.world)},
-                                 {"planner", eval::planner_configs_json(bo)[0]},
-                                 {"problem",
-                                  {{"start", {start.x(), start.y(), start.z()}},
-                                   {"goal", {goal.x(), goal.y(), goal.z()}},
-                                   {"time_limit_s", a.time_limit_s},
-                                   {"init", a.init}}}};
-    return run_plan_ego(a, w, map, planner.get(), base);
-  }
-  const planners::PlanResult r = planner->solve(prob, term);
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "plan"},
                            {"provenance", eval::provenance(process_argv())},
@@ -99,8 +75,13 @@ int run_plan(const PlanArgs& a) {
                              {"snap_radius_m", a.snap_m},
                              {"time_limit_s", a.time_limit_s},
                              {"expansion_budget", a.budget},
-                             {"seed", a.seed}}},
-                           {"result", eval::plan_result_json(r, true)}};
+                             {"seed", a.seed}}}};
+  if (a.optimizer == "ego") {
+    report["problem"]["init"] = a.init;
+    return run_plan_ego(a, w, map, planner.get(), report);
+  }
+  const planners::PlanResult r = planner->solve(prob, term);
+  report["result"] = eval::plan_result_json(r, true);
   write_json(a.output, report);
   if (!r.solved()) throw Failure{kExitFailed, a.planner, std::string(planners::to_string(r.status)) + ": " + r.message};
   return kExitOk;

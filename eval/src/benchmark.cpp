@@ -52,11 +52,7 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
   };
   auto make_ego = [&](const PlannerConfig& c) {
     auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
-    for (const std::string& s : options.ego_settings) {
-      const auto eq = s.find('=');
-      if (s.rfind("ego.", 0) != 0 || eq == std::string::npos) throw UsageError("--param " + s, "expected ego.name=value");
-      e->params().set(s.substr(4, eq - 4), s.substr(eq + 1), "--param " + s);
-    }
+    apply_ego_settings(*e, options.ego_settings);
     if (options.polynomial_init)
       e->params().set("segment_search", c.name, "--planners " + c.name);
     else if (!options.segment_search.empty())

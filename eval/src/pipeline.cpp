@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "sarbench/core/error.hpp"
 #include "sarbench/eval/benchmark.hpp"
 
 namespace sarbench::eval {
@@ -57,6 +58,15 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   }
   out.verification_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   return out;
+}
+
+void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& settings) {
+  for (const std::string& s : settings) {
+    if (s.rfind("ego.", 0) != 0) continue;
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw UsageError("--param " + s, "expected ego.name=value");
+    ego.params().set(s.substr(4, eq - 4), s.substr(eq + 1), "--param " + s);
+  }
 }
 
 namespace {

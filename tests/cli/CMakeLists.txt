@@ -32,3 +32,26 @@ sarbench_cli_test(world_convert_3dmap_needs_unit_grid EXIT 3 NO_FILE ${OUT}/fore
   ARGS world convert forest:pillars=2,hoops=0,size_x=4,size_y=4 ${OUT}/forest.3dmap)
 sarbench_cli_test(world_render EXIT 0 FILE ${OUT}/slice.png ARGS world render maze:cells_z=1 --z 0.5 -o ${OUT}/slice.png)
 sarbench_cli_test(world_info_output_file EXIT 0 FILE ${OUT}/info.json ARGS world info maze -o ${OUT}/info.json)
+
+# Front ends and the optimizer from the command line.
+set(SMALL "forest:seed=2,pillars=30,hoops=5,size_x=10,size_y=10,start_x=-4,goal_x=4")
+sarbench_cli_test(planners_list EXIT 0 STDOUT "bidir_astar:.*capabilities: optimal bidirectional.*--param bidir_astar.alternation=alternate"
+  ARGS planners)
+sarbench_cli_test(plan_solved EXIT 0 FILE ${OUT}/plan.json
+  ARGS plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 4,0,1 --planner bidir_astar -o ${OUT}/plan.json)
+sarbench_cli_test(plan_start_blocked EXIT 1 STDERR "sarbench: error: astar: start_invalid: start .* outside the map"
+  ARGS plan --world ${SMALL} --start -40,0,1 --goal 4,0,1)
+sarbench_cli_test(plan_unknown_planner EXIT 2 STDERR "sarbench: error: rrt: unknown planner" NO_FILE ${OUT}/none.json
+  ARGS plan --world ${SMALL} --start -4,0,1 --goal 4,0,1 --planner rrt -o ${OUT}/none.json)
+sarbench_cli_test(plan_unknown_param EXIT 2 STDERR "unknown parameter 'bogus'"
+  ARGS plan --world ${SMALL} --start -4,0,1 --goal 4,0,1 --param astar.bogus=1)
+sarbench_cli_test(plan_ego EXIT 0 STDOUT "\"collision_free_full\": true.*\"status\": \"success\""
+  ARGS plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 3,0.5,1 --planner astar --optimizer ego
+       --param ego.smoothness=reference --param ego.feasibility=reference --sample-rate 5)
+sarbench_cli_test(bench_random EXIT 0 STDOUT "\"kind\": \"benchmark\".*\"ratios\".*\"summary\""
+  ARGS bench --world maze:cells_z=1 --random-queries 10 --min-distance 2 --planners astar,bidir_astar,dijkstra --jobs 2 --no-progress)
+sarbench_cli_test(bench_ego_local EXIT 0 FILE ${OUT}/ego_bench.json
+  ARGS bench --world ${SMALL} --inflate 0.099 --local-queries 5 --query-length 3 --planners astar,bidir_astar
+       --optimizer ego --init polynomial --no-progress -o ${OUT}/ego_bench.json)
+sarbench_cli_test(bench_bad_queries EXIT 3 STDERR "nope\\.csv: no such query file"
+  ARGS bench --world ${SMALL} --queries nope.csv --no-progress)

@@ -30,6 +30,9 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
                             const maps::CollisionMap& map, const maps::BitGrid& raw_occupied, const maps::Vec3& start,
                             const maps::Vec3& goal, double time_limit_s, double verify_dt_s = 0.01);
 
+/// Applies the "ego.name=value" entries of `settings` (others are skipped); UsageError for bad ones.
+void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& settings);
+
 /// JSON of a pipeline run; with `sample_rate_hz` > 0 the trajectory's control points and samples.
 nlohmann::json pipeline_json(const PipelineResult& r, double sample_rate_hz);
 
