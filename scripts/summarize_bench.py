@@ -66,8 +66,30 @@ def ego_markdown(paths):
     return "\n".join(out) + "\n"
 
 
+def frontends_markdown(paths):
+    out = ["# Every front end into the EGO optimizer", "",
+           "Produced by `scripts/bench_ego_frontends ../shared/data` (one job). Success = the optimized trajectory is",
+           "collision-free over its full length and feasible. Times are medians: the front end's search, the",
+           "optimizer, and the whole plan.", "",
+           "| world | front end | runs | success | front end ms | optimizer ms | plan ms | duration s | mean speed m/s |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        with open(p) as f:
+            r = json.load(f)
+        world = r["world"]["source"].split("/")[-1]
+        for s in r["summary"]:
+            o = s["optimizer"]
+            out.append("| %s | %s | %d | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f |" % (
+                world, s["planner"], s["runs"], s["success_rate"], 1e3 * o.get("front_end_time_s_median", float("nan")),
+                1e3 * o["time_s"]["median"], 1e3 * o["plan_time_s"]["median"],
+                o["duration_s_median"] or 0, o["mean_speed_mps_median"] or 0))
+    return "\n".join(out) + "\n"
+
+
 if __name__ == "__main__":
-    if sys.argv[1] == "--ego":
+    if sys.argv[1] == "--frontends":
+        sys.stdout.write(frontends_markdown(sys.argv[2:]))
+    elif sys.argv[1] == "--ego":
         sys.stdout.write(ego_markdown(sys.argv[2:]))
     elif sys.argv[1] == "--markdown":
         sys.stdout.write(markdown(sys.argv[2:]))

@@ -84,6 +84,8 @@ std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::v
     rec.planner = cfg.label.empty() ? cfg.name : cfg.label;
     rec.trial = static_cast<int>(t);
     rec.seed = run_seed(options.seed, rec.query, rec.planner, rec.trial);
+    rec.start = queries[q].start;
+    rec.goal = queries[q].goal;
     rec.reference_cost = queries[q].reference_cost;
     rec.reference_rounding = queries[q].reference_rounding;
     planners::PlanningProblem prob;
@@ -190,7 +192,9 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
                                       const std::string& ratio_baseline) {
   nlohmann::json jr = nlohmann::json::array();
   for (const RunRecord& r : runs) {
-    nlohmann::json j = {{"run", r.index}, {"query", r.query}, {"planner", r.planner}, {"trial", r.trial}, {"seed", r.seed}};
+    nlohmann::json j = {{"run", r.index},  {"query", r.query}, {"planner", r.planner},
+                        {"trial", r.trial}, {"seed", r.seed},   {"start", vec(r.start)},
+                        {"goal", vec(r.goal)}};
     j.update(plan_result_json(r.result, options.save_paths));
     if (r.pipeline) {
       j["status"] = r.pipeline->status;
@@ -250,13 +254,14 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
     }
     s["expansions_per_second"] = total_t > 0 ? total_exp / total_t : 0.0;
     if (options.ego) {
-      std::vector<double> opt_t, tot_t, dur, speed, rebounds, evals;
+      std::vector<double> opt_t, tot_t, dur, speed, rebounds, evals, front_t;
       std::int64_t free_full = 0, free_23 = 0, ran = 0, refined = 0;
       std::map<std::string, std::int64_t> st;
       for (const RunRecord& r : runs) {
         if (r.planner != label || !r.pipeline) continue;
         const PipelineResult& pr = *r.pipeline;
         ++st[pr.status];
+        if (pr.front) front_t.push_back(pr.front_s);
         if (!pr.ran_optimizer) continue;
         ++ran;
         opt_t.push_back(pr.ego.stats.total_s);
@@ -277,6 +282,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
       s["optimizer"] = {{"runs", ran},
                         {"time_s", {{"median", quantile(opt_t, 0.5)}, {"p95", quantile(opt_t, 0.95)}}},
                         {"plan_time_s", {{"median", quantile(tot_t, 0.5)}, {"p95", quantile(tot_t, 0.95)}}},
+                        {"front_end_time_s_median", quantile(front_t, 0.5)},
                         {"collision_free_full", free_full},
                         {"collision_free_first_two_thirds", free_23},
                         {"refined", refined},

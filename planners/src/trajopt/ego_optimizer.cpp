@@ -45,7 +45,8 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_double("max_vel", &o.max_vel, "velocity limit, m/s", 0.01, 100);
   params_.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
   params_.declare_double("max_jerk", &o.max_jerk, "jerk limit, m/s^3 (paper terms only)", 0.01, 1000);
-  params_.declare_double("lambda_smooth", &o.lambda_smooth, "smoothness weight", 0, 1e6);
+  params_.declare_double("lambda_smooth", &o.lambda_smooth,
+                         "smoothness weight; 0 = automatic (1.0 with smoothness=reference, 1e-3 with paper)", 0, 1e6);
   params_.declare_double("lambda_collision", &o.lambda_collision, "collision weight", 0, 1e6);
   params_.declare_double("lambda_feasibility", &o.lambda_feasibility, "feasibility weight", 0, 1e6);
   params_.declare_double("lambda_fitness", &o.lambda_fitness, "refinement fitness weight", 0, 1e6);
@@ -66,6 +67,8 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_int("max_refine_retries", &o.max_refine_retries, "refinement retries with doubled fitness weight", 0, 100);
   params_.declare_double("rebound_check_fraction", &o.rebound_check_fraction,
                          "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
+  params_.declare_bool("stretch_fallback", &o.stretch_fallback,
+                       "rest-to-rest plans whose refinement collides keep the safe curve, time-stretched (sarbench)");
   params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more", 0, 10);
   params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance, "verification tolerance on limits", 0, 10);
   params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
@@ -398,6 +401,7 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   EgoOptions o = options_;
   o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
   o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
+  if (o.lambda_smooth <= 0) o.lambda_smooth = o.smoothness == SmoothnessModel::kPaper ? 1e-3 : 1.0;
   EgoResult r;
   EgoStats& st = r.stats;
   auto done = [&](EgoStatus s, const std::string& msg) {
@@ -529,11 +533,35 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
         }
       }
       st.refine_s = since(t_refine);
-      if (!refined_ok) return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
+      if (!refined_ok) {
+        // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry exactly
+        // and divides velocity by the ratio and acceleration by its square, so the limits hold. It changes the
+        // boundary velocity and acceleration too, so it is exact only for a plan from rest to rest.
+        const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
+                             problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
+        if (!o.stretch_fallback || !at_rest)
+          return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
+        r.trajectory = UniformBspline(q, ratio * dt);
+        st.stretch_fallback = true;
+      }
     }
   } catch (const OutOfBudget&) {
     return done(termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
                 "evaluation budget or deadline exhausted");
+  }
+  // A refined curve can still exceed the limits (the fitness term pulls its shape); for rest-to-rest plans a
+  // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
+  {
+    UniformBspline& b = r.trajectory;
+    const double rv = b.derivative_points(1).cwiseAbs().maxCoeff() / o.max_vel;
+    const double ra = b.derivative_points(2).cwiseAbs().maxCoeff() / o.max_acc;
+    const double ratio = std::max({rv, std::sqrt(ra), 1.0});
+    const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
+                         problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
+    if (o.stretch_fallback && at_rest && ratio > 1 + o.feasibility_tolerance) {
+      b.set_dt(b.dt() * ratio);
+      st.stretch_fallback = true;
+    }
   }
   // Verification: limits on the final curve's derivative control points (convex hull bound).
   const UniformBspline& fin = r.trajectory;

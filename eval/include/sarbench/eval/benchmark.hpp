@@ -50,6 +50,7 @@ struct RunRecord {
   std::string planner;  ///< label
   int trial = 0;
   std::uint64_t seed = 0;
+  maps::Vec3 start = maps::Vec3::Zero(), goal = maps::Vec3::Zero();  ///< the query's endpoints
   planners::PlanResult result;
   std::optional<PipelineResult> pipeline;  ///< with BenchmarkOptions::ego
   std::optional<double> reference_cost;

@@ -22,8 +22,13 @@ struct EgoOptions {
   double max_vel = 2.0;            ///< m/s
   double max_acc = 3.0;            ///< m/s^2
   double max_jerk = 4.0;           ///< m/s^3 (read but unused by the reference; used by the paper's terms)
-  double lambda_smooth = 1.0, lambda_collision = 0.5, lambda_feasibility = 0.1, lambda_fitness = 1.0;
-  double clearance_m = 0.5;        ///< s_f of eq. 5
+  /// Smoothness weight; 0 = automatic: 1.0 with the reference's jerk sum (the reference value), 1e-3 with
+  /// the paper's eq. 3, whose dt^-4 and dt^-6 factors (dt ~ 0.24 s) make it ~1000 times larger.
+  double lambda_smooth = 0.0;
+  double lambda_collision = 0.5;   ///< reference value
+  double lambda_feasibility = 0.01;  ///< sarbench default, tuned on the forest world (reference: 0.1)
+  double lambda_fitness = 1.0;     ///< reference value
+  double clearance_m = 0.6;        ///< s_f of eq. 5; sarbench default, tuned (reference: 0.5)
   SmoothnessModel smoothness = SmoothnessModel::kPaper;      ///< paper (default) or reference
   FeasibilityModel feasibility = FeasibilityModel::kPaper;   ///< paper (default) or reference
   double feasibility_lambda = 1.0; ///< eq. 8's lambda
@@ -32,8 +37,11 @@ struct EgoOptions {
   int max_iterations = 200;        ///< per L-BFGS run
   double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||)
   int max_rebounds = 20;
-  int max_restarts = 3;            ///< collision restarts (l_c doubled each time)
-  int max_refine_retries = 3;      ///< refined curve collides: retry with l_f doubled (the reference never retries)
+  int max_restarts = 10;           ///< collision restarts, l_c doubled each time (reference: 3)
+  int max_refine_retries = 6;      ///< refined curve collides: retry with l_f doubled (the reference never retries)
+  /// When every retry collides and the plan is rest-to-rest, keep the collision-free curve with its knot
+  /// span stretched by the time ratio (same geometry, limits met). (sarbench addition, default on)
+  bool stretch_fallback = true;
   std::int64_t max_evaluations = 20000;  ///< cost evaluations over the whole plan
   double rebound_check_fraction = 1.0;  ///< share of control points checked for new obstacles (reference: 2/3)
   double smooth_enough = 0.1;      ///< rebound checks start when the reference jerk cost / (N - 6) is below this
@@ -71,6 +79,7 @@ struct EgoStats {
   std::int64_t evaluations = 0;
   int rebounds = 0, restarts = 0, refine_retries = 0;
   bool refined = false;
+  bool stretch_fallback = false;  ///< the refinement collided and the safe curve was time-stretched instead
   int segment_searches = 0;
   double segment_search_s = 0;
   std::int64_t segment_expansions = 0;
