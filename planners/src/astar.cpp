@@ -27,12 +27,12 @@ void search(Side& side, const Index3& g, const Termination& termination, const m
       r.message = "the start's free component does not contain the goal (" + std::to_string(n) + " expansions)";
       break;
     }
-    const detail::Node& cur = side.node(slot);
+    const detail::Node cur = side.node(slot);
     if (cur.x == g.x() && cur.y == g.y() && cur.z == g.z()) {
       detail::set_path(r, side.path_to(g.x(), g.y(), g.z()), cur.g, geo);
       break;
     }
-    side.expand(slot, [](const detail::Node&) {});
+    side.expand(slot, [](int, int, int, double) {});
   }
   r.counters.expansions = side.expansions();
   r.counters.generated = side.generated();

@@ -78,11 +78,11 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
 
   auto expand = [&](auto& me, auto& other) {
     if (!me.pop(slot)) return;
-    me.expand(slot, [&](const detail::Node& n) {
-      const double og = other.g_of(n.x, n.y, n.z);
-      if (n.g + og < mu) {
-        mu = n.g + og;
-        meet = Index3(n.x, n.y, n.z);
+    me.expand(slot, [&](int x, int y, int z, double ng) {
+      const double og = other.g_of(x, y, z);
+      if (ng + og < mu) {
+        mu = ng + og;
+        meet = Index3(x, y, z);
       }
     });
   };

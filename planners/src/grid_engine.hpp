@@ -54,25 +54,29 @@ inline std::uint32_t neighbourhood_mask(const CollisionMap& map, int x, int y, i
   return m;
 }
 
-/// A node record: 16 bytes, coordinates included so that a heap entry needs only the node's slot.
+/// A node as the searches see it (a copy; the store keeps its fields in separate arrays).
 struct Node {
   double g;
-  std::uint16_t x, y, z;
+  int x, y, z;
   std::uint8_t parent;  ///< move index that reached this node; 255 = source
   std::uint8_t state;   ///< bit 0: closed, bit 1: expanded at least once
 };
-static_assert(sizeof(Node) == 16);
 constexpr std::uint8_t kNoParent = 255;
 constexpr std::uint8_t kClosed = 1, kExpanded = 2;
 
 /// Node records in 8x8x8 blocks allocated on first touch; reset() between queries clears only the
-/// blocks the last query touched. A slot is (block id << 9) | index in block.
+/// blocks the last query touched. A slot is (block id << 9) | index in block. Inside a block the fields
+/// are separate arrays: a neighbour check reads only g (8 per cache line), and parent and state are
+/// written only when a node improves.
 class NodeStore {
  public:
   static constexpr int kShift = 3, kSide = 1 << kShift, kMask = kSide - 1, kBlock = kSide * kSide * kSide;
   static constexpr int kLocalBits = 3 * kShift;
   struct Block {
-    std::array<Node, kBlock> nodes;
+    std::array<double, kBlock> g;
+    std::array<std::uint8_t, kBlock> parent;
+    std::array<std::uint8_t, kBlock> state;
+    int x0, y0, z0;
   };
 
   void reset(const GridGeometry& g) {
@@ -87,13 +91,22 @@ class NodeStore {
     used_ = 0;
   }
 
-  Node& at(std::uint32_t slot) { return pool_[slot >> kLocalBits]->nodes[slot & (kBlock - 1)]; }
   Block& block_of(std::uint32_t slot) { return *pool_[slot >> kLocalBits]; }
+  static int local_of(std::uint32_t slot) { return static_cast<int>(slot & (kBlock - 1)); }
+  double& g(std::uint32_t slot) { return block_of(slot).g[local_of(slot)]; }
+  std::uint8_t& state(std::uint32_t slot) { return block_of(slot).state[local_of(slot)]; }
+  std::uint8_t& parent(std::uint32_t slot) { return block_of(slot).parent[local_of(slot)]; }
+  Node node(std::uint32_t slot) {
+    const Block& b = block_of(slot);
+    const int l = local_of(slot);
+    return Node{b.g[l], b.x0 + (l & kMask), b.y0 + ((l >> kShift) & kMask), b.z0 + (l >> (2 * kShift)), b.parent[l],
+                b.state[l]};
+  }
 
-  /// The node at (x, y, z), or nullptr if its block was never touched.
-  Node* find(int x, int y, int z) {
+  /// Slot of (x, y, z) if its block was touched, else -1.
+  std::int64_t find(int x, int y, int z) const {
     const std::uint32_t b = table_[block_index(x, y, z)];
-    return b == 0 ? nullptr : &pool_[b - 1]->nodes[local(x, y, z)];
+    return b == 0 ? -1 : static_cast<std::int64_t>(((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z)));
   }
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
   std::uint32_t touch(int x, int y, int z) {
@@ -117,10 +130,12 @@ class NodeStore {
   std::uint32_t allocate(std::size_t bi, int x0, int y0, int z0) {
     if (used_ == pool_.size()) pool_.push_back(std::make_unique<Block>());
     Block& blk = *pool_[used_];
-    for (int i = 0; i < kBlock; ++i)
-      blk.nodes[i] = Node{kInf, static_cast<std::uint16_t>(x0 + (i & kMask)),
-                          static_cast<std::uint16_t>(y0 + ((i >> kShift) & kMask)),
-                          static_cast<std::uint16_t>(z0 + (i >> (2 * kShift))), kNoParent, 0};
+    blk.g.fill(kInf);
+    blk.parent.fill(kNoParent);
+    blk.state.fill(0);
+    blk.x0 = x0;
+    blk.y0 = y0;
+    blk.z0 = z0;
     ++used_;
     table_[bi] = static_cast<std::uint32_t>(used_);
     touched_.push_back(static_cast<std::uint32_t>(bi));
@@ -286,9 +301,8 @@ class SearchSide {
     offsets_.clear();
     for (const Move& m : *c.moves) offsets_.push_back(m.dx + m.dy * NodeStore::kSide + m.dz * NodeStore::kSide * NodeStore::kSide);
     const std::uint32_t slot = store_.touch(source.x(), source.y(), source.z());
-    Node& n = store_.at(slot);
-    n.g = 0.0;
-    n.parent = kNoParent;
+    store_.g(slot) = 0.0;
+    store_.parent(slot) = kNoParent;
     push(slot, 0.0, h(source.x(), source.y(), source.z()));
   }
 
@@ -309,8 +323,7 @@ class SearchSide {
   bool clean_top() {
     while (!open_.empty()) {
       const OpenEntry& e = open_.top();
-      const Node& n = store_.at(e.slot);
-      if (n.state & kClosed) {
+      if (store_.state(e.slot) & kClosed) {
         open_.pop();
         continue;
       }
@@ -326,18 +339,18 @@ class SearchSide {
     if (!clean_top()) return false;
     slot = open_.top().slot;
     open_.pop();
-    Node& n = store_.at(slot);
-    if (n.state & kExpanded) ++reexpansions_;
-    n.state |= kClosed | kExpanded;
+    std::uint8_t& st = store_.state(slot);
+    if (st & kExpanded) ++reexpansions_;
+    st |= kClosed | kExpanded;
     ++expansions_;
     return true;
   }
 
-  /// Generates the neighbours of the node in `slot`. on_improve(node) is called for every node whose g
-  /// improved.
+  /// Generates the neighbours of the node in `slot`. on_improve(x, y, z, g) is called for every node whose
+  /// g improved.
   template <class OnImprove>
   void expand(std::uint32_t slot, OnImprove&& on_improve) {
-    const Node cur = store_.at(slot);
+    const Node cur = store_.node(slot);
     const int x = cur.x, y = cur.y, z = cur.z;
     const std::uint32_t blocked = neighbourhood_mask(*cfg_.map, x, y, z);
     const std::vector<Move>& moves = *cfg_.moves;
@@ -359,10 +372,10 @@ class SearchSide {
       if (inside) {
         const int nl = local + offsets_[m];
         ns = base | static_cast<std::uint32_t>(nl);
-        __builtin_prefetch(&blk.nodes[nl], 1);
+        __builtin_prefetch(&blk.g[nl], 1);
       } else {
         ns = store_.touch(x + mv.dx, y + mv.dy, z + mv.dz);
-        __builtin_prefetch(&store_.at(ns), 1);
+        __builtin_prefetch(&store_.g(ns), 1);
       }
       slots[count] = ns;
       which[count++] = static_cast<std::uint8_t>(m);
@@ -371,25 +384,27 @@ class SearchSide {
       const std::size_t m = which[k];
       const Move& mv = moves[m];
       const std::uint32_t ns = slots[k];
-      Node* n = &store_.at(ns);
+      NodeStore::Block& nb = store_.block_of(ns);
+      const int nl = NodeStore::local_of(ns);
       const double ng = cur.g + mv.cost;
-      if (ng >= n->g) continue;
-      if (n->state & kClosed) {
+      if (ng >= nb.g[nl]) continue;
+      if (nb.state[nl] & kClosed) {
         if (!cfg_.reopen_closed) continue;
-        n->state &= static_cast<std::uint8_t>(~kClosed);
+        nb.state[nl] &= static_cast<std::uint8_t>(~kClosed);
       }
-      n->g = ng;
-      n->parent = static_cast<std::uint8_t>(m);
-      push(ns, ng, h(n->x, n->y, n->z));
-      on_improve(*n);
+      nb.g[nl] = ng;
+      nb.parent[nl] = static_cast<std::uint8_t>(m);
+      const int nx = x + mv.dx, ny = y + mv.dy, nz = z + mv.dz;
+      push(ns, ng, h(nx, ny, nz));
+      on_improve(nx, ny, nz, ng);
     }
   }
 
-  const Node& node(std::uint32_t slot) { return store_.at(slot); }
+  Node node(std::uint32_t slot) { return store_.node(slot); }
   /// g of a node, infinity if never reached.
   double g_of(int x, int y, int z) {
-    const Node* n = store_.find(x, y, z);
-    return n ? n->g : kInf;
+    const std::int64_t s = store_.find(x, y, z);
+    return s < 0 ? kInf : store_.g(static_cast<std::uint32_t>(s));
   }
   /// Voxels from the source to (x, y, z).
   std::vector<Index3> path_to(int x, int y, int z) {
@@ -397,9 +412,9 @@ class SearchSide {
     Index3 c(x, y, z);
     for (;;) {
       out.push_back(c);
-      const Node* n = store_.find(c.x(), c.y(), c.z());
-      if (n->parent == kNoParent) break;
-      const Move& mv = (*cfg_.moves)[n->parent];
+      const std::uint8_t par = store_.parent(static_cast<std::uint32_t>(store_.find(c.x(), c.y(), c.z())));
+      if (par == kNoParent) break;
+      const Move& mv = (*cfg_.moves)[par];
       c -= Index3(mv.dx, mv.dy, mv.dz);
     }
     std::reverse(out.begin(), out.end());
