@@ -8,12 +8,24 @@ import json
 import sys
 
 
+def relative_paths(x):
+    """Paths into the shared data folder, rewritten relative to the repository root (../shared/data/...)."""
+    if isinstance(x, str):
+        i = x.find("/shared/data/")
+        return "../shared/data/" + x[i + len("/shared/data/"):] if i >= 0 else x
+    if isinstance(x, list):
+        return [relative_paths(v) for v in x]
+    if isinstance(x, dict):
+        return {k: relative_paths(v) for k, v in x.items()}
+    return x
+
+
 def compact(path):
     with open(path) as f:
         r = json.load(f)
     r.pop("runs", None)
     r["world"].pop("warnings", None)
-    return r
+    return relative_paths(r)
 
 
 def markdown(paths):
