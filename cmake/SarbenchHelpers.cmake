@@ -20,3 +20,14 @@ function(sarbench_library name)
   target_link_libraries(sarbench_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   sarbench_set_warnings(sarbench_${name})
 endfunction()
+
+# Executables that link both OMPL and Open3D must find OMPL's own Eigen template instances first: Open3D's
+# shared library exports Eigen symbols compiled differently, and OMPL's informed samplers (BIT*, ABIT*,
+# Informed RRT*) crash inside them when the dynamic linker resolves to Open3D. Linking OMPL before anything
+# else puts libompl ahead of libOpen3D in the lookup order.
+function(sarbench_link_ompl_first target)
+  target_link_libraries(${target} PRIVATE sarbench_ompl)
+  get_target_property(libs ${target} LINK_LIBRARIES)
+  list(REMOVE_ITEM libs sarbench_ompl)
+  set_property(TARGET ${target} PROPERTY LINK_LIBRARIES sarbench_ompl ${libs})
+endfunction()

@@ -1,3 +1,9 @@
+# OMPL 1.5 exports no imported target on Debian: wrap its variables (docs/build-notes.md).
+find_package(ompl REQUIRED)
+add_library(sarbench_ompl INTERFACE)
+target_include_directories(sarbench_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(sarbench_ompl INTERFACE ${OMPL_LIBRARIES})
+
 sarbench_library(planners
   SOURCES
     src/planner.cpp
@@ -11,4 +17,6 @@ sarbench_library(planners
     src/trajopt/bspline.cpp
     src/trajopt/costs.cpp
     src/trajopt/ego_optimizer.cpp
-  PUBLIC_DEPS sarbench::core sarbench::maps Eigen3::Eigen)
+    src/ompl_planner.cpp
+  PUBLIC_DEPS sarbench::core sarbench::maps Eigen3::Eigen
+  PRIVATE_DEPS sarbench_ompl)

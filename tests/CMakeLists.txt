@@ -10,6 +10,7 @@ function(sarbench_test name)
   target_compile_definitions(${name} PRIVATE SARBENCH_DATA_DIR="${SARBENCH_DATA_DIR}"
                                              SARBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   sarbench_set_warnings(${name})
+  sarbench_link_ompl_first(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
@@ -33,6 +34,7 @@ sarbench_test(planners_tests
     planners/grid_search_test.cpp
     planners/kinodynamic_astar_test.cpp
     planners/registry_test.cpp
+    planners/conformance_test.cpp
     planners/trajopt/bspline_test.cpp
     planners/trajopt/costs_test.cpp
     planners/trajopt/ego_optimizer_test.cpp

@@ -147,6 +147,10 @@ nlohmann::json plan_result_json(const PlanResult& r, bool with_path) {
       {"goal_snapped", r.goal_snapped},
   };
   if (r.trajectory_duration_s > 0) j["trajectory_duration_s"] = r.trajectory_duration_s;
+  if (r.raw_length_m > 0) {
+    j["raw_length_m"] = r.raw_length_m;
+    j["simplify_seconds"] = r.simplify_seconds;
+  }
   if (with_path) {
     nlohmann::json wp = nlohmann::json::array();
     for (const auto& p : r.waypoints) wp.push_back(vec(p));
@@ -301,7 +305,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
     const auto& base = by_label[ratio_baseline];
     for (const auto& [label, per_query] : by_label) {
       if (label == ratio_baseline) continue;
-      std::vector<double> re, rt;
+      std::vector<double> re, rt, rl;
       double log_e = 0, log_t = 0;
       for (const auto& [q, rec] : per_query) {
         const auto it = base.find(q);
@@ -311,6 +315,7 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
         const double t = rec->result.wall_seconds / std::max(1e-12, it->second->result.wall_seconds);
         re.push_back(e);
         rt.push_back(t);
+        if (it->second->result.length_m > 0) rl.push_back(rec->result.length_m / it->second->result.length_m);
         log_e += std::log(e);
         log_t += std::log(t);
       }
@@ -320,7 +325,8 @@ nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const 
                         {"baseline", ratio_baseline},
                         {"queries", re.size()},
                         {"expansions_ratio", {{"median", quantile(re, 0.5)}, {"geometric_mean", std::exp(log_e / m)}}},
-                        {"time_ratio", {{"median", quantile(rt, 0.5)}, {"geometric_mean", std::exp(log_t / m)}}}});
+                        {"time_ratio", {{"median", quantile(rt, 0.5)}, {"geometric_mean", std::exp(log_t / m)}}},
+                        {"length_ratio", {{"median", quantile(rl, 0.5)}, {"p95", quantile(rl, 0.95)}}}});
     }
   }
   return {{"runs", jr}, {"summary", summary}, {"ratios", ratios}};

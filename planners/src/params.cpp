@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
@@ -62,6 +63,18 @@ void ParamSet::declare_choice(const std::string& name, std::string* field, const
                        return true;
                      },
                      [field] { return *field; }});
+}
+
+void ParamSet::declare_string(const std::string& name, const std::string& default_value, const std::string& doc,
+                              std::function<void(const std::string&)> on_set) {
+  auto value = std::make_shared<std::string>(default_value);
+  params_.push_back({name, doc, default_value,
+                     [value, on_set](const std::string& s) {
+                       *value = s;
+                       on_set(s);
+                       return true;
+                     },
+                     [value] { return *value; }});
 }
 
 bool ParamSet::has(const std::string& name) const {

@@ -5,6 +5,7 @@
 #include "sarbench/core/error.hpp"
 #include "sarbench/planners/grid_search.hpp"
 #include "sarbench/planners/kinodynamic_astar.hpp"
+#include "sarbench/planners/ompl_planner.hpp"
 
 namespace sarbench::planners {
 
@@ -35,6 +36,7 @@ void register_builtin_planners(PlannerRegistry& registry) {
   registry.add("dijkstra", [] { return std::make_unique<AStarPlanner>(false); });
   registry.add("bidir_astar", [] { return std::make_unique<BidirectionalAStarPlanner>(); });
   registry.add("kino_astar", [] { return std::make_unique<KinodynamicAStarPlanner>(); });
+  register_ompl_planners(registry);
 }
 
 const PlannerRegistry& default_registry() {
@@ -51,6 +53,7 @@ bool apply_setting(Planner& planner, const std::string& setting) {
   const auto dot = setting.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw UsageError("--param " + setting, "expected planner.parameter=value, e.g. astar.weight=1.5");
+  // The planner name may itself contain a dot-free prefix such as "ompl:RRTstar".
   const std::string prefix = setting.substr(0, dot);
   if (prefix != planner.spec().name) return false;
   planner.params().set(setting.substr(dot + 1, eq - dot - 1), setting.substr(eq + 1), "--param " + setting);

@@ -10,7 +10,11 @@ namespace {
 TEST(Registry, ListsBuiltinsWithCapabilities) {
   const auto& reg = default_registry();
   const auto names = reg.names();
-  EXPECT_EQ(names, (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "kino_astar"}));
+  ASSERT_EQ(names.size(), 4U + 24U);
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
+            (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "kino_astar"}));
+  EXPECT_TRUE(reg.has("ompl:BITstar"));
+  EXPECT_TRUE(reg.create("ompl:RRTstar")->spec().sampling);
   EXPECT_TRUE(reg.create("bidir_astar")->spec().bidirectional);
   EXPECT_TRUE(reg.create("kino_astar")->spec().kinodynamic);
   EXPECT_TRUE(reg.create("dijkstra")->spec().optimal);

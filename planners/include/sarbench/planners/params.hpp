@@ -24,6 +24,10 @@ class ParamSet {
   void declare_bool(const std::string& name, bool* field, const std::string& doc);
   void declare_choice(const std::string& name, std::string* field, const std::string& doc,
                       const std::vector<std::string>& choices);
+  /// A free-form value checked elsewhere (OMPL's own parameters are validated by OMPL at solve time);
+  /// `on_set` receives every accepted value.
+  void declare_string(const std::string& name, const std::string& default_value, const std::string& doc,
+                      std::function<void(const std::string&)> on_set);
 
   /// Sets a parameter by name. Throws UsageError(where, ...) for an unknown name or a bad value.
   void set(const std::string& name, const std::string& value, const std::string& where);

@@ -70,6 +70,8 @@ struct PlanResult {
   Vec3 start_used = Vec3::Zero(), goal_used = Vec3::Zero();
   std::vector<StateSample> trajectory;  ///< kinodynamic planners: samples of the trajectory
   double trajectory_duration_s = 0.0;
+  double raw_length_m = 0.0;       ///< sampling planners: length before simplification
+  double simplify_seconds = 0.0;   ///< sampling planners: time spent simplifying
 
   bool solved() const { return status == PlanStatus::kSolved; }
 };
