@@ -98,8 +98,34 @@ def frontends_markdown(paths):
     return "\n".join(out) + "\n"
 
 
+def ompl_markdown(paths):
+    out = ["# OMPL baselines", "",
+           "Produced by `scripts/bench_ompl ../shared/data` (first-solution mode, 1 s per run, two jobs). Success",
+           "counts exact solutions only (approximate ones are recorded as `approximate`). Length ratio: path",
+           "length / the grid-optimal length (A*, equal to Dijkstra's) on the same query and inflation (median, p95);\n"
+           "any-angle paths can be slightly shorter than the 26-connected optimum (ratios just below 1).", "",
+           "| world | planner | runs | success | median time to first solution ms | length ratio median | length ratio p95 | statuses |",
+           "|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        with open(p) as f:
+            r = json.load(f)
+        world = r["world"]["source"].split("/")[-1]
+        ratios = {q["planner"]: q for q in r.get("ratios", [])}
+        for s in r["summary"]:
+            q = ratios.get(s["planner"])
+            lr = q["length_ratio"] if q else None
+            out.append("| %s | %s | %d | %.2f | %.2f | %s | %s | %s |" % (
+                world, s["planner"], s["runs"], s["success_rate"], 1e3 * s["time_s"]["median"],
+                "%.3f" % lr["median"] if lr and lr["median"] == lr["median"] else "-",
+                "%.3f" % lr["p95"] if lr and lr["p95"] == lr["p95"] else "-",
+                ", ".join("%s %d" % kv for kv in sorted(s["statuses"].items()))))
+    return "\n".join(out) + "\n"
+
+
 if __name__ == "__main__":
-    if sys.argv[1] == "--frontends":
+    if sys.argv[1] == "--ompl":
+        sys.stdout.write(ompl_markdown(sys.argv[2:]))
+    elif sys.argv[1] == "--frontends":
         sys.stdout.write(frontends_markdown(sys.argv[2:]))
     elif sys.argv[1] == "--ego":
         sys.stdout.write(ego_markdown(sys.argv[2:]))
