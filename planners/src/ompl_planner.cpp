@@ -349,7 +349,6 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
   }
   for (const auto& [k, v] : listed) {
     if (params_.has(k)) continue;
-    ompl_param_names_.push_back(k);
     params_.declare_string(k, v, "OMPL parameter of " + ompl_name + " (validated by OMPL when planning)",
                            [this, k](const std::string& text) {
                              for (auto& [name, val] : ompl_params_)

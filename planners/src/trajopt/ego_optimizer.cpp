@@ -589,7 +589,7 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
     hi = hi.cwiseMax(p);
     ps.push_back(p);
   }
-  const double max_d = 2.0;
+  const double max_d = 1.0;  // clearances above 1 m are reported as 1 m (the EDT region grows with this margin)
   const maps::DistanceField df(g, raw, g.index_of(lo), g.index_of(hi), max_d);
   m.min_clearance_m = max_d;
   m.collision_free_full = m.collision_free_two_thirds = true;

@@ -46,7 +46,6 @@ class OmplPlanner : public Planner {
   OmplOptions options_;
   /// The planner's own OMPL parameters (ParamSet), set by name and applied at solve time.
   std::vector<std::pair<std::string, std::string>> ompl_params_;
-  std::vector<std::string> ompl_param_names_;
 };
 
 }  // namespace sarbench::planners

@@ -117,7 +117,7 @@ struct TrajectoryMetrics {
   double max_speed = 0, max_acc = 0, max_jerk = 0;  ///< norms
   Vec3 max_vel_axis = Vec3::Zero(), max_acc_axis = Vec3::Zero(), max_jerk_axis = Vec3::Zero();
   double integrated_squared_jerk = 0;
-  double min_clearance_m = 0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance
+  double min_clearance_m = 0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance, capped at 1 m
   bool collision_free_full = false;  ///< every sample and chord free in the planning (inflated) map
   bool collision_free_two_thirds = false;  ///< EGO's own criterion: the first 2/3 of the duration
   bool feasible = false;
