@@ -45,4 +45,9 @@ sarbench_test(eval_tests
     eval/queries_test.cpp
     eval/benchmark_test.cpp
   LIBS sarbench::eval)
+
+sarbench_test(datasets_tests
+  SOURCES datasets/coco_test.cpp
+  LIBS sarbench::datasets)
+
 add_subdirectory(cli)

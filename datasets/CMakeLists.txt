@@ -1,0 +1,4 @@
+sarbench_library(datasets
+  SOURCES src/coco.cpp
+  PUBLIC_DEPS sarbench::core
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

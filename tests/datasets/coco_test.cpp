@@ -1,0 +1,101 @@
+#include "sarbench/datasets/coco.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "sarbench/core/error.hpp"
+#include "tests/test_support.hpp"
+
+namespace sarbench::datasets {
+namespace {
+
+TEST(CocoEval, Val2014SubsetMatchesPycocotoolsTo1e12) {
+  SARBENCH_REQUIRE_DATA(data);
+  const std::string dir = data + "/detection/coco-val2014-100/";
+  const CocoGroundTruth gt = load_coco_ground_truth(dir + "instances_val2014_100.json");
+  ResultsReport rep;
+  const auto dets = load_coco_results(dir + "fakebbox100_results.json", gt, rep);
+  EXPECT_EQ(rep.read, 734);
+  EXPECT_EQ(gt.annotations.size(), 839U);
+  const CocoEvalResult r = evaluate_coco(gt, dets, CocoEvalOptions{});
+  const std::array<double, 12> expected = {0.5045806987249628, 0.6969727247299577, 0.5729816669904824,
+                                           0.5856257209410443, 0.5193996948036719, 0.5013978986347466,
+                                           0.38681277964578054, 0.5936795762842003, 0.595352982877607,
+                                           0.6398109626113442, 0.5664205978994309, 0.5642905982905982};
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(r.stats[i], expected[i], 1e-12) << coco_stat_names()[i];
+}
+
+// A tiny ground truth in memory: one image, one category.
+CocoGroundTruth tiny(const std::vector<GtAnnotation>& anns) {
+  CocoGroundTruth gt;
+  gt.image_ids = {1};
+  gt.category_ids = {1};
+  gt.category_names[1] = "person";
+  gt.annotations = anns;
+  return gt;
+}
+Detection det(std::int64_t id, Box b, double score) { return Detection{id, 1, 1, b, score, b.w * b.h}; }
+
+TEST(CocoEval, IouExactlyHalfMatchesAtHalf) {
+  const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
+  // Overlap 10 x (20/3) over a union of 100 + 100*... : use a box giving IoU exactly 0.5: [0,0,10,5] vs [0,0,10,10].
+  const CocoEvalResult r = evaluate_coco(gt, {det(1, {0, 0, 10, 5}, 0.9)}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.stats[1], 1.0);  // AP50: matched at IoU 0.5
+  EXPECT_NEAR(r.stats[2], 0.0, 1e-15);  // AP75: not matched
+}
+
+TEST(CocoEval, AreaExactly1024IsBothSmallAndMedium) {
+  const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 32, 32}, 1024, false}});
+  const CocoEvalResult r = evaluate_coco(gt, {det(1, {0, 0, 32, 32}, 0.9)}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.stats[3], 1.0);
+  EXPECT_DOUBLE_EQ(r.stats[4], 1.0);
+  EXPECT_DOUBLE_EQ(r.stats[5], -1.0);  // no large ground truth
+}
+
+TEST(CocoEval, CrowdBoxUsesAMaxDetsSlot) {
+  // The detection inside the crowd box scores higher and takes the single maxDets=1 slot.
+  const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}, {2, 1, 1, {50, 50, 40, 40}, 1600, true}});
+  const CocoEvalResult r = evaluate_coco(gt, {det(1, {55, 55, 10, 10}, 0.95), det(2, {0, 0, 10, 10}, 0.9)}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.stats[6], 0.0);  // AR@1
+  EXPECT_DOUBLE_EQ(r.stats[0], 1.0);  // AP: the crowd match is ignored, the real one is a TP
+}
+
+TEST(CocoEval, AnnotationIdZeroQuirkAndItsFix) {
+  const CocoGroundTruth gt = tiny({{0, 1, 1, {0, 0, 10, 10}, 100, false}});
+  const std::vector<Detection> d = {det(1, {0, 0, 10, 10}, 0.9)};
+  const CocoEvalResult quirk = evaluate_coco(gt, d, CocoEvalOptions{});
+  EXPECT_TRUE(quirk.zero_annotation_id_seen);
+  EXPECT_NEAR(quirk.stats[0], 0.0, 1e-15);  // pycocotools counts the match as a false positive
+  CocoEvalOptions fixed;
+  fixed.fix_zero_annotation_id = true;
+  EXPECT_DOUBLE_EQ(evaluate_coco(gt, d, fixed).stats[0], 1.0);
+}
+
+TEST(CocoEval, EmptyResultsGiveZeroAndMissingCategoriesAreExcluded) {
+  CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
+  gt.category_ids = {1, 2};  // category 2 has no ground truth: excluded (-1), not zero
+  const CocoEvalResult r = evaluate_coco(gt, {}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.stats[0], 0.0);
+  EXPECT_DOUBLE_EQ(r.per_category_ap[1], -1.0);
+}
+
+TEST(CocoLoad, BadInputsAreClearErrors) {
+  test::TempDir tmp;
+  std::ofstream(tmp.file("bad.json")) << "{ not json";
+  EXPECT_THROW(load_coco_ground_truth(tmp.file("bad.json")), InputError);
+  std::ofstream(tmp.file("neg.json")) << R"({"images":[{"id":1}],"categories":[{"id":1}],"annotations":[{"id":1,"image_id":1,"category_id":1,"bbox":[0,0,-1,2],"area":2}]})";
+  EXPECT_THROW(load_coco_ground_truth(tmp.file("neg.json")), InputError);
+  std::ofstream(tmp.file("dup.json")) << R"({"images":[{"id":1},{"id":1}],"categories":[],"annotations":[]})";
+  EXPECT_THROW(load_coco_ground_truth(tmp.file("dup.json")), InputError);
+  const CocoGroundTruth gt = tiny({});
+  std::ofstream(tmp.file("res.json")) << R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":0.5},{"image_id":7,"category_id":1,"bbox":[0,0,1,1],"score":0.5}])";
+  ResultsReport rep;
+  EXPECT_EQ(load_coco_results(tmp.file("res.json"), gt, rep).size(), 1U);
+  EXPECT_EQ(rep.unknown_image, 1);
+  std::ofstream(tmp.file("nan.json")) << R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":"x"}])";
+  EXPECT_THROW(load_coco_results(tmp.file("nan.json"), gt, rep), InputError);
+}
+
+}  // namespace
+}  // namespace sarbench::datasets
