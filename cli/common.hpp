@@ -66,5 +66,6 @@ void register_world_commands(CLI::App& app);
 void register_planners_command(CLI::App& app);
 void register_plan_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
+void register_detect_eval_command(CLI::App& app);
 
 }  // namespace sarbench::cli

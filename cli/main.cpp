@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   register_planners_command(app);
   register_plan_command(app);
   register_bench_command(app);
+  register_detect_eval_command(app);
 
   try {
     app.parse(argc, argv);

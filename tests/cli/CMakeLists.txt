@@ -55,3 +55,12 @@ sarbench_cli_test(bench_ego_local EXIT 0 FILE ${OUT}/ego_bench.json
        --optimizer ego --init polynomial --no-progress -o ${OUT}/ego_bench.json)
 sarbench_cli_test(bench_bad_queries EXIT 3 STDERR "nope\\.csv: no such query file"
   ARGS bench --world ${SMALL} --queries nope.csv --no-progress)
+
+# Detection metrics.
+set(DATA ${CMAKE_SOURCE_DIR}/tests/data)
+sarbench_cli_test(detect_eval_coco EXIT 0 FILE ${OUT}/de.json STDOUT "maxDets=100 . = 0\\.505"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json -o ${OUT}/de.json)
+sarbench_cli_test(detect_eval_bad_box EXIT 3 NO_FILE ${OUT}/de_bad.json STDERR "tiny_coco_pred_bad\\.json: \\[0\\]: expected 'bbox'"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred_bad.json -o ${OUT}/de_bad.json)
+sarbench_cli_test(detect_eval_unknown_metric EXIT 2 STDERR "--metric: 'voc' is not implemented yet"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric voc)

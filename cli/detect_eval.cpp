@@ -1,0 +1,103 @@
+// sarbench detect-eval: detector metrics on a labelled image set (COCO-exact so far).
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <iomanip>
+#include <sstream>
+
+#include "common.hpp"
+#include "sarbench/core/error.hpp"
+#include "sarbench/datasets/coco.hpp"
+#include "sarbench/eval/provenance.hpp"
+
+namespace sarbench::cli {
+namespace {
+
+struct DetectEvalArgs {
+  std::string gt, pred, metric = "coco", output;
+  std::vector<int> max_dets = {1, 10, 100};
+  bool fix_zero_id = false, fix_stat0 = false;
+};
+
+void run_detect_eval(const DetectEvalArgs& a) {
+  if (a.metric != "coco")
+    throw UsageError("--metric", "'" + a.metric + "' is not implemented yet; available: coco");
+  if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
+  const datasets::CocoGroundTruth gt = datasets::load_coco_ground_truth(a.gt);
+  datasets::ResultsReport rep;
+  const auto dets = datasets::load_coco_results(a.pred, gt, rep);
+  if (rep.unknown_image) spdlog::warn("{}: {} detections on images not in the ground truth were dropped", a.pred, rep.unknown_image);
+  if (rep.unknown_category) spdlog::warn("{}: {} detections of categories not in the ground truth are not evaluated", a.pred, rep.unknown_category);
+  datasets::CocoEvalOptions o;
+  o.max_dets = a.max_dets;
+  o.fix_zero_annotation_id = a.fix_zero_id;
+  o.fix_stat0_max_dets = a.fix_stat0;
+  const datasets::CocoEvalResult r = datasets::evaluate_coco(gt, dets, o);
+  if (r.zero_annotation_id_seen && !a.fix_zero_id)
+    spdlog::warn("{}: an annotation has id 0; like pycocotools, its matches count as false positives "
+                 "(--fix-zero-annotation-id changes that)", a.gt);
+  nlohmann::json stats = nlohmann::json::object();
+  for (int i = 0; i < 12; ++i) stats[datasets::coco_stat_names()[i]] = r.stats[i];
+  nlohmann::json per_class = nlohmann::json::array();
+  for (std::size_t k = 0; k < gt.category_ids.size(); ++k)
+    per_class.push_back({{"category_id", gt.category_ids[k]},
+                         {"name", gt.category_names.at(gt.category_ids[k])},
+                         {"AP", r.per_category_ap[k]}});
+  nlohmann::json report = {{"schema_version", 1},
+                           {"kind", "detect_eval"},
+                           {"provenance", eval::provenance(process_argv())},
+                           {"metric", "coco"},
+                           {"ground_truth", {{"file", a.gt}, {"images", gt.image_ids.size()},
+                                             {"annotations", gt.annotations.size()},
+                                             {"categories", gt.category_ids.size()}}},
+                           {"predictions", {{"file", a.pred}, {"read", rep.read}, {"evaluated", dets.size()},
+                                            {"unknown_image", rep.unknown_image},
+                                            {"unknown_category", rep.unknown_category},
+                                            {"joined_by_file_name", rep.joined_by_file_name}}},
+                           {"options", {{"max_dets", a.max_dets}, {"iou_thresholds", r.iou_thresholds},
+                                        {"fix_zero_annotation_id", a.fix_zero_id},
+                                        {"fix_stat0_max_dets", a.fix_stat0}}},
+                           {"stats", stats},
+                           {"per_class", per_class}};
+  // The readable summary goes to stdout; the JSON to -o (or stdout after the summary when -o is absent).
+  std::ostringstream os;
+  const char* labels[12] = {"Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets=100 ]",
+                            "Average Precision  (AP) @[ IoU=0.50      | area=   all ]",
+                            "Average Precision  (AP) @[ IoU=0.75      | area=   all ]",
+                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area= small ]",
+                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area=medium ]",
+                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area= large ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[0] ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[1] ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[2] ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area= small ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium ]",
+                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area= large ]"};
+  for (int i = 0; i < 12; ++i) os << " " << labels[i] << " = " << std::fixed << std::setprecision(3) << r.stats[i] << "\n";
+  if (a.output.empty() || a.output == "-") {
+    std::cerr << os.str();
+    write_json("-", report);
+  } else {
+    write_json(a.output, report);
+    std::cout << os.str();
+  }
+}
+
+}  // namespace
+
+void register_detect_eval_command(CLI::App& app) {
+  auto a = std::make_shared<DetectEvalArgs>();
+  CLI::App* cmd = app.add_subcommand("detect-eval", "Evaluate detections against labels (COCO bbox metrics, equal to pycocotools)");
+  cmd->add_option("--gt", a->gt, "Ground truth: COCO json")->required();
+  cmd->add_option("--pred", a->pred, "Predictions: COCO results json [{image_id, category_id, bbox, score}]")->required();
+  cmd->add_option("--metric", a->metric, "coco (pycocotools-exact)")->capture_default_str();
+  cmd->add_option("--max-dets", a->max_dets, "maxDets values (pycocotools: 1 10 100)")->capture_default_str();
+  cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
+                "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false positive)");
+  cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0,
+                "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
+  cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically); the summary then goes to stdout");
+  cmd->callback([a] { run_detect_eval(*a); });
+}
+
+}  // namespace sarbench::cli
