@@ -8,6 +8,7 @@
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/datasets/coco.hpp"
+#include "sarbench/datasets/voc.hpp"
 #include "sarbench/eval/provenance.hpp"
 
 namespace sarbench::cli {
@@ -15,13 +16,48 @@ namespace {
 
 struct DetectEvalArgs {
   std::string gt, pred, metric = "coco", output;
+  double iou = 0.5;
   std::vector<int> max_dets = {1, 10, 100};
   bool fix_zero_id = false, fix_stat0 = false;
 };
 
+// VOC AP over folders of `class left top width height` ground truth and `class confidence ...` predictions.
+void run_voc(const DetectEvalArgs& a) {
+  const auto gt = datasets::load_txt_boxes(a.gt, false);
+  const auto dets = datasets::load_txt_boxes(a.pred, true);
+  const bool eleven = a.metric == "voc07";
+  const datasets::VocResult r = datasets::evaluate_voc(gt, dets, a.iou, eleven);
+  nlohmann::json per_class = nlohmann::json::array();
+  std::ostringstream os;
+  for (const auto& c : r.classes) {
+    per_class.push_back({{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
+    os << " " << c.label << ": AP = " << std::fixed << std::setprecision(4) << c.ap << " (" << c.positives
+       << " positives, " << c.detections << " detections)\n";
+  }
+  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou << ", +1 pixel) = "
+     << std::fixed << std::setprecision(4) << r.map << "\n";
+  const nlohmann::json report = {{"schema_version", 1},
+                                 {"kind", "detect_eval"},
+                                 {"provenance", eval::provenance(process_argv())},
+                                 {"metric", a.metric},
+                                 {"iou_threshold", a.iou},
+                                 {"ground_truth", {{"folder", a.gt}, {"boxes", gt.size()}}},
+                                 {"predictions", {{"folder", a.pred}, {"boxes", dets.size()}}},
+                                 {"mAP", r.map},
+                                 {"per_class", per_class}};
+  if (a.output.empty() || a.output == "-") {
+    std::cerr << os.str();
+    write_json("-", report);
+  } else {
+    write_json(a.output, report);
+    std::cout << os.str();
+  }
+}
+
 void run_detect_eval(const DetectEvalArgs& a) {
+  if (a.metric == "voc07" || a.metric == "voc") return run_voc(a);
   if (a.metric != "coco")
-    throw UsageError("--metric", "'" + a.metric + "' is not implemented yet; available: coco");
+    throw UsageError("--metric", "'" + a.metric + "' is not implemented yet; available: coco, voc07, voc");
   if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
   const datasets::CocoGroundTruth gt = datasets::load_coco_ground_truth(a.gt);
   datasets::ResultsReport rep;
@@ -88,9 +124,15 @@ void run_detect_eval(const DetectEvalArgs& a) {
 void register_detect_eval_command(CLI::App& app) {
   auto a = std::make_shared<DetectEvalArgs>();
   CLI::App* cmd = app.add_subcommand("detect-eval", "Evaluate detections against labels (COCO bbox metrics, equal to pycocotools)");
-  cmd->add_option("--gt", a->gt, "Ground truth: COCO json")->required();
-  cmd->add_option("--pred", a->pred, "Predictions: COCO results json [{image_id, category_id, bbox, score}]")->required();
-  cmd->add_option("--metric", a->metric, "coco (pycocotools-exact)")->capture_default_str();
+  cmd->add_option("--gt", a->gt, "Ground truth: COCO json (coco), or a folder of 'class left top width height' txt (voc07, voc)")
+      ->required();
+  cmd->add_option("--pred", a->pred,
+                  "Predictions: COCO results json (coco), or a folder of 'class confidence left top width height' txt")
+      ->required();
+  cmd->add_option("--metric", a->metric,
+                  "coco (pycocotools-exact), voc07 (11-point AP) or voc (all-point AP, VOC2010+); VOC uses the +1 pixel IoU")
+      ->capture_default_str();
+  cmd->add_option("--iou", a->iou, "VOC IoU threshold")->capture_default_str();
   cmd->add_option("--max-dets", a->max_dets, "maxDets values (pycocotools: 1 10 100)")->capture_default_str();
   cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
                 "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false positive)");

@@ -47,7 +47,7 @@ sarbench_test(eval_tests
   LIBS sarbench::eval)
 
 sarbench_test(datasets_tests
-  SOURCES datasets/coco_test.cpp
+  SOURCES datasets/coco_test.cpp datasets/voc_test.cpp
   LIBS sarbench::datasets)
 
 add_subdirectory(cli)

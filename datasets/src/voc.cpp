@@ -1,0 +1,144 @@
+#include "sarbench/datasets/voc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::datasets {
+
+std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confidence) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of .txt files");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::vector<LabeledBox> out;
+  for (const std::string& f : files) {
+    std::ifstream in(f);
+    std::string line;
+    long n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      std::istringstream ls(line);
+      LabeledBox b;
+      b.image = fs::path(f).stem().string();
+      ls >> b.label;
+      if (with_confidence) ls >> b.confidence;
+      ls >> b.box.x >> b.box.y >> b.box.w >> b.box.h;
+      if (!ls) throw InputError(at_line(f, n), with_confidence ? "expected 'class confidence left top width height'"
+                                                               : "expected 'class left top width height'");
+      if (!std::isfinite(b.confidence) || !std::isfinite(b.box.x) || !std::isfinite(b.box.y) || !std::isfinite(b.box.w) ||
+          !std::isfinite(b.box.h))
+        throw InputError(at_line(f, n), "non-finite number");
+      if (b.box.w < 0 || b.box.h < 0) throw InputError(at_line(f, n), "negative box size");
+      out.push_back(b);
+    }
+  }
+  return out;
+}
+
+double voc_iou(const Box& a, const Box& b) {
+  const double ax2 = a.x + a.w, ay2 = a.y + a.h, bx2 = b.x + b.w, by2 = b.y + b.h;
+  const double xa = std::max(a.x, b.x), ya = std::max(a.y, b.y), xb = std::min(ax2, bx2), yb = std::min(ay2, by2);
+  if (xb < xa || yb < ya) return 0.0;
+  const double inter = (xb - xa + 1) * (yb - ya + 1);
+  const double ua = (ax2 - a.x + 1) * (ay2 - a.y + 1) + (bx2 - b.x + 1) * (by2 - b.y + 1) - inter;
+  return inter / ua;
+}
+
+VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<LabeledBox>& dets, double thr,
+                       bool eleven_point) {
+  std::set<std::string> labels;
+  for (const auto& g : gt) labels.insert(g.label);
+  VocResult res;
+  double sum = 0;
+  int with_gt = 0;
+  for (const std::string& label : labels) {
+    VocClassResult c;
+    c.label = label;
+    std::map<std::string, std::vector<const LabeledBox*>> by_image;
+    for (const auto& g : gt)
+      if (g.label == label) {
+        by_image[g.image].push_back(&g);
+        c.positives += !g.difficult;
+      }
+    std::vector<const LabeledBox*> d;
+    for (const auto& x : dets)
+      if (x.label == label) d.push_back(&x);
+    std::stable_sort(d.begin(), d.end(), [](const LabeledBox* a, const LabeledBox* b) { return a->confidence > b->confidence; });
+    c.detections = static_cast<int>(d.size());
+    std::map<std::string, std::vector<char>> seen;
+    for (const auto& [img, v] : by_image) seen[img].assign(v.size(), 0);
+    std::vector<double> tp(d.size(), 0), fp(d.size(), 0);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const auto it = by_image.find(d[i]->image);
+      double best = -1;
+      int jmax = -1;
+      if (it != by_image.end())
+        for (std::size_t j = 0; j < it->second.size(); ++j) {
+          const double o = voc_iou(d[i]->box, it->second[j]->box);
+          if (o > best) {
+            best = o;
+            jmax = static_cast<int>(j);
+          }
+        }
+      if (jmax >= 0 && best >= thr) {
+        if (it->second[jmax]->difficult) continue;  // neither TP nor FP
+        char& s = seen[d[i]->image][jmax];
+        (s ? fp[i] : tp[i]) = 1;
+        s = 1;
+      } else {
+        fp[i] = 1;
+      }
+    }
+    std::vector<double> rec, prec;
+    double acc_tp = 0, acc_fp = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      acc_tp += tp[i];
+      acc_fp += fp[i];
+      if (tp[i] == 0 && fp[i] == 0) continue;  // a difficult match
+      rec.push_back(c.positives ? acc_tp / c.positives : 0.0);
+      prec.push_back(acc_tp / (acc_tp + acc_fp));
+    }
+    if (eleven_point) {
+      double ap = 0;
+      for (int k = 0; k <= 10; ++k) {
+        // np.linspace(0, 1, 11) as numpy computes it (k * 0.1, so 0.30000000000000004 at k = 3): a recall
+        // of exactly 0.6 is then below the 0.6 threshold, as in the reference evaluators.
+        const double r = k == 10 ? 1.0 : static_cast<double>(k) * (1.0 / 10.0);
+        double p = 0;
+        for (std::size_t i = 0; i < rec.size(); ++i)
+          if (rec[i] >= r) p = std::max(p, prec[i]);
+        ap += p;
+      }
+      c.ap = ap / 11.0;
+    } else {
+      std::vector<double> mrec{0}, mpre{0};
+      mrec.insert(mrec.end(), rec.begin(), rec.end());
+      mpre.insert(mpre.end(), prec.begin(), prec.end());
+      mrec.push_back(1);
+      mpre.push_back(0);
+      for (std::size_t i = mpre.size() - 1; i > 0; --i) mpre[i - 1] = std::max(mpre[i - 1], mpre[i]);
+      double ap = 0;
+      for (std::size_t i = 1; i < mrec.size(); ++i)
+        if (mrec[i] != mrec[i - 1]) ap += (mrec[i] - mrec[i - 1]) * mpre[i];
+      c.ap = ap;
+    }
+    if (c.positives > 0) {
+      sum += c.ap;
+      ++with_gt;
+    }
+    res.classes.push_back(c);
+  }
+  res.map = with_gt ? sum / with_gt : 0.0;
+  return res;
+}
+
+}  // namespace sarbench::datasets
