@@ -21,6 +21,17 @@ struct DetectEvalArgs {
   bool fix_zero_id = false, fix_stat0 = false;
 };
 
+// The JSON report goes to -o (the readable summary then to stdout), or to stdout (the summary to stderr).
+void emit(const std::string& output, const nlohmann::json& report, const std::string& summary) {
+  if (output.empty() || output == "-") {
+    std::cerr << summary;
+    write_json("-", report);
+  } else {
+    write_json(output, report);
+    std::cout << summary;
+  }
+}
+
 // VOC AP over folders of `class left top width height` ground truth and `class confidence ...` predictions.
 void run_voc(const DetectEvalArgs& a) {
   const auto gt = datasets::load_txt_boxes(a.gt, false);
@@ -45,13 +56,7 @@ void run_voc(const DetectEvalArgs& a) {
                                  {"predictions", {{"folder", a.pred}, {"boxes", dets.size()}}},
                                  {"mAP", r.map},
                                  {"per_class", per_class}};
-  if (a.output.empty() || a.output == "-") {
-    std::cerr << os.str();
-    write_json("-", report);
-  } else {
-    write_json(a.output, report);
-    std::cout << os.str();
-  }
+  emit(a.output, report, os.str());
 }
 
 void run_detect_eval(const DetectEvalArgs& a) {
@@ -110,13 +115,7 @@ void run_detect_eval(const DetectEvalArgs& a) {
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium ]",
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area= large ]"};
   for (int i = 0; i < 12; ++i) os << " " << labels[i] << " = " << std::fixed << std::setprecision(3) << r.stats[i] << "\n";
-  if (a.output.empty() || a.output == "-") {
-    std::cerr << os.str();
-    write_json("-", report);
-  } else {
-    write_json(a.output, report);
-    std::cout << os.str();
-  }
+  emit(a.output, report, os.str());
 }
 
 }  // namespace

@@ -10,18 +10,10 @@ namespace {
 // The A* loop, on either open-list type.
 template <class Side>
 void search(Side& side, const Index3& g, const Termination& termination, const maps::GridGeometry& geo, PlanResult& r) {
-  const std::int64_t budget = termination.budget();
   std::uint32_t slot;
   for (;;) {
     const std::int64_t n = side.expansions();
-    if (n >= budget) {
-      detail::set_stopped(r, StopReason::kBudget, n);
-      break;
-    }
-    if ((n & 1023) == 0 && termination.check(n) == StopReason::kDeadline) {
-      detail::set_stopped(r, StopReason::kDeadline, n);
-      break;
-    }
+    if (detail::should_stop(termination, n, r)) break;
     if (!side.pop(slot)) {
       r.status = PlanStatus::kNoPath;
       r.message = "the start's free component does not contain the goal (" + std::to_string(n) + " expansions)";

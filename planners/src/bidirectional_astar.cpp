@@ -71,7 +71,6 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
   if (s == g) mu = 0.0;
   const bool first_meet = options_.stop == "first_meet";
   const int policy = options_.alternation == "alternate" ? 0 : options_.alternation == "smaller_open" ? 1 : 2;
-  const std::int64_t budget = termination.budget();
   bool forward_turn = true;
   std::int64_t peak_open = 0;
   std::uint32_t slot;
@@ -88,15 +87,7 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
   };
 
   for (;;) {
-    const std::int64_t n = F.expansions() + B.expansions();
-    if (n >= budget) {
-      detail::set_stopped(r, StopReason::kBudget, n);
-      break;
-    }
-    if ((n & 1023) == 0 && termination.check(n) == StopReason::kDeadline) {
-      detail::set_stopped(r, StopReason::kDeadline, n);
-      break;
-    }
+    if (detail::should_stop(termination, F.expansions() + B.expansions(), r)) break;
     if (first_meet && mu < detail::kInf) break;
     const double ff = F.top_f(), fb = B.top_f();  // infinity when a list is empty
     if (mu <= std::max(ff, fb)) break;            // the stopping rule (covers empty lists: max = inf)

@@ -25,6 +25,19 @@ void set_path(PlanResult& r, const std::vector<Index3>& voxels, double cost, con
 /// Status for a termination stop.
 void set_stopped(PlanResult& r, StopReason why, std::int64_t expansions);
 
+/// Checks the budget on every call and the clock every 1024 expansions; on a stop fills r and returns true.
+inline bool should_stop(const Termination& t, std::int64_t expansions, PlanResult& r) {
+  if (expansions >= t.budget()) {
+    set_stopped(r, StopReason::kBudget, expansions);
+    return true;
+  }
+  if ((expansions & 1023) == 0 && t.check(expansions) == StopReason::kDeadline) {
+    set_stopped(r, StopReason::kDeadline, expansions);
+    return true;
+  }
+  return false;
+}
+
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
