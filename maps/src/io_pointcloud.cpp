@@ -139,7 +139,7 @@ void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader&
 VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, LoadReport& report) {
   std::optional<GridGeometry> recorded;
   long long expected_points = -1;
-  if (report.format == WorldFormat::kPcd || format_from_path(path) == WorldFormat::kPcd) {
+  if (format_from_path(path) == WorldFormat::kPcd) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "cannot open for reading");
     const PcdHeader h = parse_pcd_header(path, in);

@@ -38,7 +38,7 @@ void search(Side& side, const Index3& g, const Termination& termination, const m
 struct AStarPlanner::Impl {
   detail::SearchSide<detail::RadixHeap> monotone;  // consistent heuristic (weight 1) and Dijkstra
   detail::SearchSide<detail::OpenList> weighted;   // weighted A*: f is not monotone
-  std::vector<detail::Move> moves;
+  detail::MoveTable moves;
 };
 
 AStarPlanner::AStarPlanner(bool use_heuristic) : use_heuristic_(use_heuristic), impl_(std::make_unique<Impl>()) {

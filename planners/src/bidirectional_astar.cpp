@@ -31,7 +31,7 @@ namespace sarbench::planners {
 
 struct BidirectionalAStarPlanner::Impl {
   detail::SearchSide<detail::RadixHeap> fwd, bwd;
-  std::vector<detail::Move> moves;
+  detail::MoveTable moves;
 };
 
 BidirectionalAStarPlanner::BidirectionalAStarPlanner() : impl_(std::make_unique<Impl>()) {

@@ -14,12 +14,10 @@ void declare_grid_params(ParamSet& params, GridSearchOptions& o, bool with_weigh
                         "move a blocked start/goal to the nearest free voxel within this many metres (0: off)", 0.0, 100.0);
 }
 
-SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic,
-                               std::vector<Move>& moves) {
-  moves = make_moves(o.connectivity, o.corner_cutting, map.geometry().resolution);
+SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic, MoveTable& moves) {
   SearchConfig c;
   c.map = &map;
-  c.moves = &moves;
+  c.moves = &moves.get(o.connectivity, o.corner_cutting, map.geometry().resolution);
   c.heuristic = heuristic;
   c.manhattan = o.connectivity == 6;
   c.weight = heuristic ? o.weight : 1.0;

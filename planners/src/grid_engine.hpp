@@ -36,6 +36,27 @@ struct Move {
 /// corner cutting). Index in the table is the parent code stored in nodes.
 std::vector<Move> make_moves(int connectivity, bool corner_cutting, double resolution);
 
+/// make_moves() for the last (connectivity, corner cutting, resolution) asked, rebuilt only when they change
+/// (EGO runs many short segment searches with the same settings).
+class MoveTable {
+ public:
+  const std::vector<Move>& get(int connectivity, bool corner_cutting, double resolution) {
+    if (moves_.empty() || connectivity != connectivity_ || corner_cutting != corner_cutting_ || resolution != resolution_) {
+      moves_ = make_moves(connectivity, corner_cutting, resolution);
+      connectivity_ = connectivity;
+      corner_cutting_ = corner_cutting;
+      resolution_ = resolution;
+    }
+    return moves_;
+  }
+
+ private:
+  std::vector<Move> moves_;
+  int connectivity_ = 0;
+  bool corner_cutting_ = false;
+  double resolution_ = 0;
+};
+
 /// 27-bit mask of blocked cells around (x, y, z); out-of-bounds cells are blocked.
 inline std::uint32_t neighbourhood_mask(const CollisionMap& map, int x, int y, int z) {
   const Index3& s = map.geometry().size;

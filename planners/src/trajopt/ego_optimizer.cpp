@@ -117,44 +117,51 @@ class Run {
     return runs;
   }
 
-  // {p, v} pairs for the control points of one run (paper section III-B). False if the search fails.
-  bool add_pairs(const ControlPoints& q, int in_id, int out_id, std::vector<std::vector<PvPair>>& pairs) {
+  // Runs the segment search from a to b (counted in the stats); the path's waypoints when it succeeds.
+  std::optional<std::vector<Vec3>> search_segment(const Vec3& a, const Vec3& b) {
     const auto t0 = Clock::now();
     PlanningProblem sp;
     sp.map = &map_;
-    sp.start = q.row(in_id).transpose();
-    sp.goal = q.row(out_id).transpose();
+    sp.start = a;
+    sp.goal = b;
     sp.snap_radius_m = o_.segment_snap_m;
-    const PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
+    PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
     ++stats_.segment_searches;
     stats_.segment_expansions += path.counters.expansions;
     stats_.segment_search_s += since(t0);
-    if (!path.solved() || path.waypoints.size() < 2) return false;
-    const std::vector<Vec3>& g = path.waypoints;
+    if (!path.solved()) return std::nullopt;
+    return std::move(path.waypoints);
+  }
+
+  // The pair for `point` (paper section III-B): intersect the plane through it with normal `normal` and the
+  // collision-free path (the intersection nearest the point), then step from there toward the point one
+  // voxel at a time; at the first blocked voxel back off one step: that is p, and v points back to the path.
+  std::optional<PvPair> pair_toward(const std::vector<Vec3>& g, const Vec3& point, const Vec3& normal) const {
+    std::optional<Vec3> best;
+    double best_d = INFINITY;
+    for (std::size_t k = 1; k < g.size(); ++k) {
+      const double s0 = (g[k - 1] - point).dot(normal), s1 = (g[k] - point).dot(normal);
+      if ((s0 > 0) == (s1 > 0) && s0 != 0 && s1 != 0) continue;
+      const double t = s0 == s1 ? 0.0 : s0 / (s0 - s1);
+      const Vec3 x = g[k - 1] + t * (g[k] - g[k - 1]);
+      const double d = (x - point).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = x;
+      }
+    }
+    if (!best || best_d < 1e-9) return std::nullopt;
+    const Vec3 dir = (point - *best) / best_d;
+    for (double s = res_; s <= best_d + res_; s += res_)
+      if (blocked(*best + dir * s)) return PvPair{*best + dir * (s - res_), -dir};
+    return std::nullopt;
+  }
+
+  // {p, v} pairs for the control points of one run. False if the search fails.
+  bool add_pairs(const ControlPoints& q, int in_id, int out_id, std::vector<std::vector<PvPair>>& pairs) {
+    const auto path = search_segment(q.row(in_id).transpose(), q.row(out_id).transpose());
+    if (!path || path->size() < 2) return false;
     const int n = static_cast<int>(q.rows());
-    auto pair_for = [&](const Vec3& qj, const Vec3& normal) -> std::optional<PvPair> {
-      // Intersection of the plane through qj with normal `normal` and the path; the one nearest qj.
-      std::optional<Vec3> best;
-      double best_d = INFINITY;
-      for (std::size_t k = 1; k < g.size(); ++k) {
-        const double s0 = (g[k - 1] - qj).dot(normal), s1 = (g[k] - qj).dot(normal);
-        if ((s0 > 0) == (s1 > 0) && s0 != 0 && s1 != 0) continue;
-        const double t = s0 == s1 ? 0.0 : s0 / (s0 - s1);
-        const Vec3 x = g[k - 1] + t * (g[k] - g[k - 1]);
-        const double d = (x - qj).norm();
-        if (d < best_d) {
-          best_d = d;
-          best = x;
-        }
-      }
-      if (!best || best_d < 1e-9) return std::nullopt;
-      const Vec3 dir = (qj - *best) / best_d;
-      // Step from the intersection toward qj one voxel at a time; at the first blocked voxel back off.
-      for (double s = res_; s <= best_d + res_; s += res_) {
-        if (blocked(*best + dir * s)) return PvPair{*best + dir * (s - res_), -dir};
-      }
-      return std::nullopt;
-    };
     auto add = [&](int j, const PvPair& pv) {
       if (j < 3 || j > n - 4) return;  // fixed control points
       for (const PvPair& e : pairs[j])
@@ -163,7 +170,7 @@ class Run {
     };
     if (out_id - in_id < 2) {  // no control point inside the run: use the midpoint
       const Vec3 a = q.row(in_id).transpose(), b = q.row(out_id).transpose();
-      if (auto pv = pair_for(0.5 * (a + b), b - a)) {
+      if (auto pv = pair_toward(*path, 0.5 * (a + b), b - a)) {
         add(in_id, *pv);
         add(out_id, *pv);
       }
@@ -171,9 +178,8 @@ class Run {
     }
     std::vector<int> got;
     for (int j = in_id + 1; j < out_id; ++j) {
-      const Vec3 qj = q.row(j).transpose();
       const Vec3 normal = (q.row(j + 1) - q.row(j - 1)).transpose();
-      if (auto pv = pair_for(qj, normal)) {
+      if (auto pv = pair_toward(*path, q.row(j).transpose(), normal)) {
         add(j, *pv);
         got.push_back(j);
       }
@@ -197,39 +203,10 @@ class Run {
     const int n = static_cast<int>(q.rows());
     const int s = std::clamp(static_cast<int>(std::floor(t / b.dt())), 0, n - 4);
     const int in_id = std::max(2, s - 1), out_id = std::min(n - 3, s + 4);
-    PlanningProblem sp;
-    sp.map = &map_;
-    sp.start = q.row(in_id).transpose();
-    sp.goal = q.row(out_id).transpose();
-    sp.snap_radius_m = o_.segment_snap_m;
-    const auto t0 = Clock::now();
-    const PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
-    ++stats_.segment_searches;
-    stats_.segment_expansions += path.counters.expansions;
-    stats_.segment_search_s += since(t0);
-    if (!path.solved()) return false;
-    const Vec3 c = b.position(t), tangent = b.velocity(t);
-    // Nearest path point in the normal plane of the curve at c.
-    std::optional<Vec3> best;
-    double best_d = INFINITY;
-    const auto& g = path.waypoints;
-    for (std::size_t k = 1; k < g.size(); ++k) {
-      const double s0 = (g[k - 1] - c).dot(tangent), s1 = (g[k] - c).dot(tangent);
-      if ((s0 > 0) == (s1 > 0) && s0 != 0 && s1 != 0) continue;
-      const double u = s0 == s1 ? 0.0 : s0 / (s0 - s1);
-      const Vec3 x = g[k - 1] + u * (g[k] - g[k - 1]);
-      if ((x - c).norm() < best_d) {
-        best_d = (x - c).norm();
-        best = x;
-      }
-    }
-    if (!best || best_d < 1e-9) return true;
-    const Vec3 dir = (c - *best) / best_d;
-    std::optional<PvPair> pv;
-    for (double d = res_; d <= best_d + res_ && !pv; d += res_)
-      if (blocked(*best + dir * d)) pv = PvPair{*best + dir * (d - res_), -dir};
-    if (!pv) return true;
-    for (int j = std::max(3, s); j <= std::min(n - 4, s + 3); ++j) pairs[j].push_back(*pv);
+    const auto path = search_segment(q.row(in_id).transpose(), q.row(out_id).transpose());
+    if (!path) return false;
+    if (const auto pv = pair_toward(*path, b.position(t), b.velocity(t)))
+      for (int j = std::max(3, s); j <= std::min(n - 4, s + 3); ++j) pairs[j].push_back(*pv);
     return true;
   }
 
@@ -322,6 +299,14 @@ class Run {
   double res_;
 };
 
+struct LimitRatios {
+  double vel, acc, jerk;  ///< max |derivative control point| per axis over its limit
+};
+LimitRatios limit_ratios(const UniformBspline& b, const EgoOptions& o) {
+  return {b.derivative_points(1).cwiseAbs().maxCoeff() / o.max_vel, b.derivative_points(2).cwiseAbs().maxCoeff() / o.max_acc,
+          b.derivative_points(3).cwiseAbs().maxCoeff() / o.max_jerk};
+}
+
 // Initial samples and boundary derivatives (EGO's polynomial, a front-end path or a kinodynamic trajectory).
 bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out, std::string& why) {
   std::vector<Vec3> pts;
@@ -411,6 +396,9 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
     return r;
   };
   const maps::CollisionMap& map = *problem.map;
+  // Time stretching changes the boundary velocity and acceleration too: exact only from rest to rest.
+  const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
+                       problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
   if (map.blocked_at(problem.start) || map.blocked_at(problem.goal))
     return done(EgoStatus::kEndpointInCollision, map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
   if (!impl_->search || impl_->search_name != o.segment_search) {
@@ -449,8 +437,9 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
           st.final_feasibility = jd;
           // Rebound: once smooth enough (measured with the reference's jerk sum), new obstacles met by the
           // control points get pairs and cancel this L-BFGS run.
-          if (st.evaluations > 3 &&
-              smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr) / std::max(1, n - 6) < o.smooth_enough &&
+          const double jerk_sum =
+              o.smoothness == SmoothnessModel::kReference ? js : smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr);
+          if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough &&
               run.has_new_obstacle(w, pairs)) {
             std::size_t before = 0, after = 0;
             for (const auto& v : pairs) before += v.size();
@@ -487,10 +476,8 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
     // ---- Refinement: time reallocation (eq. 11) and anisotropic fitting (eq. 12).
     const auto t_refine = Clock::now();
     UniformBspline safe(q, dt);
-    const ControlPoints V = safe.derivative_points(1), A = safe.derivative_points(2), J = safe.derivative_points(3);
-    const double rv = V.cwiseAbs().maxCoeff() / o.max_vel, ra = A.cwiseAbs().maxCoeff() / o.max_acc,
-                 rj = J.cwiseAbs().maxCoeff() / o.max_jerk;
-    double ratio = std::max({rv, std::sqrt(ra), o.time_ratio_jerk ? std::cbrt(rj) : 0.0, 1.0});
+    const auto [rv, ra, rj] = limit_ratios(safe, o);
+    const double ratio = std::max({rv, std::sqrt(ra), o.time_ratio_jerk ? std::cbrt(rj) : 0.0, 1.0});
     const bool exceeded = rv > 1 + o.refine_tolerance || ra > 1 + o.refine_tolerance ||
                           (o.time_ratio_jerk && rj > 1 + o.refine_tolerance);
     r.trajectory = safe;
@@ -535,10 +522,7 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
       st.refine_s = since(t_refine);
       if (!refined_ok) {
         // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry exactly
-        // and divides velocity by the ratio and acceleration by its square, so the limits hold. It changes the
-        // boundary velocity and acceleration too, so it is exact only for a plan from rest to rest.
-        const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
-                             problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
+        // and divides velocity by the ratio and acceleration by its square, so the limits hold.
         if (!o.stretch_fallback || !at_rest)
           return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
         r.trajectory = UniformBspline(q, ratio * dt);
@@ -553,11 +537,8 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
   {
     UniformBspline& b = r.trajectory;
-    const double rv = b.derivative_points(1).cwiseAbs().maxCoeff() / o.max_vel;
-    const double ra = b.derivative_points(2).cwiseAbs().maxCoeff() / o.max_acc;
-    const double ratio = std::max({rv, std::sqrt(ra), 1.0});
-    const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
-                         problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
+    const LimitRatios lr = limit_ratios(b, o);
+    const double ratio = std::max({lr.vel, std::sqrt(lr.acc), 1.0});
     if (o.stretch_fallback && at_rest && ratio > 1 + o.feasibility_tolerance) {
       b.set_dt(b.dt() * ratio);
       st.stretch_fallback = true;
