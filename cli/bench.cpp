@@ -1,33 +1,60 @@
-// sarbench bench: many queries, several planners, every run recorded.
+// sarbench bench: run a suite (a file, the built-in Table II suite, or one world from flags); every run
+// is recorded, runs stream to a journal, shards and resumes join into one report.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
 #include <sstream>
 
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
-#include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/export.hpp"
 #include "sarbench/eval/provenance.hpp"
+#include "sarbench/eval/report.hpp"
+#include "sarbench/eval/suite.hpp"
+#include "sarbench/eval/sweep.hpp"
 
 namespace sarbench::cli {
 namespace {
 
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop.store(true);
+  std::signal(sig, SIG_DFL);  // a second signal ends the process at once
+}
+
 struct BenchArgs {
+  std::string suite;  // file, or builtin:NAME
+  bool print_suite = false;
+  // One-off runs (one world from flags).
   WorldOptions world;
-  std::string queries, planners = "astar,bidir_astar,dijkstra", output, ratio_baseline = "astar";
+  std::string queries, planners = "astar,bidir_astar,dijkstra", ratio_baseline;
   int map_id = -1;
   int random_queries = 0;
-  double min_distance_m = 0.0;
+  double min_distance_m = 0.0, max_distance_m = 1e300;
   int max_queries = -1;
   int query_stride = 1;
   std::vector<std::string> params;
-  eval::BenchmarkOptions opt;
-  bool no_progress = false;
-  std::string optimizer = "none", init = "frontend";
+  std::string optimizer = "none", init = "frontend", segment_search;
   int local_queries = 0;
   double query_length_m = 7.5, query_height_m = 1.0;
+  // Suite overrides and the run.
+  std::uint64_t seed = 1;
+  int trials = 1;
+  double time_limit_s = 10.0;
+  std::int64_t budget = -1;
+  double snap_m = 0.0;
+  bool save_paths = false;
+  int jobs = 1;
+  std::string shard, journal, output, table2;
+  bool resume = false, no_progress = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -39,19 +66,29 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-// Progress on stderr: a live line on a terminal, a plain line every 5 s otherwise.
+// Progress on stderr: a live line on a terminal, a plain line every 10 s otherwise.
 class Progress {
  public:
   explicit Progress(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0), t0_(Clock::now()) {}
-  void operator()(std::size_t done, std::size_t total) {
+  void operator()(const eval::SweepProgress& p) {
     if (!enabled_) return;
     const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
-    if (done < total && el - last_ < (tty_ ? 0.2 : 5.0)) return;
+    const bool last = p.done == p.total;
+    if (!last && el - last_ < (tty_ ? 0.2 : 10.0)) return;
+    if (last && printed_last_) return;
+    printed_last_ = last;
     last_ = el;
-    const double rate = el > 0 ? done / el : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    std::fprintf(stderr, "%sbench: %zu/%zu runs (%.1f %%), %.1f runs/s, ETA %.0f s%s", tty_ ? "\r" : "", done, total,
-                 100.0 * done / std::max<std::size_t>(1, total), rate, eta, tty_ ? (done == total ? "\n" : "") : "\n");
+    const std::size_t here = p.done - p.resumed;
+    const double rate = el > 0 ? static_cast<double>(here) / el : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0.0;
+    const int width = 24;
+    const int filled = p.total ? static_cast<int>(width * p.done / p.total) : width;
+    std::string bar = tty_ ? "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] " : "";
+    std::fprintf(stderr, "%sbench: %s%zu/%zu runs (%.1f %%%s), %s, %.1f runs/s, ETA %.0f s%s",
+                 tty_ ? "\r\033[K" : "", bar.c_str(), p.done, p.total,
+                 100.0 * static_cast<double>(p.done) / static_cast<double>(std::max<std::size_t>(1, p.total)),
+                 p.resumed ? (", " + std::to_string(p.resumed) + " resumed").c_str() : "", p.world.c_str(),
+                 rate, eta, tty_ && !last ? "" : "\n");
   }
 
  private:
@@ -59,136 +96,279 @@ class Progress {
   bool enabled_, tty_;
   Clock::time_point t0_;
   double last_ = -1e9;
+  bool printed_last_ = false;
 };
 
-void run_bench(BenchArgs& a) {
-  const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
-  log_warnings(w.report);
-  const maps::CollisionMap map(w.grid, a.world.inflation(), a.world.unknown_policy());
-  std::vector<eval::Query> queries;
-  nlohmann::json qinfo;
+eval::Suite suite_from_flags(const BenchArgs& a) {
+  eval::Suite s;
+  s.name = "bench";
+  eval::WorldSpec w = a.world.spec();
+  w.name = std::filesystem::path(w.source).filename().string();
+  w.inflation();  // validates --kernel and --unknown before anything runs
+  w.unknown_policy();
+  eval::QuerySpec& q = w.queries;
   if (!a.queries.empty()) {
-    queries = eval::load_queries(a.queries, w.grid.geometry(), a.map_id);
-    qinfo = {{"file", a.queries}, {"map_id", a.map_id}};
+    q.kind = eval::QuerySpec::Kind::kFile;
+    q.file = a.queries;
+    q.map_id = a.map_id;
   } else if (a.local_queries > 0) {
-    queries = eval::random_local_queries(map, a.local_queries, a.opt.seed, a.query_length_m, a.query_height_m);
-    qinfo = {{"local", a.local_queries}, {"seed", a.opt.seed}, {"length_m", a.query_length_m}, {"height_m", a.query_height_m}};
+    q.kind = eval::QuerySpec::Kind::kLocal;
+    q.count = a.local_queries;
+    q.length_m = a.query_length_m;
+    q.height_m = a.query_height_m;
   } else if (a.random_queries > 0) {
-    queries = eval::random_queries(map, a.random_queries, a.opt.seed, a.min_distance_m);
-    qinfo = {{"random", a.random_queries}, {"seed", a.opt.seed}, {"min_distance_m", a.min_distance_m}};
+    q.kind = eval::QuerySpec::Kind::kRandom;
+    q.count = a.random_queries;
+    q.min_distance_m = a.min_distance_m;
+    q.max_distance_m = a.max_distance_m;
   } else {
-    throw UsageError("bench", "give --queries FILE or --random-queries N");
+    throw UsageError("bench", "give --queries FILE, --random-queries N or --local-queries N with --world");
   }
-  std::vector<eval::Query> picked;
-  for (std::size_t i = 0; i < queries.size(); i += static_cast<std::size_t>(a.query_stride)) {
-    if (a.max_queries >= 0 && static_cast<int>(picked.size()) >= a.max_queries) break;
-    picked.push_back(queries[i]);
-  }
-  qinfo["count"] = picked.size();
-  qinfo["stride"] = a.query_stride;
+  q.stride = a.query_stride;
+  q.max = a.max_queries;
+  s.worlds.push_back(w);
   if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
-  a.opt.ego = a.optimizer == "ego";
-  a.opt.polynomial_init = a.init == "polynomial";
-  a.opt.raw_occupied = &w.grid.occupied_bits();
-  for (const std::string& name : split(a.planners)) {
-    eval::PlannerConfig c{name, name, {}};
-    for (const std::string& s : a.params)
-      if (s.rfind(name + ".", 0) == 0) c.settings.push_back(s);
-    a.opt.planners.push_back(c);
-  }
-  for (const std::string& s : a.params) {
-    const std::string prefix = s.substr(0, s.find('.'));
+  std::vector<std::string> ego_settings;
+  for (const std::string& p : a.params) {
+    const std::string prefix = p.substr(0, p.find('.'));
     if (prefix == "ego") {
-      if (!a.opt.ego) throw UsageError("--param " + s, "ego.* parameters need --optimizer ego");
-      a.opt.ego_settings.push_back(s);
-      continue;
+      if (a.optimizer != "ego") throw UsageError("--param " + p, "ego.* parameters need --optimizer ego");
+      ego_settings.push_back(p);
     }
-    bool used = false;
-    for (const auto& c : a.opt.planners) used = used || c.name == prefix;
-    if (!used) throw UsageError("--param " + s, "names no planner of --planners");
   }
-  const nlohmann::json configs = eval::planner_configs_json(a.opt);  // validates before running
-  Progress progress(!a.no_progress);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = eval::run_benchmark(map, picked, a.opt, [&](std::size_t d, std::size_t t) { progress(d, t); });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json report = {{"schema_version", 1},
-                           {"kind", "benchmark"},
-                           {"provenance", eval::provenance(process_argv())},
-                           {"world", world_json(w, &map, a.world)},
-                           {"queries", qinfo},
-                           {"options",
-                            {{"time_limit_s", a.opt.time_limit_s},
-                             {"expansion_budget", a.opt.expansion_budget},
-                             {"trials", a.opt.trials},
-                             {"jobs", a.opt.jobs},
-                             {"seed", a.opt.seed},
-                             {"snap_radius_m", a.opt.snap_radius_m},
-                             {"optimal_tolerance", a.opt.optimal_tolerance}}},
-                           {"planners", configs},
-                           {"optimizer", a.opt.ego ? nlohmann::json{{"name", "ego"}, {"init", a.init},
-                                                                    {"settings", a.opt.ego_settings},
-                                                                    {"segment_search", a.opt.polynomial_init ? "the configuration's planner" : (a.opt.segment_search.empty() ? "bidir_astar" : a.opt.segment_search)}}
-                                                   : nlohmann::json(nullptr)},
-                           {"wall_seconds", wall}};
-  report.update(eval::benchmark_results_json(runs, a.opt, a.ratio_baseline));
-  write_json(a.output, report);
+  for (const std::string& name : split(a.planners)) {
+    eval::PlannerConfig c;
+    c.name = c.label = name;
+    for (const std::string& p : a.params)
+      if (p.rfind(name + ".", 0) == 0) c.settings.push_back(p);
+    c.optimizer = a.optimizer;
+    if (c.ego()) {
+      c.init = a.init;
+      c.ego_settings = ego_settings;
+      c.segment_search = a.segment_search;
+    }
+    eval::validate_config(c);
+    s.configs.push_back(c);
+  }
+  for (const std::string& p : a.params) {
+    const std::string prefix = p.substr(0, p.find('.'));
+    bool used = prefix == "ego";
+    for (const auto& c : s.configs) used = used || c.name == prefix;
+    if (!used) throw UsageError("--param " + p, "names no planner of --planners");
+  }
+  if (!a.ratio_baseline.empty()) {
+    bool found = false;
+    for (const auto& c : s.configs) found = found || c.label == a.ratio_baseline;
+    if (!found) throw UsageError("--ratio-baseline", "'" + a.ratio_baseline + "' is not one of --planners");
+    for (const auto& c : s.configs)
+      if (c.label != a.ratio_baseline)
+        for (const char* m : {"time_s", "expansions", "length_m"})
+          s.ratios.push_back({c.label, a.ratio_baseline, m});
+  }
+  return s;
+}
+
+eval::Shard shard_of(const BenchArgs& a) {
+  if (!a.shard.empty()) return eval::parse_shard(a.shard, "--shard");
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (!id || !count) return {};
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  try {
+    const int i = std::stoi(id) - (min ? std::stoi(min) : 0);
+    return eval::parse_shard(std::to_string(i) + "/" + count, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
+  } catch (const std::logic_error&) {
+    throw UsageError("SLURM_ARRAY_TASK_ID", "expected integers in SLURM_ARRAY_TASK_ID/COUNT/MIN");
+  }
+}
+
+void log_summary(const nlohmann::json& report) {
   for (const auto& s : report["summary"]) {
-    if (s.contains("optimizer"))
-      spdlog::info("{} into EGO: {}/{} succeeded, median optimizer {:.3f} ms, median plan {:.3f} ms", s["planner"].get<std::string>(),
-                   s["solved"].get<std::int64_t>(), s["runs"].get<std::int64_t>(),
-                   1e3 * s["optimizer"]["time_s"]["median"].get<double>(), 1e3 * s["optimizer"]["plan_time_s"]["median"].get<double>());
-    spdlog::info("{}: {}/{} solved, median {:.3g} ms, median {} expansions{}", s["planner"].get<std::string>(),
-                 s["solved"].get<std::int64_t>(), s["runs"].get<std::int64_t>(),
-                 1e3 * s["time_s"]["median"].get<double>(), s["expansions"]["median"].get<double>(),
-                 s.contains("matched_reference")
-                     ? fmt::format(", {:.4f} matched the reference cost", s["matched_reference"].get<double>())
-                     : std::string());
+    const auto& m = s["metrics"];
+    const auto median_ms = [&](const char* k) {
+      return m.contains(k) && m[k]["median"].is_number()
+                 ? fmt::format("{:.3g} ms", 1e3 * m[k]["median"].get<double>())
+                 : std::string("-");
+    };
+    spdlog::info("{} / {}: {}/{} succeeded, median time {}{}{}", s["world"].get<std::string>(),
+                 s["config"].get<std::string>(), s["successes"].get<std::int64_t>(),
+                 s["runs"].get<std::int64_t>(), median_ms("time_s"),
+                 m.contains("front_end_time_s") && !s["optimizer"].is_null()
+                     ? ", front end " + median_ms("front_end_time_s")
+                     : "",
+                 s.contains("matched_reference") ? fmt::format(", {:.4f} matched the reference cost",
+                                                               s["matched_reference"].get<double>())
+                                                 : std::string());
   }
+}
+
+int run_bench(BenchArgs& a, CLI::App& cmd) {
+  const bool one_off = !a.world.world.empty();
+  if (one_off && !a.suite.empty()) throw UsageError("bench", "give a SUITE or --world, not both");
+  eval::Suite suite;
+  std::string suite_text;
+  if (one_off) {
+    suite = suite_from_flags(a);
+  } else if (a.suite.empty() || a.suite.rfind("builtin:", 0) == 0) {
+    const std::string name = a.suite.empty() ? "table2" : a.suite.substr(8);
+    suite_text = eval::builtin_suite_text(name);
+    suite = eval::builtin_suite(name);
+  } else {
+    suite = eval::load_suite_file(a.suite);
+  }
+  // Command-line overrides of the suite (one-off runs take them all from the flags).
+  if (one_off || cmd.count("--seed")) suite.seed = a.seed;
+  if (one_off || cmd.count("--trials")) suite.trials = a.trials;
+  if (one_off || cmd.count("--time-limit")) suite.run.time_limit_s = a.time_limit_s;
+  if (one_off || cmd.count("--budget")) suite.run.expansion_budget = a.budget;
+  if (one_off || cmd.count("--snap-radius")) suite.run.snap_radius_m = a.snap_m;
+  if (a.save_paths) suite.run.save_paths = true;
+  if (a.print_suite) {
+    write_output(a.output, suite_text.empty() ? eval::dump_report(eval::suite_json(suite)) : suite_text);
+    return kExitOk;
+  }
+  eval::SweepOptions so;
+  so.jobs = a.jobs;
+  so.shard = shard_of(a);
+  so.resume = a.resume;
+  const bool default_journal = a.journal.empty() && !a.output.empty() && a.output != "-";
+  so.journal_path = default_journal ? a.output + ".journal.jsonl" : a.journal;
+  if (a.resume && so.journal_path.empty())
+    throw UsageError("--resume", "needs --journal or -o (the journal is OUT.journal.jsonl)");
+  Progress progress(!a.no_progress);
+  so.progress = [&](const eval::SweepProgress& p) { progress(p); };
+  so.stop = &g_stop;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  const eval::SweepResult r = eval::run_sweep(suite, so);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (r.interrupted) {
+    throw Failure{130, "bench",
+                  "interrupted after " + std::to_string(r.runs.size()) + " of " +
+                      std::to_string(r.runs_in_shard) + " runs" +
+                      (so.journal_path.empty()
+                           ? " (no journal: give -o or --journal to resume)"
+                           : "; the journal " + so.journal_path + " is consistent: rerun with --resume")};
+  }
+  eval::ReportInputs in;
+  in.suite = eval::suite_json(suite);
+  in.fingerprint = eval::suite_fingerprint(suite);
+  in.worlds = r.worlds;
+  in.runs = r.runs;
+  in.runs_total = r.runs_total;
+  in.shards.push_back(so.shard);
+  in.provenance = eval::provenance(process_argv());
+  in.provenance["jobs"] = a.jobs;
+  in.wall_seconds = r.wall_seconds;
+  const nlohmann::json report = eval::build_report(std::move(in));
+  write_json(a.output, report);
+  if (!a.table2.empty()) {
+    write_output(a.table2, eval::table2_markdown(report));
+    const std::filesystem::path p(a.table2);
+    write_output(p.parent_path() / (p.stem().string() + ".csv"), eval::table2_csv(report));
+  }
+  if (default_journal) std::filesystem::remove(so.journal_path);  // the report holds every run now
+  log_summary(report);
+  return kExitOk;
 }
 
 }  // namespace
 
 void register_bench_command(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "Run many queries with several planners; every run is recorded");
-  cmd->add_option("--world", a->world.world, "World file or generator spec")->required();
-  cmd->add_option("--queries", a->queries, "Query file: MovingAI .3dscen (voxel coordinates, optimal costs) or CSV in metres");
-  cmd->add_option("--map-id", a->map_id, "forest_gen CSV: keep only the rows of this map_id (-1: all)")->capture_default_str();
-  cmd->add_option("--random-queries", a->random_queries, "Generate N random queries between free voxels");
-  cmd->add_option("--min-distance", a->min_distance_m, "Random queries: minimum start-goal distance, metres")
-      ->capture_default_str();
-  cmd->add_option("--max-queries", a->max_queries, "Use at most this many queries (-1: all)")->capture_default_str();
-  cmd->add_option("--query-stride", a->query_stride, "Use every k-th query of the file")
+  CLI::App* cmd = app.add_subcommand("bench",
+                                     "Run a benchmark suite (default: the built-in Table II suite) or one "
+                                     "world from flags; every run is recorded");
+  cmd->add_option("suite", a->suite, "Suite file (JSON, comments allowed; docs/suites.md) or builtin:table2");
+  cmd->add_flag("--print-suite", a->print_suite, "Print the suite (the built-in one as embedded) and exit");
+  cmd->add_option("--jobs", a->jobs, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--planners", a->planners, "Comma-separated planner names")->capture_default_str();
-  cmd->add_option("--param", a->params, "Planner parameter planner.name=value (repeatable)");
-  cmd->add_option("--jobs", a->opt.jobs, "Worker threads")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--time-limit", a->opt.time_limit_s, "Per-run wall-clock limit, seconds")->capture_default_str();
-  cmd->add_option("--budget", a->opt.expansion_budget, "Per-run expansion budget (-1: none)")->capture_default_str();
-  cmd->add_option("--trials", a->opt.trials, "Trials per query and planner")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", a->opt.seed, "Seed of the random queries and of every run's seed")->capture_default_str();
-  cmd->add_option("--snap-radius", a->opt.snap_radius_m, "Snap blocked endpoints within this radius, metres")
-      ->capture_default_str();
-  cmd->add_option("--ratio-baseline", a->ratio_baseline, "Planner the per-query ratios are computed against")
-      ->capture_default_str();
-  cmd->add_flag("--save-paths", a->opt.save_paths, "Keep every path in the report");
-  cmd->add_option("--optimizer", a->optimizer, "none, or ego: every front end's path into the EGO optimizer")
-      ->capture_default_str();
-  cmd->add_option("--init", a->init,
-                  "EGO initialisation: frontend (each planner's path) or polynomial (EGO's own; each planner is then "
-                  "the segment search)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"frontend", "polynomial"}));
-  cmd->add_option("--segment-search", a->opt.segment_search, "EGO segment search with --init frontend (default bidir_astar)");
-  cmd->add_option("--local-queries", a->local_queries, "Generate N local queries (EGO replanning): free start, goal --query-length away");
-  cmd->add_option("--query-length", a->query_length_m, "Local queries: start-goal distance, metres")->capture_default_str();
-  cmd->add_option("--query-height", a->query_height_m, "Local queries: height, metres")->capture_default_str();
-  cmd->add_flag("--no-progress", a->no_progress, "No progress lines on stderr");
-  add_world_options(*cmd, a->world, true);
+  cmd->add_option(
+      "--shard", a->shard,
+      "Run slice i/N of the run matrix (runs with index % N == i); default from SLURM_ARRAY_TASK_ID/COUNT");
+  cmd->add_option("--journal", a->journal,
+                  "Stream finished runs to this JSON Lines file (default with -o: OUT.journal.jsonl, removed "
+                  "when the report is written)");
+  cmd->add_flag("--resume", a->resume,
+                "Continue the journal of an interrupted sweep: completed runs are not repeated");
   cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically) instead of stdout");
-  cmd->callback([a] { run_bench(*a); });
+  cmd->add_option("--table2", a->table2,
+                  "Also write the Table II Markdown here (and the CSV beside it, .csv)");
+  cmd->add_flag("--no-progress", a->no_progress, "No progress on stderr");
+  cmd->add_option("--seed", a->seed,
+                  "Suite seed (random queries and every run's seed); overrides the suite's")
+      ->capture_default_str();
+  cmd->add_option("--trials", a->trials, "Trials per query and planner; overrides the suite's")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit", a->time_limit_s, "Per-run wall-clock limit, seconds; overrides the suite's")
+      ->capture_default_str();
+  cmd->add_option("--budget", a->budget, "Per-run expansion budget (-1: none); overrides the suite's")
+      ->capture_default_str();
+  cmd->add_option("--snap-radius", a->snap_m, "Snap blocked endpoints within this radius, metres")
+      ->capture_default_str();
+  cmd->add_flag("--save-paths", a->save_paths, "Keep every path in the report");
+  auto* one = "One-off runs (instead of a suite)";
+  cmd->add_option("--world", a->world.world,
+                  "World file or generator spec: run this one world with the flags below")
+      ->group(one);
+  cmd->add_option("--queries", a->queries,
+                  "Query file: MovingAI .3dscen (voxel coordinates, optimal costs) or CSV in metres")
+      ->group(one);
+  cmd->add_option("--map-id", a->map_id, "forest_gen CSV: keep only the rows of this map_id (-1: all)")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--random-queries", a->random_queries, "Generate N random queries between free voxels")
+      ->group(one);
+  cmd->add_option("--min-distance", a->min_distance_m, "Random queries: minimum start-goal distance, metres")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--max-distance", a->max_distance_m, "Random queries: maximum start-goal distance, metres")
+      ->group(one);
+  cmd->add_option("--local-queries", a->local_queries,
+                  "Generate N local queries (EGO replanning): free start, goal --query-length away")
+      ->group(one);
+  cmd->add_option("--query-length", a->query_length_m, "Local queries: start-goal distance, metres")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--query-height", a->query_height_m, "Local queries: height, metres")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--max-queries", a->max_queries, "Use at most this many queries (-1: all)")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--query-stride", a->query_stride, "Use every k-th query")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->group(one);
+  cmd->add_option("--planners", a->planners, "Comma-separated planner names")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--param", a->params,
+                  "Planner parameter planner.name=value, or ego.name=value (repeatable)")
+      ->group(one);
+  cmd->add_option("--ratio-baseline", a->ratio_baseline,
+                  "Also summarise every planner's per-query ratios to this one (time, expansions, length)")
+      ->group(one);
+  cmd->add_option("--optimizer", a->optimizer, "none, or ego: every front end's path into the EGO optimizer")
+      ->capture_default_str()
+      ->group(one);
+  cmd->add_option("--init", a->init,
+                  "EGO initialisation: frontend (each planner's path) or polynomial (EGO's own; each planner "
+                  "is then the segment search)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frontend", "polynomial"}))
+      ->group(one);
+  cmd->add_option("--segment-search", a->segment_search,
+                  "EGO segment search with --init frontend (default bidir_astar)")
+      ->group(one);
+  add_world_options(*cmd, a->world, true);
+  cmd->callback([a, cmd] {
+    const int rc = run_bench(*a, *cmd);
+    if (rc != kExitOk) throw Failure{rc, "bench", "failed"};
+  });
 }
 
 }  // namespace sarbench::cli

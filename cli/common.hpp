@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sarbench/eval/suite.hpp"
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps/io.hpp"
 
@@ -27,14 +28,11 @@ struct Failure {
 const std::vector<std::string>& process_argv();
 void set_process_argv(int argc, char** argv);
 
-/// A number when `text` is one, else the string (for echoing key=value parameters).
-nlohmann::json json_scalar(const std::string& text);
-
 /// Writes a report to `path` atomically, or to stdout when `path` is empty or "-".
 void write_output(const std::string& path, const std::string& text);
 void write_json(const std::string& path, const nlohmann::json& report);
 
-/// Options every command that loads a world shares.
+/// Options every command that loads a world shares (the command-line form of eval::WorldSpec).
 struct WorldOptions {
   std::string world;
   std::optional<double> resolution_m;
@@ -44,6 +42,7 @@ struct WorldOptions {
   std::string unknown = "free";
   double memory_budget_mib = 4096;
 
+  eval::WorldSpec spec() const;  ///< without queries
   maps::LoadOptions load_options() const;
   maps::InflationOptions inflation() const;
   maps::UnknownPolicy unknown_policy() const;
@@ -67,5 +66,7 @@ void register_planners_command(CLI::App& app);
 void register_plan_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 void register_detect_eval_command(CLI::App& app);
+void register_report_command(CLI::App& app);
+void register_gate_command(CLI::App& app);
 
 }  // namespace sarbench::cli

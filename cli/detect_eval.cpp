@@ -1,8 +1,8 @@
 // sarbench detect-eval: detector metrics on a labelled image set (COCO-exact so far).
 #include <spdlog/spdlog.h>
 
-#include <iostream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include "common.hpp"
@@ -41,12 +41,13 @@ void run_voc(const DetectEvalArgs& a) {
   nlohmann::json per_class = nlohmann::json::array();
   std::ostringstream os;
   for (const auto& c : r.classes) {
-    per_class.push_back({{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
+    per_class.push_back(
+        {{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
     os << " " << c.label << ": AP = " << std::fixed << std::setprecision(4) << c.ap << " (" << c.positives
        << " positives, " << c.detections << " detections)\n";
   }
-  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou << ", +1 pixel) = "
-     << std::fixed << std::setprecision(4) << r.map << "\n";
+  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou
+     << ", +1 pixel) = " << std::fixed << std::setprecision(4) << r.map << "\n";
   const nlohmann::json report = {{"schema_version", 1},
                                  {"kind", "detect_eval"},
                                  {"provenance", eval::provenance(process_argv())},
@@ -67,16 +68,22 @@ void run_detect_eval(const DetectEvalArgs& a) {
   const datasets::CocoGroundTruth gt = datasets::load_coco_ground_truth(a.gt);
   datasets::ResultsReport rep;
   const auto dets = datasets::load_coco_results(a.pred, gt, rep);
-  if (rep.unknown_image) spdlog::warn("{}: {} detections on images not in the ground truth were dropped", a.pred, rep.unknown_image);
-  if (rep.unknown_category) spdlog::warn("{}: {} detections of categories not in the ground truth are not evaluated", a.pred, rep.unknown_category);
+  if (rep.unknown_image)
+    spdlog::warn("{}: {} detections on images not in the ground truth were dropped", a.pred,
+                 rep.unknown_image);
+  if (rep.unknown_category)
+    spdlog::warn("{}: {} detections of categories not in the ground truth are not evaluated", a.pred,
+                 rep.unknown_category);
   datasets::CocoEvalOptions o;
   o.max_dets = a.max_dets;
   o.fix_zero_annotation_id = a.fix_zero_id;
   o.fix_stat0_max_dets = a.fix_stat0;
   const datasets::CocoEvalResult r = datasets::evaluate_coco(gt, dets, o);
   if (r.zero_annotation_id_seen && !a.fix_zero_id)
-    spdlog::warn("{}: an annotation has id 0; like pycocotools, its matches count as false positives "
-                 "(--fix-zero-annotation-id changes that)", a.gt);
+    spdlog::warn(
+        "{}: an annotation has id 0; like pycocotools, its matches count as false positives "
+        "(--fix-zero-annotation-id changes that)",
+        a.gt);
   nlohmann::json stats = nlohmann::json::object();
   for (int i = 0; i < 12; ++i) stats[datasets::coco_stat_names()[i]] = r.stats[i];
   nlohmann::json per_class = nlohmann::json::array();
@@ -88,16 +95,23 @@ void run_detect_eval(const DetectEvalArgs& a) {
                            {"kind", "detect_eval"},
                            {"provenance", eval::provenance(process_argv())},
                            {"metric", "coco"},
-                           {"ground_truth", {{"file", a.gt}, {"images", gt.image_ids.size()},
-                                             {"annotations", gt.annotations.size()},
-                                             {"categories", gt.category_ids.size()}}},
-                           {"predictions", {{"file", a.pred}, {"read", rep.read}, {"evaluated", dets.size()},
-                                            {"unknown_image", rep.unknown_image},
-                                            {"unknown_category", rep.unknown_category},
-                                            {"joined_by_file_name", rep.joined_by_file_name}}},
-                           {"options", {{"max_dets", a.max_dets}, {"iou_thresholds", r.iou_thresholds},
-                                        {"fix_zero_annotation_id", a.fix_zero_id},
-                                        {"fix_stat0_max_dets", a.fix_stat0}}},
+                           {"ground_truth",
+                            {{"file", a.gt},
+                             {"images", gt.image_ids.size()},
+                             {"annotations", gt.annotations.size()},
+                             {"categories", gt.category_ids.size()}}},
+                           {"predictions",
+                            {{"file", a.pred},
+                             {"read", rep.read},
+                             {"evaluated", dets.size()},
+                             {"unknown_image", rep.unknown_image},
+                             {"unknown_category", rep.unknown_category},
+                             {"joined_by_file_name", rep.joined_by_file_name}}},
+                           {"options",
+                            {{"max_dets", a.max_dets},
+                             {"iou_thresholds", r.iou_thresholds},
+                             {"fix_zero_annotation_id", a.fix_zero_id},
+                             {"fix_stat0_max_dets", a.fix_stat0}}},
                            {"stats", stats},
                            {"per_class", per_class}};
   // The readable summary goes to stdout; the JSON to -o (or stdout after the summary when -o is absent).
@@ -114,7 +128,8 @@ void run_detect_eval(const DetectEvalArgs& a) {
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area= small ]",
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium ]",
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area= large ]"};
-  for (int i = 0; i < 12; ++i) os << " " << labels[i] << " = " << std::fixed << std::setprecision(3) << r.stats[i] << "\n";
+  for (int i = 0; i < 12; ++i)
+    os << " " << labels[i] << " = " << std::fixed << std::setprecision(3) << r.stats[i] << "\n";
   emit(a.output, report, os.str());
 }
 
@@ -122,22 +137,29 @@ void run_detect_eval(const DetectEvalArgs& a) {
 
 void register_detect_eval_command(CLI::App& app) {
   auto a = std::make_shared<DetectEvalArgs>();
-  CLI::App* cmd = app.add_subcommand("detect-eval", "Evaluate detections against labels (COCO bbox metrics, equal to pycocotools)");
-  cmd->add_option("--gt", a->gt, "Ground truth: COCO json (coco), or a folder of 'class left top width height' txt (voc07, voc)")
+  CLI::App* cmd = app.add_subcommand(
+      "detect-eval", "Evaluate detections against labels (COCO bbox metrics, equal to pycocotools)");
+  cmd->add_option(
+         "--gt", a->gt,
+         "Ground truth: COCO json (coco), or a folder of 'class left top width height' txt (voc07, voc)")
       ->required();
-  cmd->add_option("--pred", a->pred,
-                  "Predictions: COCO results json (coco), or a folder of 'class confidence left top width height' txt")
+  cmd->add_option(
+         "--pred", a->pred,
+         "Predictions: COCO results json (coco), or a folder of 'class confidence left top width height' txt")
       ->required();
   cmd->add_option("--metric", a->metric,
-                  "coco (pycocotools-exact), voc07 (11-point AP) or voc (all-point AP, VOC2010+); VOC uses the +1 pixel IoU")
+                  "coco (pycocotools-exact), voc07 (11-point AP) or voc (all-point AP, VOC2010+); VOC uses "
+                  "the +1 pixel IoU")
       ->capture_default_str();
   cmd->add_option("--iou", a->iou, "VOC IoU threshold")->capture_default_str();
   cmd->add_option("--max-dets", a->max_dets, "maxDets values (pycocotools: 1 10 100)")->capture_default_str();
   cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
-                "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false positive)");
+                "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false "
+                "positive)");
   cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0,
                 "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
-  cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically); the summary then goes to stdout");
+  cmd->add_option("-o,--output", a->output,
+                  "Write the JSON report here (atomically); the summary then goes to stdout");
   cmd->callback([a] { run_detect_eval(*a); });
 }
 

@@ -24,11 +24,13 @@ int main(int argc, char** argv) {
   logger->set_pattern("sarbench: %l: %v");
   spdlog::set_default_logger(logger);
 
-  CLI::App app{"sarbench: benchmarks for the autonomy stack of a search-and-rescue UAV\n"
-               "(planners into the EGO optimizer, worlds, detectors). Exit codes: 0 ok, 1 job failed, 2 usage, 3 bad input."};
+  CLI::App app{
+      "sarbench: benchmarks for the autonomy stack of a search-and-rescue UAV\n"
+      "(planners into the EGO optimizer, worlds, detectors). Exit codes: 0 ok, 1 job failed, 2 usage, 3 bad "
+      "input."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("sarbench ") + sarbench::version() + " (git " + sarbench::git_commit() +
-                                        ", " + sarbench::build_type() + ")");
+  app.set_version_flag("--version", std::string("sarbench ") + sarbench::version() + " (git " +
+                                        sarbench::git_commit() + ", " + sarbench::build_type() + ")");
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "Log debug messages on stderr");
   app.add_flag("-q,--quiet", quiet, "Log only errors on stderr");
@@ -40,6 +42,8 @@ int main(int argc, char** argv) {
   register_plan_command(app);
   register_bench_command(app);
   register_detect_eval_command(app);
+  register_report_command(app);
+  register_gate_command(app);
 
   try {
     app.parse(argc, argv);
@@ -58,7 +62,8 @@ int main(int argc, char** argv) {
   } catch (const sarbench::InputError& e) {
     return fail(kExitInput, e.where(), e.what());
   } catch (const std::bad_alloc&) {
-    return fail(kExitInput, "memory", "out of memory (try a coarser --resolution or a smaller --memory-budget)");
+    return fail(kExitInput, "memory",
+                "out of memory (try a coarser --resolution or a smaller --memory-budget)");
   } catch (const std::exception& e) {
     return fail(kExitFailed, "internal", e.what());
   }

@@ -35,7 +35,8 @@ int run_plan_ego(const PlanArgs& a, const maps::LoadedWorld& w, const maps::Coll
   report["optimizer"] = {{"name", "ego"}, {"params", params}};
   report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
   write_json(a.output, report);
-  if (!r.success) throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
+  if (!r.success)
+    throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
   return kExitOk;
 }
 
@@ -46,7 +47,8 @@ int run_plan(const PlanArgs& a) {
     if (s.rfind("ego.", 0) != 0 && !planners::apply_setting(*planner, s))
       throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
   if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
-  if (a.optimizer == "none" && std::any_of(a.params.begin(), a.params.end(), [](const std::string& s) { return s.rfind("ego.", 0) == 0; }))
+  if (a.optimizer == "none" && std::any_of(a.params.begin(), a.params.end(),
+                                           [](const std::string& s) { return s.rfind("ego.", 0) == 0; }))
     throw UsageError("--param", "ego.* parameters need --optimizer ego");
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
   log_warnings(w.report);
@@ -59,16 +61,17 @@ int run_plan(const PlanArgs& a) {
   prob.seed = a.seed;
   planners::Termination term = planners::Termination::after_seconds(a.time_limit_s);
   if (a.budget >= 0) term.set_budget(a.budget);
-  eval::BenchmarkOptions bo;
-  std::vector<std::string> planner_params;
+  eval::PlannerConfig config;
+  config.name = config.label = a.planner;
   for (const std::string& s : a.params)
-    if (s.rfind("ego.", 0) != 0) planner_params.push_back(s);
-  bo.planners.push_back({a.planner, a.planner, planner_params});
+    if (s.rfind("ego.", 0) != 0) config.settings.push_back(s);
+  nlohmann::json planner_json = eval::config_json(config);
+  planner_json.erase("optimizer");  // recorded with its parameters under "optimizer" below
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "plan"},
                            {"provenance", eval::provenance(process_argv())},
                            {"world", world_json(w, &map, a.world)},
-                           {"planner", eval::planner_configs_json(bo)[0]},
+                           {"planner", planner_json},
                            {"problem",
                             {{"start", {start.x(), start.y(), start.z()}},
                              {"goal", {goal.x(), goal.y(), goal.z()}},
@@ -83,7 +86,8 @@ int run_plan(const PlanArgs& a) {
   const planners::PlanResult r = planner->solve(prob, term);
   report["result"] = eval::plan_result_json(r, true);
   write_json(a.output, report);
-  if (!r.solved()) throw Failure{kExitFailed, a.planner, std::string(planners::to_string(r.status)) + ": " + r.message};
+  if (!r.solved())
+    throw Failure{kExitFailed, a.planner, std::string(planners::to_string(r.status)) + ": " + r.message};
   return kExitOk;
 }
 
@@ -96,19 +100,24 @@ void register_plan_command(CLI::App& app) {
   cmd->add_option("--start", a->start, "Start x,y,z in metres")->required();
   cmd->add_option("--goal", a->goal, "Goal x,y,z in metres")->required();
   cmd->add_option("--planner", a->planner, "Planner name (see sarbench planners)")->capture_default_str();
-  cmd->add_option("--param", a->params, "Planner parameter planner.name=value (repeatable), e.g. astar.weight=1.5");
+  cmd->add_option("--param", a->params,
+                  "Planner parameter planner.name=value (repeatable), e.g. astar.weight=1.5");
   cmd->add_option("--time-limit", a->time_limit_s, "Wall-clock limit, seconds")->capture_default_str();
   cmd->add_option("--budget", a->budget, "Expansion budget (-1: none)")->capture_default_str();
-  cmd->add_option("--snap-radius", a->snap_m, "Move a blocked start/goal to the nearest free voxel within this, metres")
+  cmd->add_option("--snap-radius", a->snap_m,
+                  "Move a blocked start/goal to the nearest free voxel within this, metres")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed for randomised planners")->capture_default_str();
-  cmd->add_option("--optimizer", a->optimizer,
-                  "none, or ego: the front end's path into EGO's B-spline optimizer (parameters: --param ego.NAME=V; "
-                  "smoothness/feasibility = paper (default) or reference)")
+  cmd->add_option(
+         "--optimizer", a->optimizer,
+         "none, or ego: the front end's path into EGO's B-spline optimizer (parameters: --param ego.NAME=V; "
+         "smoothness/feasibility = paper (default) or reference)")
       ->capture_default_str();
   cmd->add_option("--segment-search", a->segment_search,
-                  "Grid search that resolves colliding segments in EGO: bidir_astar (paper, default), astar (EGO), dijkstra");
-  cmd->add_option("--init", a->init, "EGO initial trajectory: frontend (the planner's path) or polynomial (EGO's own)")
+                  "Grid search that resolves colliding segments in EGO: bidir_astar (paper, default), astar "
+                  "(EGO), dijkstra");
+  cmd->add_option("--init", a->init,
+                  "EGO initial trajectory: frontend (the planner's path) or polynomial (EGO's own)")
       ->capture_default_str()
       ->check(CLI::IsMember({"frontend", "polynomial"}));
   cmd->add_option("--sample-rate", a->sample_rate_hz, "Trajectory samples per second in the report (0: none)")

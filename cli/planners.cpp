@@ -8,7 +8,8 @@ namespace sarbench::cli {
 
 void register_planners_command(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
-  CLI::App* cmd = app.add_subcommand("planners", "List the planners, their capabilities and parameters (with defaults)");
+  CLI::App* cmd =
+      app.add_subcommand("planners", "List the planners, their capabilities and parameters (with defaults)");
   cmd->add_flag("--json", *json, "Print JSON instead of text");
   cmd->callback([json] {
     const auto& reg = planners::default_registry();
@@ -18,7 +19,8 @@ void register_planners_command(CLI::App& app) {
       const planners::PlannerSpec& s = p->spec();
       nlohmann::json params = nlohmann::json::array();
       for (const auto& info : p->params().all())
-        params.push_back({{"name", name + "." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
+        params.push_back(
+            {{"name", name + "." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
       out.push_back({{"name", name},
                      {"description", s.description},
                      {"optimal", s.optimal},
@@ -33,13 +35,14 @@ void register_planners_command(CLI::App& app) {
       return;
     }
     for (const auto& p : out) {
-      std::cout << p["name"].get<std::string>() << ": " << p["description"].get<std::string>() << "\n  capabilities:";
+      std::cout << p["name"].get<std::string>() << ": " << p["description"].get<std::string>()
+                << "\n  capabilities:";
       for (const char* cap : {"optimal", "bidirectional", "kinodynamic", "anytime", "sampling"})
         if (p[cap].get<bool>()) std::cout << " " << cap;
       std::cout << "\n";
       for (const auto& q : p["params"])
-        std::cout << "  --param " << q["name"].get<std::string>() << "=" << q["default"].get<std::string>() << "    "
-                  << q["doc"].get<std::string>() << "\n";
+        std::cout << "  --param " << q["name"].get<std::string>() << "=" << q["default"].get<std::string>()
+                  << "    " << q["doc"].get<std::string>() << "\n";
     }
   });
 }

@@ -5,6 +5,7 @@
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/provenance.hpp"
+#include "sarbench/eval/suite.hpp"
 #include "sarbench/maps/generators.hpp"
 #include "sarbench/maps/render.hpp"
 
@@ -53,8 +54,8 @@ void run_info(const InfoArgs& a) {
 void run_convert(const ConvertArgs& a) {
   const maps::LoadedWorld w = load(a.world);
   maps::save_world(w.grid, a.output);
-  spdlog::info("wrote {} ({} x {} x {} voxels)", a.output, w.grid.geometry().size.x(), w.grid.geometry().size.y(),
-               w.grid.geometry().size.z());
+  spdlog::info("wrote {} ({} x {} x {} voxels)", a.output, w.grid.geometry().size.x(),
+               w.grid.geometry().size.y(), w.grid.geometry().size.z());
 }
 
 void run_generate(const GenerateArgs& a) {
@@ -68,7 +69,7 @@ void run_generate(const GenerateArgs& a) {
   const maps::VoxelGrid grid = maps::generate_named(a.generator, kv, &effective);
   maps::save_world(grid, a.output);
   nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : effective) params[k] = json_scalar(v);
+  for (const auto& [k, v] : effective) params[k] = eval::json_scalar(v);
   const auto c = grid.counts();
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "world_generate"},
@@ -100,8 +101,10 @@ void register_world_commands(CLI::App& app) {
   world->require_subcommand(1);
 
   auto info = std::make_shared<InfoArgs>();
-  CLI::App* ci = world->add_subcommand("info", "Describe a world as JSON: geometry, voxel counts, inflation, load time, memory");
-  ci->add_option("world", info->world.world, "World file (.bt .ot .pcd .ply .3dmap) or generator spec (forest:seed=1)")
+  CLI::App* ci = world->add_subcommand(
+      "info", "Describe a world as JSON: geometry, voxel counts, inflation, load time, memory");
+  ci->add_option("world", info->world.world,
+                 "World file (.bt .ot .pcd .ply .3dmap) or generator spec (forest:seed=1)")
       ->required();
   add_world_options(*ci, info->world, true);
   ci->add_option("-o,--output", info->output, "Write the JSON here (atomically) instead of stdout");
@@ -110,12 +113,14 @@ void register_world_commands(CLI::App& app) {
   auto conv = std::make_shared<ConvertArgs>();
   CLI::App* cc = world->add_subcommand("convert", "Convert a world to .bt, .pcd or .3dmap");
   cc->add_option("input", conv->world.world, "World file or generator spec")->required();
-  cc->add_option("output", conv->output, "Output file; the format follows the extension (.bt .pcd .3dmap)")->required();
+  cc->add_option("output", conv->output, "Output file; the format follows the extension (.bt .pcd .3dmap)")
+      ->required();
   add_world_options(*cc, conv->world, false);
   cc->callback([conv] { run_convert(*conv); });
 
   auto gen = std::make_shared<GenerateArgs>();
-  CLI::App* cg = world->add_subcommand("generate", "Generate a seeded world (forest, perlin, maze) and write it");
+  CLI::App* cg =
+      world->add_subcommand("generate", "Generate a seeded world (forest, perlin, maze) and write it");
   cg->add_option("generator", gen->generator, "forest | perlin | maze")
       ->required()
       ->check(CLI::IsMember({"forest", "perlin", "maze"}));
@@ -127,7 +132,8 @@ void register_world_commands(CLI::App& app) {
   cg->callback([gen] { run_generate(*gen); });
 
   auto ren = std::make_shared<RenderArgs>();
-  CLI::App* cr = world->add_subcommand("render", "Render a horizontal slice (--z) or a top-down max projection as PNG");
+  CLI::App* cr =
+      world->add_subcommand("render", "Render a horizontal slice (--z) or a top-down max projection as PNG");
   cr->add_option("world", ren->world.world, "World file or generator spec")->required();
   cr->add_option("--z", ren->z, "Slice height in metres (default: top-down max projection)");
   cr->add_option("--width", ren->width, "Minimum image width in pixels")->capture_default_str();

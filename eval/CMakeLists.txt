@@ -4,8 +4,14 @@ sarbench_library(eval
     src/queries.cpp
     src/benchmark.cpp
     src/pipeline.cpp
+    src/stats.cpp
+    src/suite.cpp
+    src/sweep.cpp
+    src/report.cpp
+    src/export.cpp
+    src/gate.cpp
     ${CMAKE_BINARY_DIR}/generated/version_info.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
-  PRIVATE_DEPS TBB::tbb)
+  PRIVATE_DEPS TBB::tbb SQLite::SQLite3)
 add_dependencies(sarbench_eval sarbench_version_info)
 set_source_files_properties(${CMAKE_BINARY_DIR}/generated/version_info.cpp PROPERTIES GENERATED TRUE)

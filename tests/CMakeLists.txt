@@ -44,7 +44,14 @@ sarbench_test(eval_tests
   SOURCES
     eval/queries_test.cpp
     eval/benchmark_test.cpp
-  LIBS sarbench::eval)
+    eval/stats_test.cpp
+    eval/suite_test.cpp
+    eval/sweep_test.cpp
+    eval/report_test.cpp
+  LIBS sarbench::eval SQLite::SQLite3)
+# The sweep tests interrupt and resume the real binary.
+target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarbench>")
+add_dependencies(eval_tests sarbench)
 
 sarbench_test(datasets_tests
   SOURCES datasets/coco_test.cpp datasets/voc_test.cpp

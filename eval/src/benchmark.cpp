@@ -5,9 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <mutex>
 
@@ -20,108 +18,73 @@ namespace sarbench::eval {
 using planners::Planner;
 using planners::PlanResult;
 
-std::uint64_t run_seed(std::uint64_t seed, int query, const std::string& label, int trial) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the label
-  for (const unsigned char c : label) h = (h ^ c) * 1099511628211ULL;
-  return mix_seed(mix_seed(mix_seed(seed, static_cast<std::uint64_t>(query)), h), static_cast<std::uint64_t>(trial));
-}
-
 namespace {
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
 
 std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
   auto p = planners::default_registry().create(c.name);
   for (const std::string& s : c.settings)
     if (!planners::apply_setting(*p, s))
-      throw UsageError("--param " + s, "the prefix names another planner than '" + c.name + "'");
+      throw UsageError(c.label + ": " + s, "the prefix names another planner than '" + c.name + "'");
   return p;
 }
 
-nlohmann::json vec(const maps::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c) {
+  auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
+  apply_ego_settings(*e, c.ego_settings);
+  if (c.init == "polynomial")
+    e->params().set("segment_search", c.name, c.label + ": planner");
+  else if (!c.segment_search.empty())
+    e->params().set("segment_search", c.segment_search, c.label + ": segment_search");
+  return e;
+}
+
+nlohmann::json vec(const maps::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 }  // namespace
 
-std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::vector<Query>& queries,
-                                     const BenchmarkOptions& options, const ProgressFn& progress) {
-  for (const PlannerConfig& c : options.planners) make_planner(c);  // validate names and settings up front
-  const std::size_t np = options.planners.size(), nq = queries.size(), nt = static_cast<std::size_t>(options.trials);
-  const std::size_t total = nq * np * nt;
-  std::vector<RunRecord> runs(total);
-  struct PlannerSet {
-    std::vector<std::unique_ptr<Planner>> planners;
-    std::vector<std::unique_ptr<planners::trajopt::EgoOptimizer>> egos;
-  };
-  auto make_ego = [&](const PlannerConfig& c) {
-    auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
-    apply_ego_settings(*e, options.ego_settings);
-    if (options.polynomial_init)
-      e->params().set("segment_search", c.name, "--planners " + c.name);
-    else if (!options.segment_search.empty())
-      e->params().set("segment_search", options.segment_search, "--segment-search");
-    return e;
-  };
-  if (options.ego) {
-    if (!options.raw_occupied) throw UsageError("bench", "the EGO pipeline needs the raw occupancy");
-    for (const PlannerConfig& c : options.planners) make_ego(c);
+void validate_config(const PlannerConfig& c) {
+  if (c.optimizer != "none" && c.optimizer != "ego")
+    throw UsageError(c.label + ": optimizer", "expected none or ego, got '" + c.optimizer + "'");
+  if (c.init != "frontend" && c.init != "polynomial")
+    throw UsageError(c.label + ": init", "expected frontend or polynomial, got '" + c.init + "'");
+  if (!c.ego() && (!c.ego_settings.empty() || !c.segment_search.empty() || c.init != "frontend"))
+    throw UsageError(c.label, "optimizer settings (ego.*, segment_search, init) need optimizer ego");
+  make_planner(c);
+  if (c.ego()) make_ego(c);
+}
+
+nlohmann::json config_json(const PlannerConfig& c) {
+  const auto p = make_planner(c);
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : p->params().values()) params[k] = v;
+  nlohmann::json j = {{"label", c.label},
+                      {"planner", c.name},
+                      {"optimal", p->optimal_with_current_params()},
+                      {"params", params},
+                      {"optimizer", nullptr}};
+  if (c.ego()) {
+    const auto e = make_ego(c);
+    nlohmann::json ep = nlohmann::json::object();
+    for (const auto& [k, v] : e->params().values()) ep[k] = v;
+    j["optimizer"] = {{"name", "ego"}, {"init", c.init}, {"params", ep}};
   }
-  tbb::enumerable_thread_specific<PlannerSet> per_thread([&] {
-    PlannerSet s;
-    for (const PlannerConfig& c : options.planners) {
-      s.planners.push_back(make_planner(c));
-      if (options.ego) s.egos.push_back(make_ego(c));
-    }
-    return s;
-  });
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                            static_cast<std::size_t>(std::max(1, options.jobs)));
-  tbb::parallel_for(std::size_t{0}, total, [&](std::size_t i) {
-    const std::size_t q = i / (np * nt), p = (i / nt) % np, t = i % nt;
-    const PlannerConfig& cfg = options.planners[p];
-    RunRecord& rec = runs[i];
-    rec.index = i;
-    rec.query = static_cast<int>(q);
-    rec.planner = cfg.label.empty() ? cfg.name : cfg.label;
-    rec.trial = static_cast<int>(t);
-    rec.seed = run_seed(options.seed, rec.query, rec.planner, rec.trial);
-    rec.start = queries[q].start;
-    rec.goal = queries[q].goal;
-    rec.reference_cost = queries[q].reference_cost;
-    rec.reference_rounding = queries[q].reference_rounding;
-    planners::PlanningProblem prob;
-    prob.map = &map;
-    prob.start = queries[q].start;
-    prob.goal = queries[q].goal;
-    prob.snap_radius_m = options.snap_radius_m;
-    prob.seed = rec.seed;
-    planners::Termination term = planners::Termination::after_seconds(options.time_limit_s);
-    if (options.expansion_budget >= 0) term.set_budget(options.expansion_budget);
-    PlannerSet& set = per_thread.local();
-    if (options.ego) {
-      rec.pipeline = run_pipeline(options.polynomial_init ? nullptr : set.planners[p].get(), *set.egos[p], map,
-                                  *options.raw_occupied, queries[q].start, queries[q].goal, options.time_limit_s);
-      if (rec.pipeline->front) rec.result = *rec.pipeline->front;
-      rec.result.status = rec.pipeline->success ? planners::PlanStatus::kSolved : planners::PlanStatus::kError;
-      rec.result.message = rec.pipeline->status;
-      rec.result.wall_seconds = rec.pipeline->total_s;
-    } else {
-      rec.result = set.planners[p]->solve(prob, term);
-    }
-    if (!options.save_paths) {
-      rec.result.voxels.clear();
-      rec.result.voxels.shrink_to_fit();
-      rec.result.trajectory.clear();
-      rec.result.trajectory.shrink_to_fit();
-      rec.result.waypoints.clear();
-      rec.result.waypoints.shrink_to_fit();
-    }
-    const std::size_t d = ++done;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(d, total);
-    }
-  });
-  return runs;
+  return j;
+}
+
+std::uint64_t run_seed(std::uint64_t suite_seed, const std::string& world, int query,
+                       const std::string& label, int trial) {
+  std::uint64_t s = mix_seed(suite_seed, fnv1a(world));
+  s = mix_seed(s, static_cast<std::uint64_t>(query));
+  s = mix_seed(s, fnv1a(label));
+  return mix_seed(s, static_cast<std::uint64_t>(trial));
 }
 
 bool matches_reference(double cost, double reference, double rounding, double relative) {
@@ -162,174 +125,147 @@ nlohmann::json plan_result_json(const PlanResult& r, bool with_path) {
     }
     if (!r.trajectory.empty()) {
       nlohmann::json tr = nlohmann::json::array();
-      for (const auto& s : r.trajectory) tr.push_back({{"t", s.t}, {"p", vec(s.p)}, {"v", vec(s.v)}, {"a", vec(s.a)}});
+      for (const auto& s : r.trajectory)
+        tr.push_back({{"t", s.t}, {"p", vec(s.p)}, {"v", vec(s.v)}, {"a", vec(s.a)}});
       j["trajectory"] = tr;
     }
   }
   return j;
 }
 
-nlohmann::json planner_configs_json(const BenchmarkOptions& options) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const PlannerConfig& c : options.planners) {
-    const auto p = make_planner(c);
-    nlohmann::json params = nlohmann::json::object();
-    for (const auto& [k, v] : p->params().values()) params[k] = v;
-    out.push_back({{"label", c.label.empty() ? c.name : c.label},
-                   {"planner", c.name},
-                   {"optimal", p->optimal_with_current_params()},
-                   {"params", params}});
+nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
+                       planners::trajopt::EgoOptimizer* ego) {
+  const PlannerConfig& cfg = (*w.configs)[static_cast<std::size_t>(key.config)];
+  const Query& q = (*w.queries)[static_cast<std::size_t>(key.query)];
+  const std::uint64_t seed = run_seed(w.suite_seed, w.world, key.query, cfg.label, key.trial);
+  nlohmann::json rec = {{"run", key.index},    {"world", w.world},      {"query", key.query},
+                        {"config", cfg.label}, {"planner", cfg.name},   {"trial", key.trial},
+                        {"seed", seed},        {"start", vec(q.start)}, {"goal", vec(q.goal)}};
+  nlohmann::json metrics = nlohmann::json::object();
+  PlanResult front;
+  bool have_front = true;
+  if (ego) {
+    const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego, *w.map,
+                                           *w.raw_occupied, q.start, q.goal, w.options.time_limit_s);
+    have_front = pr.front.has_value();
+    if (have_front) front = *pr.front;
+    rec["status"] = pr.status;
+    rec["success"] = pr.success;
+    rec["message"] = pr.ego.message;
+    rec["optimizer"] = pipeline_json(pr, 0.0);
+    metrics["time_s"] = pr.total_s;
+    metrics["plan_time_s"] = pr.total_s;
+    if (have_front) metrics["front_end_time_s"] = pr.front_s;
+    if (pr.ran_optimizer) {
+      const auto& st = pr.ego.stats;
+      metrics["optimizer_time_s"] = st.total_s;
+      metrics["verification_time_s"] = pr.verification_s;
+      metrics["iterations"] = st.iterations;
+      metrics["evaluations"] = st.evaluations;
+      metrics["rebounds"] = st.rebounds;
+      metrics["restarts"] = st.restarts;
+      metrics["segment_expansions"] = st.segment_expansions;
+      if (pr.ego.trajectory.size() >= 4) {
+        const auto& m = pr.metrics;
+        const double vmax = ego->options().max_vel;
+        metrics["duration_s"] = m.duration_s;
+        metrics["trajectory_length_m"] = m.length_m;
+        metrics["mean_speed_mps"] = m.mean_speed_mps;
+        metrics["max_speed_mps"] = m.max_speed;
+        metrics["max_acc_mps2"] = m.max_acc;
+        metrics["integrated_squared_jerk"] = m.integrated_squared_jerk;
+        metrics["min_clearance_m"] = m.min_clearance_m;
+        // Mission figures of the paper's Table II (mission-reference.md): the vehicle waits for the first
+        // plan, then flies the trajectory; the kinematic time counts the flight as L / v_max.
+        metrics["mission_time_s"] = pr.total_s + m.duration_s;
+        metrics["kinematic_mission_time_s"] = pr.total_s + m.length_m / vmax;
+      }
+    }
+  } else {
+    planners::PlanningProblem prob;
+    prob.map = w.map;
+    prob.start = q.start;
+    prob.goal = q.goal;
+    prob.snap_radius_m = w.options.snap_radius_m;
+    prob.seed = seed;
+    planners::Termination term = planners::Termination::after_seconds(w.options.time_limit_s);
+    if (w.options.expansion_budget >= 0) term.set_budget(w.options.expansion_budget);
+    front = planner.solve(prob, term);
+    rec["status"] = planners::to_string(front.status);
+    rec["success"] = front.solved();
+    rec["message"] = front.message;
+    metrics["time_s"] = front.wall_seconds;
+    metrics["front_end_time_s"] = front.wall_seconds;
   }
-  return out;
+  if (have_front) {
+    if (!w.options.save_paths) {
+      front.voxels.clear();
+      front.trajectory.clear();
+      front.waypoints.clear();
+    }
+    rec["result"] = plan_result_json(front, w.options.save_paths);
+    metrics["expansions"] = front.counters.expansions;
+    metrics["generated"] = front.counters.generated;
+    metrics["reexpansions"] = front.counters.reexpansions;
+    metrics["peak_open"] = front.counters.peak_open;
+    metrics["peak_memory_bytes"] = front.counters.peak_memory_bytes;
+    if (front.solved()) {
+      metrics["cost"] = front.cost;
+      metrics["length_m"] = front.length_m;
+      if (front.trajectory_duration_s > 0) metrics["front_end_duration_s"] = front.trajectory_duration_s;
+    }
+    if (q.reference_cost) {
+      rec["reference_cost"] = *q.reference_cost;
+      if (front.solved()) {
+        metrics["relative_gap"] = (front.cost - *q.reference_cost) / std::max(*q.reference_cost, 1e-300);
+        rec["matches_reference"] = matches_reference(front.cost, *q.reference_cost, q.reference_rounding,
+                                                     w.options.optimal_tolerance);
+      }
+    }
+  }
+  rec["metrics"] = metrics;
+  return rec;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const BenchmarkOptions& options,
-                                      const std::string& ratio_baseline) {
-  nlohmann::json jr = nlohmann::json::array();
-  for (const RunRecord& r : runs) {
-    nlohmann::json j = {{"run", r.index},  {"query", r.query}, {"planner", r.planner},
-                        {"trial", r.trial}, {"seed", r.seed},   {"start", vec(r.start)},
-                        {"goal", vec(r.goal)}};
-    j.update(plan_result_json(r.result, options.save_paths));
-    if (r.pipeline) {
-      j["status"] = r.pipeline->status;
-      j["optimizer"] = pipeline_json(*r.pipeline, 0.0);
+std::size_t run_world(const WorldRuns& w, const std::vector<RunKey>& keys, int jobs,
+                      const std::function<void(nlohmann::json&&)>& done, const std::atomic<bool>* stop) {
+  const std::vector<PlannerConfig>& configs = *w.configs;
+  for (const PlannerConfig& c : configs) validate_config(c);
+  if (std::any_of(configs.begin(), configs.end(), [](const PlannerConfig& c) { return c.ego(); }) &&
+      !w.raw_occupied)
+    throw UsageError("bench", "the EGO pipeline needs the raw occupancy");
+  struct PlannerSet {
+    std::vector<std::unique_ptr<Planner>> planners;
+    std::vector<std::unique_ptr<planners::trajopt::EgoOptimizer>> egos;
+  };
+  tbb::enumerable_thread_specific<PlannerSet> per_thread([&] {
+    PlannerSet s;
+    for (const PlannerConfig& c : configs) {
+      s.planners.push_back(make_planner(c));
+      s.egos.push_back(c.ego() ? make_ego(c) : nullptr);
     }
-    if (r.reference_cost) {
-      j["reference_cost"] = *r.reference_cost;
-      if (r.result.solved()) {
-        const double gap = (r.result.cost - *r.reference_cost) / std::max(*r.reference_cost, 1e-300);
-        j["relative_gap"] = gap;
-        j["matches_reference"] =
-            matches_reference(r.result.cost, *r.reference_cost, r.reference_rounding, options.optimal_tolerance);
-      }
-    }
-    jr.push_back(j);
-  }
-  // Summaries per configuration, in configuration order.
-  nlohmann::json summary = nlohmann::json::array();
-  std::map<std::string, std::map<int, const RunRecord*>> by_label;  // label -> query -> first trial
-  for (const PlannerConfig& c : options.planners) {
-    const std::string label = c.label.empty() ? c.name : c.label;
-    std::vector<double> times, exps, solved_times;
-    std::int64_t n = 0, solved = 0, with_ref = 0, matched = 0, peak_memory = 0;
-    std::map<std::string, std::int64_t> statuses;
-    for (const RunRecord& r : runs) {
-      if (r.planner != label) continue;
-      ++n;
-      ++statuses[planners::to_string(r.result.status)];
-      if (r.trial == 0) by_label[label][r.query] = &r;
-      times.push_back(r.result.wall_seconds);
-      exps.push_back(static_cast<double>(r.result.counters.expansions));
-      peak_memory = std::max(peak_memory, r.result.counters.peak_memory_bytes);
-      if (r.result.solved()) {
-        ++solved;
-        solved_times.push_back(r.result.wall_seconds);
-      }
-      if (r.reference_cost) {
-        ++with_ref;
-        if (r.result.solved() &&
-            matches_reference(r.result.cost, *r.reference_cost, r.reference_rounding, options.optimal_tolerance))
-          ++matched;
-      }
-    }
-    double mean_t = 0;
-    for (const double t : times) mean_t += t;
-    nlohmann::json s = {{"planner", label},
-                        {"runs", n},
-                        {"solved", solved},
-                        {"success_rate", n ? double(solved) / double(n) : 0.0},
-                        {"statuses", statuses},
-                        {"time_s", {{"median", quantile(times, 0.5)}, {"p95", quantile(times, 0.95)}, {"mean", n ? mean_t / n : 0.0}}},
-                        {"expansions", {{"median", quantile(exps, 0.5)}, {"p95", quantile(exps, 0.95)}}}};
-    double total_exp = 0, total_t = 0;
-    for (std::size_t k = 0; k < times.size(); ++k) {
-      total_exp += exps[k];
-      total_t += times[k];
-    }
-    s["expansions_per_second"] = total_t > 0 ? total_exp / total_t : 0.0;
-    if (options.ego) {
-      std::vector<double> opt_t, tot_t, dur, speed, rebounds, evals, front_t;
-      std::int64_t free_full = 0, free_23 = 0, ran = 0, refined = 0;
-      std::map<std::string, std::int64_t> st;
-      for (const RunRecord& r : runs) {
-        if (r.planner != label || !r.pipeline) continue;
-        const PipelineResult& pr = *r.pipeline;
-        ++st[pr.status];
-        if (pr.front) front_t.push_back(pr.front_s);
-        if (!pr.ran_optimizer) continue;
-        ++ran;
-        opt_t.push_back(pr.ego.stats.total_s);
-        tot_t.push_back(pr.total_s);
-        rebounds.push_back(pr.ego.stats.rebounds);
-        evals.push_back(static_cast<double>(pr.ego.stats.evaluations));
-        refined += pr.ego.stats.refined;
-        if (pr.ego.ok()) {
-          free_full += pr.metrics.collision_free_full;
-          free_23 += pr.metrics.collision_free_two_thirds;
+    return s;
+  });
+  std::mutex mutex;
+  std::size_t count = 0;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(std::max(1, jobs)));
+  // One run per task (grain 1): runs take from microseconds to seconds.
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, keys.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (stop && stop->load()) return;
+          PlannerSet& set = per_thread.local();
+          const auto c = static_cast<std::size_t>(keys[i].config);
+          nlohmann::json rec = run_one(w, keys[i], *set.planners[c], set.egos[c].get());
+          std::lock_guard<std::mutex> lock(mutex);
+          ++count;
+          done(std::move(rec));
         }
-        if (pr.success) {
-          dur.push_back(pr.metrics.duration_s);
-          speed.push_back(pr.metrics.mean_speed_mps);
-        }
-      }
-      s["statuses"] = st;
-      s["optimizer"] = {{"runs", ran},
-                        {"time_s", {{"median", quantile(opt_t, 0.5)}, {"p95", quantile(opt_t, 0.95)}}},
-                        {"plan_time_s", {{"median", quantile(tot_t, 0.5)}, {"p95", quantile(tot_t, 0.95)}}},
-                        {"front_end_time_s_median", quantile(front_t, 0.5)},
-                        {"collision_free_full", free_full},
-                        {"collision_free_first_two_thirds", free_23},
-                        {"refined", refined},
-                        {"rebounds_median", quantile(rebounds, 0.5)},
-                        {"evaluations_median", quantile(evals, 0.5)},
-                        {"duration_s_median", quantile(dur, 0.5)},
-                        {"mean_speed_mps_median", quantile(speed, 0.5)}};
-    }
-    s["peak_memory_bytes_max"] = peak_memory;
-    if (with_ref) s["matched_reference"] = double(matched) / double(with_ref);
-    summary.push_back(s);
-  }
-  // Ratios to the baseline configuration, matched by query (runs solved by both).
-  nlohmann::json ratios = nlohmann::json::array();
-  if (by_label.count(ratio_baseline)) {
-    const auto& base = by_label[ratio_baseline];
-    for (const auto& [label, per_query] : by_label) {
-      if (label == ratio_baseline) continue;
-      std::vector<double> re, rt, rl;
-      double log_e = 0, log_t = 0;
-      for (const auto& [q, rec] : per_query) {
-        const auto it = base.find(q);
-        if (it == base.end() || !rec->result.solved() || !it->second->result.solved()) continue;
-        const double e = double(std::max<std::int64_t>(1, rec->result.counters.expansions)) /
-                         double(std::max<std::int64_t>(1, it->second->result.counters.expansions));
-        const double t = rec->result.wall_seconds / std::max(1e-12, it->second->result.wall_seconds);
-        re.push_back(e);
-        rt.push_back(t);
-        if (it->second->result.length_m > 0) rl.push_back(rec->result.length_m / it->second->result.length_m);
-        log_e += std::log(e);
-        log_t += std::log(t);
-      }
-      if (re.empty()) continue;
-      const double m = static_cast<double>(re.size());
-      ratios.push_back({{"planner", label},
-                        {"baseline", ratio_baseline},
-                        {"queries", re.size()},
-                        {"expansions_ratio", {{"median", quantile(re, 0.5)}, {"geometric_mean", std::exp(log_e / m)}}},
-                        {"time_ratio", {{"median", quantile(rt, 0.5)}, {"geometric_mean", std::exp(log_t / m)}}},
-                        {"length_ratio", {{"median", quantile(rl, 0.5)}, {"p95", quantile(rl, 0.95)}}}});
-    }
-  }
-  return {{"runs", jr}, {"summary", summary}, {"ratios", ratios}};
+      },
+      tbb::simple_partitioner());
+  return count;
 }
 
 }  // namespace sarbench::eval

@@ -49,10 +49,13 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   out.status = planners::trajopt::to_string(out.ego.status);
   const auto tv = std::chrono::steady_clock::now();
   if (out.ego.trajectory.size() >= 4) {
-    out.metrics = planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(), verify_dt_s);
+    out.metrics =
+        planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(), verify_dt_s);
     if (out.ego.ok()) {
-      if (!out.metrics.collision_free_full) out.status = "collides";
-      else if (!out.metrics.feasible) out.status = "infeasible";
+      if (!out.metrics.collision_free_full)
+        out.status = "collides";
+      else if (!out.metrics.feasible)
+        out.status = "infeasible";
       out.success = out.metrics.collision_free_full && out.metrics.feasible;
     }
   }
@@ -70,7 +73,9 @@ void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<
 }
 
 namespace {
-nlohmann::json v3(const maps::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json v3(const maps::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 }  // namespace
 
 nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
@@ -131,9 +136,16 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
     nlohmann::json samples = nlohmann::json::array();
     const double T = b.duration();
     for (double t = 0; t <= T + 1e-12; t += 1.0 / rate)
-      samples.push_back({{"t", t}, {"p", v3(b.position(t))}, {"v", v3(b.velocity(t))}, {"a", v3(b.acceleration(t))},
+      samples.push_back({{"t", t},
+                         {"p", v3(b.position(t))},
+                         {"v", v3(b.velocity(t))},
+                         {"a", v3(b.acceleration(t))},
                          {"j", v3(b.jerk(t))}});
-    j["trajectory"] = {{"degree", 3}, {"knot_span_s", b.dt()}, {"duration_s", T}, {"control_points", cps}, {"samples", samples}};
+    j["trajectory"] = {{"degree", 3},
+                       {"knot_span_s", b.dt()},
+                       {"duration_s", T},
+                       {"control_points", cps},
+                       {"samples", samples}};
   }
   return j;
 }

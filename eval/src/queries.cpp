@@ -21,7 +21,8 @@ std::vector<Query> load_3dscen(const std::string& path, const maps::GridGeometry
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1) {
-      if (line.rfind("version", 0) != 0) throw InputError(at_line(path, 1), "expected 'version 1' (.3dscen header)");
+      if (line.rfind("version", 0) != 0)
+        throw InputError(at_line(path, 1), "expected 'version 1' (.3dscen header)");
       continue;
     }
     if (n == 2 || line.find_first_not_of(" \t") == std::string::npos) continue;  // the map name
@@ -78,9 +79,10 @@ std::vector<Query> load_csv(const std::string& path, int map_id) {
     }
     const std::size_t expect = forest_gen ? 8 : 6;
     if (f.size() != expect)
-      throw InputError(at_line(path, n), "expected " + std::to_string(expect) + " columns (" +
-                                             (forest_gen ? "trial,map_id,sx,sy,sz,gx,gy,gz" : "sx,sy,sz,gx,gy,gz") +
-                                             "), got " + std::to_string(f.size()));
+      throw InputError(at_line(path, n),
+                       "expected " + std::to_string(expect) + " columns (" +
+                           (forest_gen ? "trial,map_id,sx,sy,sz,gx,gy,gz" : "sx,sy,sz,gx,gy,gz") + "), got " +
+                           std::to_string(f.size()));
     const std::size_t o = forest_gen ? 2 : 0;
     if (forest_gen && map_id >= 0 && static_cast<int>(f[1]) != map_id) continue;
     Query q;
@@ -100,7 +102,8 @@ std::vector<Query> load_queries(const std::string& path, const maps::GridGeometr
   throw InputError(path, "unknown query file format (expected .3dscen or .csv)");
 }
 
-std::vector<Query> random_queries(const maps::CollisionMap& map, int count, std::uint64_t seed, double min_distance_m) {
+std::vector<Query> random_queries(const maps::CollisionMap& map, int count, std::uint64_t seed,
+                                  double min_distance_m, double max_distance_m) {
   const maps::GridGeometry& g = map.geometry();
   Rng rng(seed);
   std::vector<Query> out;
@@ -111,19 +114,23 @@ std::vector<Query> random_queries(const maps::CollisionMap& map, int count, std:
       const maps::Index3 a = g.unlinear(static_cast<std::int64_t>(rng.below(total)));
       const maps::Index3 b = g.unlinear(static_cast<std::int64_t>(rng.below(total)));
       if (map.blocked(a) || map.blocked(b)) continue;
-      if ((g.center(a) - g.center(b)).norm() < min_distance_m) continue;
+      const double d = (g.center(a) - g.center(b)).norm();
+      if (d < min_distance_m || d > max_distance_m) continue;
       out.push_back(Query{g.center(a), g.center(b), std::nullopt, 0});
       ok = true;
     }
     if (!ok)
-      throw InputError("--random-queries", "could not find free start/goal pairs at least " +
-                                               std::to_string(min_distance_m) + " m apart");
+      throw InputError("--random-queries",
+                       "could not find free start/goal pairs at least " + std::to_string(min_distance_m) +
+                           " m apart" +
+                           (max_distance_m < 1e300 ? " and at most " + std::to_string(max_distance_m) + " m"
+                                                   : std::string()));
   }
   return out;
 }
 
-std::vector<Query> random_local_queries(const maps::CollisionMap& map, int count, std::uint64_t seed, double length_m,
-                                        double z_m) {
+std::vector<Query> random_local_queries(const maps::CollisionMap& map, int count, std::uint64_t seed,
+                                        double length_m, double z_m) {
   const maps::GridGeometry& g = map.geometry();
   const maps::Vec3 lo = g.origin, hi = g.max_corner();
   Rng rng(seed);

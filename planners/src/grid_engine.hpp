@@ -24,7 +24,9 @@ constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kSqrt3 = 1.7320508075688772;
 
 /// Bit of neighbourhood cell (dx, dy, dz) in {-1, 0, 1}^3.
-constexpr int nbit(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+constexpr int nbit(int dx, int dy, int dz) {
+  return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+}
 
 struct Move {
   int dx, dy, dz;
@@ -41,7 +43,8 @@ std::vector<Move> make_moves(int connectivity, bool corner_cutting, double resol
 class MoveTable {
  public:
   const std::vector<Move>& get(int connectivity, bool corner_cutting, double resolution) {
-    if (moves_.empty() || connectivity != connectivity_ || corner_cutting != corner_cutting_ || resolution != resolution_) {
+    if (moves_.empty() || connectivity != connectivity_ || corner_cutting != corner_cutting_ ||
+        resolution != resolution_) {
       moves_ = make_moves(connectivity, corner_cutting, resolution);
       connectivity_ = connectivity;
       corner_cutting_ = corner_cutting;
@@ -101,7 +104,8 @@ class NodeStore {
   };
 
   void reset(const GridGeometry& g) {
-    const Index3 nb((g.size.x() + kMask) >> kShift, (g.size.y() + kMask) >> kShift, (g.size.z() + kMask) >> kShift);
+    const Index3 nb((g.size.x() + kMask) >> kShift, (g.size.y() + kMask) >> kShift,
+                    (g.size.z() + kMask) >> kShift);
     if (nb != blocks_dim_) {
       blocks_dim_ = nb;
       table_.assign(static_cast<std::size_t>(nb.x()) * nb.y() * nb.z(), 0);
@@ -120,14 +124,16 @@ class NodeStore {
   Node node(std::uint32_t slot) {
     const Block& b = block_of(slot);
     const int l = local_of(slot);
-    return Node{b.g[l], b.x0 + (l & kMask), b.y0 + ((l >> kShift) & kMask), b.z0 + (l >> (2 * kShift)), b.parent[l],
-                b.state[l]};
+    return Node{b.g[l],      b.x0 + (l & kMask), b.y0 + ((l >> kShift) & kMask), b.z0 + (l >> (2 * kShift)),
+                b.parent[l], b.state[l]};
   }
 
   /// Slot of (x, y, z) if its block was touched, else -1.
   std::int64_t find(int x, int y, int z) const {
     const std::uint32_t b = table_[block_index(x, y, z)];
-    return b == 0 ? -1 : static_cast<std::int64_t>(((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z)));
+    return b == 0 ? -1
+                  : static_cast<std::int64_t>(((b - 1) << kLocalBits) |
+                                              static_cast<std::uint32_t>(local(x, y, z)));
   }
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
   std::uint32_t touch(int x, int y, int z) {
@@ -136,10 +142,14 @@ class NodeStore {
     if (b == 0) b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
     return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
   }
-  static int local(int x, int y, int z) { return (x & kMask) | ((y & kMask) << kShift) | ((z & kMask) << (2 * kShift)); }
+  static int local(int x, int y, int z) {
+    return (x & kMask) | ((y & kMask) << kShift) | ((z & kMask) << (2 * kShift));
+  }
+  /// What this search needs: the block table, the blocks it touched and their list. Sizes, not
+  /// capacities, so the figure does not depend on the searches this store served before.
   std::int64_t memory_bytes() const {
-    return static_cast<std::int64_t>(table_.capacity() * sizeof(std::uint32_t) + used_ * sizeof(Block) +
-                                     touched_.capacity() * sizeof(std::uint32_t));
+    return static_cast<std::int64_t>(table_.size() * sizeof(std::uint32_t) + used_ * sizeof(Block) +
+                                     touched_.size() * sizeof(std::uint32_t));
   }
 
  private:
@@ -215,10 +225,11 @@ class OpenList {
     }
     heap_[i] = last;
   }
-  std::int64_t memory_bytes() const { return static_cast<std::int64_t>(heap_.capacity() * sizeof(OpenEntry)); }
 
  private:
-  static bool less(const OpenEntry& a, const OpenEntry& b) { return a.f < b.f || (a.f == b.f && a.tie < b.tie); }
+  static bool less(const OpenEntry& a, const OpenEntry& b) {
+    return a.f < b.f || (a.f == b.f && a.tie < b.tie);
+  }
   std::vector<OpenEntry> heap_;
 };
 
@@ -253,11 +264,6 @@ class RadixHeap {
     std::pop_heap(buckets_[0].begin(), buckets_[0].end(), tie_greater);
     buckets_[0].pop_back();
     --size_;
-  }
-  std::int64_t memory_bytes() const {
-    std::size_t n = 0;
-    for (const auto& b : buckets_) n += b.capacity();
-    return static_cast<std::int64_t>(n * sizeof(OpenEntry));
   }
 
  private:
@@ -320,7 +326,8 @@ class SearchSide {
     peak_open_ = 0;
     // Offsets of each move inside a block, for nodes whose neighbours all lie in their own block.
     offsets_.clear();
-    for (const Move& m : *c.moves) offsets_.push_back(m.dx + m.dy * NodeStore::kSide + m.dz * NodeStore::kSide * NodeStore::kSide);
+    for (const Move& m : *c.moves)
+      offsets_.push_back(m.dx + m.dy * NodeStore::kSide + m.dz * NodeStore::kSide * NodeStore::kSide);
     const std::uint32_t slot = store_.touch(source.x(), source.y(), source.z());
     store_.g(slot) = 0.0;
     store_.parent(slot) = kNoParent;
@@ -447,13 +454,17 @@ class SearchSide {
   std::int64_t reexpansions() const { return reexpansions_; }
   std::int64_t peak_open() const { return peak_open_; }
   std::size_t open_size() const { return open_.size(); }
-  std::int64_t memory_bytes() const { return store_.memory_bytes() + open_.memory_bytes(); }
+  /// Node storage plus the open list at its peak (entries, not retained capacity): deterministic.
+  std::int64_t memory_bytes() const {
+    return store_.memory_bytes() + peak_open_ * static_cast<std::int64_t>(sizeof(OpenEntry));
+  }
 
  private:
   void push(std::uint32_t slot, double g, double hv) {
     open_.push(OpenEntry{g + cfg_.weight * hv, static_cast<float>(cfg_.high_g ? -g : g), slot});
     ++generated_;
-    if (static_cast<std::int64_t>(open_.size()) > peak_open_) peak_open_ = static_cast<std::int64_t>(open_.size());
+    if (static_cast<std::int64_t>(open_.size()) > peak_open_)
+      peak_open_ = static_cast<std::int64_t>(open_.size());
   }
 
   Config cfg_;

@@ -72,7 +72,8 @@ std::vector<double> obvp_time_roots(double rho, double c3, double c2, double c1)
 double obvp_cost(const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1, double rho, double max_vel,
                  double* optimal_time) {
   const Vec3 dp = p1 - p0;
-  const double c1 = -36 * dp.dot(dp), c2 = 24 * (v0 + v1).dot(dp), c3 = -4 * (v0.dot(v0) + v0.dot(v1) + v1.dot(v1));
+  const double c1 = -36 * dp.dot(dp), c2 = 24 * (v0 + v1).dot(dp),
+               c3 = -4 * (v0.dot(v0) + v0.dot(v1) + v1.dot(v1));
   const double t_bar = dp.lpNorm<Eigen::Infinity>() / (0.5 * max_vel);
   std::vector<double> ts = obvp_time_roots(rho, c3, c2, c1);
   ts.push_back(t_bar);
@@ -117,7 +118,8 @@ struct KinodynamicAStarPlanner::Impl {
 
 KinodynamicAStarPlanner::KinodynamicAStarPlanner() : impl_(std::make_unique<Impl>()) {
   spec_.name = "kino_astar";
-  spec_.description = "Fast-Planner's kinodynamic A* (hybrid (p, v) search, OBVP heuristic, one-shot goal connection)";
+  spec_.description =
+      "Fast-Planner's kinodynamic A* (hybrid (p, v) search, OBVP heuristic, one-shot goal connection)";
   spec_.optimal = false;
   spec_.kinodynamic = true;
   KinodynamicOptions& o = options_;
@@ -130,8 +132,10 @@ KinodynamicAStarPlanner::KinodynamicAStarPlanner() : impl_(std::make_unique<Impl
   params_.declare_double("w_time", &o.w_time, "time weight rho", 0, 1e6);
   params_.declare_double("lambda_heu", &o.lambda_heu, "heuristic weight", 0, 1e3);
   params_.declare_double("tie_breaker", &o.tie_breaker, "OBVP cost factor minus one", 0, 10);
-  params_.declare_double("horizon", &o.horizon_m, "stop with a partial path this far from the start, m (0: none)", 0, 1e6);
-  params_.declare_double("goal_tolerance", &o.goal_tolerance_m, "one-shot attempts within this box of the goal, m", 0, 100);
+  params_.declare_double("horizon", &o.horizon_m,
+                         "stop with a partial path this far from the start, m (0: none)", 0, 1e6);
+  params_.declare_double("goal_tolerance", &o.goal_tolerance_m,
+                         "one-shot attempts within this box of the goal, m", 0, 100);
   params_.declare_double("resolution", &o.resolution_m, "node voxel size, m (0: the map's)", 0, 10);
   params_.declare_int("check_num", &o.check_num, "collision samples per primitive", 1, 1000);
   params_.declare_bool("dense_check", &o.dense_check, "also check chords between half-voxel samples exactly");
@@ -224,7 +228,9 @@ PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const 
         if (vmax > o.max_vel_mps + 1e-9) return false;
       }
     }
-    const int n = std::max(o.shot_checks, o.dense_check ? static_cast<int>(std::ceil((goal - p).norm() / (0.25 * geo.resolution))) : 0);
+    const int n = std::max(
+        o.shot_checks,
+        o.dense_check ? static_cast<int>(std::ceil((goal - p).norm() / (0.25 * geo.resolution))) : 0);
     Vec3 prev = p;
     for (int k = 1; k <= n; ++k) {
       const double t = T * k / n;
@@ -245,131 +251,132 @@ PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const 
   // As in Fast-Planner's replanning: first search keeping the start acceleration for the first
   // expansion; if that finds nothing, search again with the full input set from the start.
   for (int attempt = 0; attempt < 2 && terminal < 0 && r.message.empty(); ++attempt) {
-  const bool init_search = attempt == 0;
-  nodes.clear();
-  index.clear();
-  std::priority_queue<KEntry> open;
-  nodes.push_back(KNode{start, problem.start_velocity});
-  nodes[0].g = 0.0;
-  index[key_of(start)] = 0;
-  double t_goal = 0;
-  open.push({heuristic(start, problem.start_velocity, &t_goal), 0.0, 0});
-  ++r.counters.generated;
-  const int steps = o.acc_steps;
-  const double tol = o.goal_tolerance_m;
+    const bool init_search = attempt == 0;
+    nodes.clear();
+    index.clear();
+    std::priority_queue<KEntry> open;
+    nodes.push_back(KNode{start, problem.start_velocity});
+    nodes[0].g = 0.0;
+    index[key_of(start)] = 0;
+    double t_goal = 0;
+    open.push({heuristic(start, problem.start_velocity, &t_goal), 0.0, 0});
+    ++r.counters.generated;
+    const int steps = o.acc_steps;
+    const double tol = o.goal_tolerance_m;
 
-  while (!open.empty()) {
-    if (expansions >= termination.budget()) {
-      r.status = PlanStatus::kBudgetExhausted;
-      r.message = "expansion budget exhausted after " + std::to_string(expansions) + " expansions";
-      break;
-    }
-    if ((expansions & 63) == 0 && termination.check(expansions) == StopReason::kDeadline) {
-      r.status = PlanStatus::kTimeout;
-      r.message = "deadline reached after " + std::to_string(expansions) + " expansions";
-      break;
-    }
-    const KEntry e = open.top();
-    open.pop();
-    KNode& cur = nodes[e.node];
-    if (cur.closed || e.g > cur.g) continue;  // stale entry (lazy re-push)
-    cur.closed = true;
-    ++expansions;
-    const Vec3 cp = cur.p, cv = cur.v;
-    const double cg = cur.g;
-    const int cid = e.node;
-    if (((cp - goal).array().abs() <= tol).all()) {
-      double T;
-      obvp_cost(cp, cv, goal, problem.goal_velocity, o.w_time, o.max_vel_mps, &T);
-      // The reference tries the OBVP time only; with limits enforced, longer times often satisfy them.
-      bool ok = false;
-      for (const double scale : {1.0, 1.25, 1.5, 2.0, 3.0}) {
-        if (scale > 1.0 && !o.enforce_shot_limits) break;
-        if ((ok = try_shot(cp, cv, T * scale))) break;
-      }
-      if (ok) {
-        terminal = cid;
-        reached = true;
+    while (!open.empty()) {
+      if (expansions >= termination.budget()) {
+        r.status = PlanStatus::kBudgetExhausted;
+        r.message = "expansion budget exhausted after " + std::to_string(expansions) + " expansions";
         break;
       }
-    }
-    if (o.horizon_m > 0 && (cp - start).norm() >= o.horizon_m) {
-      terminal = cid;
-      break;
-    }
-    // Inputs and durations: the first expansion keeps the start acceleration over init_durations durations.
-    std::vector<std::pair<Vec3, double>> inputs;
-    if (cid == 0 && init_search) {
-      for (int k = 1; k <= o.init_durations; ++k)
-        inputs.emplace_back(problem.start_acceleration, o.init_max_tau_s * k / o.init_durations);
-    } else {
-      for (int ix = -steps; ix <= steps; ++ix)
-        for (int iy = -steps; iy <= steps; ++iy)
-          for (int iz = -steps; iz <= steps; ++iz)
-            inputs.emplace_back(Vec3(ix, iy, iz) * (o.max_acc_mps2 / steps), o.max_tau_s);
-    }
-    const std::uint64_t cur_key = key_of(cp);
-    std::unordered_map<std::uint64_t, std::pair<double, std::size_t>> best_child;  // voxel -> (f, slot)
-    struct Child {
-      Vec3 p, v, u;
-      double tau, g, f;
-      std::uint64_t key;
-    };
-    std::vector<Child> children;
-    for (const auto& [u, tau] : inputs) {
-      Vec3 p2, v2;
-      transit(cp, cv, u, tau, p2, v2);
-      if (!geo.contains(p2)) continue;
-      const std::uint64_t k2 = key_of(p2);
-      if (k2 == cur_key) continue;
-      const auto it = index.find(k2);
-      if (it != index.end() && nodes[it->second].closed) continue;
-      if (v2.cwiseAbs().maxCoeff() > o.max_vel_mps + 1e-9) continue;
-      if (!primitive_free(cp, cv, u, tau)) continue;
-      const double g2 = cg + (u.squaredNorm() + o.w_time) * tau;
-      const double f2 = g2 + heuristic(p2, v2, nullptr);
-      const auto b = best_child.find(k2);
-      if (b == best_child.end()) {
-        best_child[k2] = {f2, children.size()};
-        children.push_back({p2, v2, u, tau, g2, f2, k2});
-      } else if (f2 < b->second.first) {
-        b->second.first = f2;
-        children[b->second.second] = {p2, v2, u, tau, g2, f2, k2};
+      if ((expansions & 63) == 0 && termination.check(expansions) == StopReason::kDeadline) {
+        r.status = PlanStatus::kTimeout;
+        r.message = "deadline reached after " + std::to_string(expansions) + " expansions";
+        break;
       }
-    }
-    for (const Child& c : children) {
-      const auto it = index.find(c.key);
-      int id;
-      if (it == index.end()) {
-        if (static_cast<int>(nodes.size()) >= o.max_nodes) {
-          r.status = PlanStatus::kBudgetExhausted;
-          r.message = "node pool of " + std::to_string(o.max_nodes) + " nodes exhausted (max_nodes)";
+      const KEntry e = open.top();
+      open.pop();
+      KNode& cur = nodes[e.node];
+      if (cur.closed || e.g > cur.g) continue;  // stale entry (lazy re-push)
+      cur.closed = true;
+      ++expansions;
+      const Vec3 cp = cur.p, cv = cur.v;
+      const double cg = cur.g;
+      const int cid = e.node;
+      if (((cp - goal).array().abs() <= tol).all()) {
+        double T;
+        obvp_cost(cp, cv, goal, problem.goal_velocity, o.w_time, o.max_vel_mps, &T);
+        // The reference tries the OBVP time only; with limits enforced, longer times often satisfy them.
+        bool ok = false;
+        for (const double scale : {1.0, 1.25, 1.5, 2.0, 3.0}) {
+          if (scale > 1.0 && !o.enforce_shot_limits) break;
+          if ((ok = try_shot(cp, cv, T * scale))) break;
+        }
+        if (ok) {
+          terminal = cid;
+          reached = true;
           break;
         }
-        id = static_cast<int>(nodes.size());
-        nodes.push_back(KNode{});
-        index[c.key] = id;
-      } else {
-        id = it->second;
-        if (c.g >= nodes[id].g) continue;
       }
-      KNode& n = nodes[id];
-      n.p = c.p;
-      n.v = c.v;
-      n.u = c.u;
-      n.tau = c.tau;
-      n.g = c.g;
-      n.parent = cid;
-      open.push({c.f, c.g, id});
-      ++r.counters.generated;
+      if (o.horizon_m > 0 && (cp - start).norm() >= o.horizon_m) {
+        terminal = cid;
+        break;
+      }
+      // Inputs and durations: the first expansion keeps the start acceleration over init_durations durations.
+      std::vector<std::pair<Vec3, double>> inputs;
+      if (cid == 0 && init_search) {
+        for (int k = 1; k <= o.init_durations; ++k)
+          inputs.emplace_back(problem.start_acceleration, o.init_max_tau_s * k / o.init_durations);
+      } else {
+        for (int ix = -steps; ix <= steps; ++ix)
+          for (int iy = -steps; iy <= steps; ++iy)
+            for (int iz = -steps; iz <= steps; ++iz)
+              inputs.emplace_back(Vec3(ix, iy, iz) * (o.max_acc_mps2 / steps), o.max_tau_s);
+      }
+      const std::uint64_t cur_key = key_of(cp);
+      std::unordered_map<std::uint64_t, std::pair<double, std::size_t>> best_child;  // voxel -> (f, slot)
+      struct Child {
+        Vec3 p, v, u;
+        double tau, g, f;
+        std::uint64_t key;
+      };
+      std::vector<Child> children;
+      for (const auto& [u, tau] : inputs) {
+        Vec3 p2, v2;
+        transit(cp, cv, u, tau, p2, v2);
+        if (!geo.contains(p2)) continue;
+        const std::uint64_t k2 = key_of(p2);
+        if (k2 == cur_key) continue;
+        const auto it = index.find(k2);
+        if (it != index.end() && nodes[it->second].closed) continue;
+        if (v2.cwiseAbs().maxCoeff() > o.max_vel_mps + 1e-9) continue;
+        if (!primitive_free(cp, cv, u, tau)) continue;
+        const double g2 = cg + (u.squaredNorm() + o.w_time) * tau;
+        const double f2 = g2 + heuristic(p2, v2, nullptr);
+        const auto b = best_child.find(k2);
+        if (b == best_child.end()) {
+          best_child[k2] = {f2, children.size()};
+          children.push_back({p2, v2, u, tau, g2, f2, k2});
+        } else if (f2 < b->second.first) {
+          b->second.first = f2;
+          children[b->second.second] = {p2, v2, u, tau, g2, f2, k2};
+        }
+      }
+      for (const Child& c : children) {
+        const auto it = index.find(c.key);
+        int id;
+        if (it == index.end()) {
+          if (static_cast<int>(nodes.size()) >= o.max_nodes) {
+            r.status = PlanStatus::kBudgetExhausted;
+            r.message = "node pool of " + std::to_string(o.max_nodes) + " nodes exhausted (max_nodes)";
+            break;
+          }
+          id = static_cast<int>(nodes.size());
+          nodes.push_back(KNode{});
+          index[c.key] = id;
+        } else {
+          id = it->second;
+          if (c.g >= nodes[id].g) continue;
+        }
+        KNode& n = nodes[id];
+        n.p = c.p;
+        n.v = c.v;
+        n.u = c.u;
+        n.tau = c.tau;
+        n.g = c.g;
+        n.parent = cid;
+        open.push({c.f, c.g, id});
+        ++r.counters.generated;
+      }
+      r.counters.peak_open =
+          std::max<std::int64_t>(r.counters.peak_open, static_cast<std::int64_t>(open.size()));
+      if (r.status == PlanStatus::kBudgetExhausted) break;
     }
-    r.counters.peak_open = std::max<std::int64_t>(r.counters.peak_open, static_cast<std::int64_t>(open.size()));
-    if (r.status == PlanStatus::kBudgetExhausted) break;
-  }
   }
   r.counters.expansions = expansions;
-  r.counters.peak_memory_bytes =
-      static_cast<std::int64_t>(nodes.capacity() * sizeof(KNode) + index.size() * 32 + r.counters.peak_open * sizeof(KEntry));
+  r.counters.peak_memory_bytes = static_cast<std::int64_t>(nodes.size() * sizeof(KNode) + index.size() * 32 +
+                                                           r.counters.peak_open * sizeof(KEntry));
   if (terminal < 0) {
     if (r.message.empty()) {
       r.status = PlanStatus::kNoPath;
@@ -383,7 +390,9 @@ PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const 
   std::reverse(chain.begin(), chain.end());
   const double dt = o.sample_dt_s;
   double t_total = 0;
-  auto add = [&](double t, const Vec3& p, const Vec3& v, const Vec3& a) { r.trajectory.push_back({t, p, v, a}); };
+  auto add = [&](double t, const Vec3& p, const Vec3& v, const Vec3& a) {
+    r.trajectory.push_back({t, p, v, a});
+  };
   for (std::size_t k = 1; k < chain.size(); ++k) {
     const KNode& par = nodes[chain[k - 1]];
     const KNode& n = nodes[chain[k]];
@@ -396,8 +405,8 @@ PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const 
   }
   if (reached) {
     for (double t = 0; t < shot.T - 1e-12; t += dt) {
-      add(t_total + t, ((shot.a * t + shot.b) * t + shot.c) * t + shot.d, (3 * shot.a * t + 2 * shot.b) * t + shot.c,
-          6 * shot.a * t + 2 * shot.b);
+      add(t_total + t, ((shot.a * t + shot.b) * t + shot.c) * t + shot.d,
+          (3 * shot.a * t + 2 * shot.b) * t + shot.c, 6 * shot.a * t + 2 * shot.b);
     }
     t_total += shot.T;
     add(t_total, goal, problem.goal_velocity, 6 * shot.a * shot.T + 2 * shot.b);
@@ -413,7 +422,8 @@ PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const 
     r.status = PlanStatus::kSolved;
   } else {
     r.status = PlanStatus::kApproximate;
-    r.message = "reached the planning horizon of " + std::to_string(o.horizon_m) + " m before the goal (partial path)";
+    r.message = "reached the planning horizon of " + std::to_string(o.horizon_m) +
+                " m before the goal (partial path)";
   }
   return finish();
 }

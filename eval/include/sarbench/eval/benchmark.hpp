@@ -1,9 +1,10 @@
 #pragma once
-// The benchmark runner: every (query, planner configuration, trial) is one run; every run is recorded,
-// failures included (style lesson 10). Runs execute on worker threads (oneTBB); each run owns its
-// planner state and its seed is derived from (seed, query, configuration, trial), so results do not
-// depend on the thread count or order. Only timings differ between runs.
+// One benchmark run and its record. A run is (world, query, planner configuration, trial); every run is
+// recorded, failures included (style lesson 10). Runs execute on worker threads (oneTBB); each run owns
+// its planner and optimizer state, and its seed is derived from (suite seed, world, query, configuration,
+// trial), so results do not depend on the thread count or order: only timings differ.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -18,73 +19,78 @@
 
 namespace sarbench::eval {
 
+/// A planner configuration: a front end, its parameters, and optionally the EGO optimizer after it.
 struct PlannerConfig {
-  std::string name;                   ///< registry name
-  std::string label;                  ///< name in reports (defaults to name)
+  std::string name;                   ///< registry name of the front end
+  std::string label;                  ///< name in reports (unique within a suite)
   std::vector<std::string> settings;  ///< "name.param=value"
-};
-
-struct BenchmarkOptions {
-  std::vector<PlannerConfig> planners;
-  double time_limit_s = 10.0;  ///< per run
-  std::int64_t expansion_budget = -1;  ///< per run; -1 = none
-  int trials = 1;
-  int jobs = 1;
-  std::uint64_t seed = 1;
-  double snap_radius_m = 0.0;
-  double optimal_tolerance = 1e-9;  ///< relative cost gap under which a run matches the reference cost
-                                    ///< (or the reference's printed rounding, whichever is larger)
-  bool save_paths = false;
-  /// Front end into the EGO optimizer (`--optimizer ego`).
-  bool ego = false;
-  /// EGO's polynomial initialisation: each configuration's planner is then the segment search.
-  bool polynomial_init = false;
+  std::string optimizer = "none";     ///< none, or ego
+  /// EGO initialisation: frontend (the front end's path) or polynomial (EGO's own; the front end is then
+  /// the segment search).
+  std::string init = "frontend";
   std::vector<std::string> ego_settings;  ///< "ego.name=value"
   std::string segment_search;             ///< empty: the optimizer's default (bidir_astar)
-  const maps::BitGrid* raw_occupied = nullptr;  ///< uninflated occupancy for clearance (required with ego)
+
+  bool ego() const { return optimizer == "ego"; }
 };
 
-struct RunRecord {
-  std::size_t index = 0;
-  int query = 0;
-  std::string planner;  ///< label
-  int trial = 0;
-  std::uint64_t seed = 0;
-  maps::Vec3 start = maps::Vec3::Zero(), goal = maps::Vec3::Zero();  ///< the query's endpoints
-  planners::PlanResult result;
-  std::optional<PipelineResult> pipeline;  ///< with BenchmarkOptions::ego
-  std::optional<double> reference_cost;
-  double reference_rounding = 0.0;
+/// Per-run limits and checks.
+struct RunOptions {
+  double time_limit_s = 10.0;
+  std::int64_t expansion_budget = -1;  ///< -1: none
+  double snap_radius_m = 0.0;
+  /// Relative cost gap under which a run matches the reference cost (or the reference's printed
+  /// rounding, whichever is larger).
+  double optimal_tolerance = 1e-9;
+  bool save_paths = false;
 };
+
+/// Where a run sits in the run matrix.
+struct RunKey {
+  std::size_t index = 0;  ///< global index in the suite's run matrix
+  int query = 0;
+  int config = 0;
+  int trial = 0;
+};
+
+/// Validates a configuration (planner name, parameters, optimizer settings); throws UsageError.
+void validate_config(const PlannerConfig& c);
+
+/// {label, planner, optimal, params{...}, optimizer{name, init, segment_search, params{...}} or null}.
+nlohmann::json config_json(const PlannerConfig& c);
+
+/// The seed of one run.
+std::uint64_t run_seed(std::uint64_t suite_seed, const std::string& world, int query,
+                       const std::string& label, int trial);
 
 /// True if a solved cost matches the reference: within `relative` of it, or within the reference's
 /// printed rounding.
 bool matches_reference(double cost, double reference, double rounding, double relative);
 
-/// Progress callback: (runs done, runs total).
-using ProgressFn = std::function<void(std::size_t, std::size_t)>;
-
-/// Runs the matrix. Throws UsageError for unknown planners or parameters (before any run starts).
-std::vector<RunRecord> run_benchmark(const maps::CollisionMap& map, const std::vector<Query>& queries,
-                                     const BenchmarkOptions& options, const ProgressFn& progress = {});
-
-/// The seed of one run.
-std::uint64_t run_seed(std::uint64_t seed, int query, const std::string& label, int trial);
-
 /// JSON of one plan result (paths only with `with_path`).
 nlohmann::json plan_result_json(const planners::PlanResult& r, bool with_path);
 
-/// Effective parameters of each configuration: [{label, planner, optimal, params{...}}].
-nlohmann::json planner_configs_json(const BenchmarkOptions& options);
+/// What a world's runs need.
+struct WorldRuns {
+  std::string world;  ///< the world's name in the suite
+  const maps::CollisionMap* map = nullptr;
+  const maps::BitGrid* raw_occupied = nullptr;  ///< uninflated occupancy (clearance, with the optimizer)
+  const std::vector<Query>* queries = nullptr;
+  const std::vector<PlannerConfig>* configs = nullptr;
+  RunOptions options;
+  std::uint64_t suite_seed = 1;
+};
 
-/// Runs and summaries: {"runs": [...], "summary": [...], "ratios": [...]}.
-/// Summary per configuration: runs, solved, success_rate, time (median, p95, mean), expansions
-/// (median), matched_reference (fraction of runs with a reference cost that matched it).
-/// Ratios: per query, configuration / baseline in expansions and wall time; medians and geometric means.
-nlohmann::json benchmark_results_json(const std::vector<RunRecord>& runs, const BenchmarkOptions& options,
-                                      const std::string& ratio_baseline);
+/// Runs `keys` of one world on `jobs` threads; `done` receives each run's record (called under a lock,
+/// in completion order). Stops starting new runs once `stop` is set. Returns the number of runs done.
+std::size_t run_world(const WorldRuns& w, const std::vector<RunKey>& keys, int jobs,
+                      const std::function<void(nlohmann::json&&)>& done,
+                      const std::atomic<bool>* stop = nullptr);
 
-/// Median and quantiles (linear interpolation) of a sample; NaN for an empty sample.
-double quantile(std::vector<double> v, double q);
+/// Runs one key and returns its record: {run, world, query, config, planner, trial, seed, start, goal,
+/// status, success, message, metrics{...}, result{...}, optimizer{...} (with EGO), reference_cost,
+/// relative_gap, matches_reference}. `metrics` is the flat numeric view summaries are built from.
+nlohmann::json run_one(const WorldRuns& w, const RunKey& key, planners::Planner& planner,
+                       planners::trajopt::EgoOptimizer* ego);
 
 }  // namespace sarbench::eval

@@ -27,8 +27,9 @@ struct PipelineResult {
 /// Runs `front` (nullptr: EGO's polynomial initialisation) and the optimizer from start to goal at rest,
 /// then verifies the trajectory every `verify_dt_s` seconds.
 PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
-                            const maps::CollisionMap& map, const maps::BitGrid& raw_occupied, const maps::Vec3& start,
-                            const maps::Vec3& goal, double time_limit_s, double verify_dt_s = 0.01);
+                            const maps::CollisionMap& map, const maps::BitGrid& raw_occupied,
+                            const maps::Vec3& start, const maps::Vec3& goal, double time_limit_s,
+                            double verify_dt_s = 0.01);
 
 /// Applies the "ego.name=value" entries of `settings` (others are skipped); UsageError for bad ones.
 void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& settings);

@@ -1,0 +1,108 @@
+#pragma once
+// Benchmark suites: worlds, queries, planner configurations, trials, budgets and seeds in one JSON file
+// (comments allowed), parsed strictly (unknown keys and wrong types are errors naming the field). The
+// format is documented in docs/suites.md; `builtin_suite("table2")` is the suite embedded in the binary.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/queries.hpp"
+#include "sarbench/maps/collision_map.hpp"
+#include "sarbench/maps/io.hpp"
+
+namespace sarbench::eval {
+
+/// Where a world's queries come from.
+struct QuerySpec {
+  enum class Kind { kFile, kRandom, kLocal } kind = Kind::kRandom;
+  std::string file;  ///< kFile: .3dscen or .csv
+  int map_id = -1;   ///< kFile, forest_gen CSV: keep this map_id only (-1: all)
+  int count = 10;    ///< kRandom, kLocal
+  double min_distance_m = 0.0, max_distance_m = 1e300;  ///< kRandom
+  double length_m = 7.5, height_m = 1.0;                ///< kLocal
+  std::optional<std::uint64_t> seed;                    ///< kRandom, kLocal; default: the suite seed
+  int stride = 1;                                       ///< every k-th query
+  int max = -1;                                         ///< at most this many (-1: all)
+};
+
+struct WorldSpec {
+  std::string name;    ///< unique within the suite
+  std::string source;  ///< a world file or a generator spec
+  std::optional<double> resolution_m;
+  double margin_m = 0.5;
+  double inflate_m = 0.0;
+  std::string kernel = "cube";
+  std::string unknown = "free";
+  double memory_budget_mib = 4096;
+  QuerySpec queries;
+
+  maps::LoadOptions load_options() const;
+  maps::InflationOptions inflation() const;    ///< throws UsageError for a bad kernel
+  maps::UnknownPolicy unknown_policy() const;  ///< throws UsageError for a bad policy
+};
+
+/// A ratio summarised in reports: metric of `numerator` / metric of `denominator`, per query.
+struct RatioSpec {
+  std::string numerator, denominator, metric;
+};
+
+struct Suite {
+  std::string name = "custom";
+  std::string description;
+  std::uint64_t seed = 1;
+  int trials = 1;
+  RunOptions run;
+  std::vector<WorldSpec> worlds;
+  std::vector<PlannerConfig> configs;
+  std::vector<RatioSpec>
+      ratios;  ///< always also: every configuration against the first, in time_s and expansions
+};
+
+/// Parses a suite; `where` prefixes errors (the file name). Relative world and query paths are resolved
+/// against `base_dir`, and ${VAR} is replaced by the environment variable VAR. Throws InputError.
+Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir = "");
+
+/// Reads and parses a suite file (JSON with // and /* */ comments).
+Suite load_suite_file(const std::string& path);
+
+/// Names of the suites embedded in the binary, and their JSON text.
+std::vector<std::string> builtin_suite_names();
+std::string builtin_suite_text(const std::string& name);  ///< throws UsageError for an unknown name
+Suite builtin_suite(const std::string& name);
+
+/// The effective suite as JSON (every default written out): recorded in reports and journals.
+nlohmann::json suite_json(const Suite& s);
+
+/// A stable fingerprint of the effective suite (hex FNV-1a of suite_json's compact dump): journals and
+/// shards of one sweep must share it.
+std::string suite_fingerprint(const Suite& s);
+
+/// A loaded world: the grid, its collision map, and the world's report block.
+struct LoadedSuiteWorld {
+  maps::LoadedWorld world;
+  std::unique_ptr<maps::CollisionMap> map;
+  nlohmann::json info;
+};
+LoadedSuiteWorld load_suite_world(const WorldSpec& spec);
+
+/// The queries of a loaded world (stride and max applied).
+std::vector<Query> make_queries(const WorldSpec& spec, const maps::CollisionMap& map,
+                                std::uint64_t suite_seed);
+
+/// The number of queries `make_queries` will return, without loading the world (reads a query file).
+std::size_t count_queries(const WorldSpec& spec);
+
+/// The world part of a report: geometry, counts, inflation, policy, load statistics, warnings.
+nlohmann::json world_json(const maps::LoadedWorld& w, const maps::CollisionMap* map, double inflate_m,
+                          const std::string& kernel, const std::string& unknown);
+
+/// A number when `text` is one, else the string.
+nlohmann::json json_scalar(const std::string& text);
+
+}  // namespace sarbench::eval

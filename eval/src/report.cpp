@@ -1,0 +1,322 @@
+#include "sarbench/eval/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/core/rng.hpp"
+#include "sarbench/eval/stats.hpp"
+
+namespace sarbench::eval {
+
+namespace {
+
+constexpr const char* kPooled = "*";
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+nlohmann::json interval(const std::pair<double, double>& p) {
+  return {p.first, p.second};
+}
+
+nlohmann::json sample_json(const std::vector<double>& v, std::uint64_t seed) {
+  const SampleSummary s = summarize_sample(v, seed);
+  return {{"n", s.n},       {"median", s.median}, {"p5", s.p5},   {"p95", s.p95},
+          {"mean", s.mean}, {"min", s.min},       {"max", s.max}, {"median_ci95", interval(s.median_ci95)}};
+}
+
+std::vector<std::string> world_names(const nlohmann::json& suite) {
+  std::vector<std::string> out;
+  for (const auto& w : suite["worlds"]) out.push_back(w["name"].get<std::string>());
+  return out;
+}
+
+std::vector<std::string> config_labels(const nlohmann::json& suite) {
+  std::vector<std::string> out;
+  for (const auto& c : suite["planners"]) out.push_back(c["label"].get<std::string>());
+  return out;
+}
+
+std::uint64_t stat_seed(const nlohmann::json& suite, const std::string& what) {
+  return mix_seed(suite["seed"].get<std::uint64_t>(), fnv1a(what));
+}
+
+}  // namespace
+
+bool is_timing_key(const std::string& k) {
+  return k == "time_s" || k == "times_s" || ends_with(k, "_time_s") || ends_with(k, "seconds") ||
+         ends_with(k, "per_second") || k == "peak_rss_bytes";
+}
+
+nlohmann::json summarize_runs(const nlohmann::json& suite, const std::vector<nlohmann::json>& runs) {
+  const std::vector<std::string> worlds = world_names(suite), labels = config_labels(suite);
+  std::vector<std::string> groups = worlds;
+  if (worlds.size() > 1) groups.push_back(kPooled);
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& world : groups) {
+    for (std::size_t ci = 0; ci < labels.size(); ++ci) {
+      const std::string& label = labels[ci];
+      std::int64_t n = 0, ok = 0, with_ref = 0, matched = 0;
+      std::map<std::string, std::int64_t> statuses;
+      std::map<std::string, std::vector<double>> metrics;
+      for (const auto& r : runs) {
+        if (r["config"] != label || (world != kPooled && r["world"] != world)) continue;
+        ++n;
+        ++statuses[r["status"].get<std::string>()];
+        if (r.contains("reference_cost")) {
+          ++with_ref;
+          matched += r.value("matches_reference", false);
+        }
+        if (!r["success"].get<bool>()) continue;
+        ++ok;
+        for (const auto& [k, v] : r["metrics"].items())
+          if (v.is_number()) metrics[k].push_back(v.get<double>());
+      }
+      nlohmann::json m = nlohmann::json::object();
+      for (const auto& [k, v] : metrics)
+        m[k] = sample_json(v, stat_seed(suite, world + "/" + label + "/" + k));
+      const auto& cfg = suite["planners"][ci];
+      nlohmann::json s = {
+          {"world", world},
+          {"config", label},
+          {"planner", cfg["planner"]},
+          {"optimizer", cfg["optimizer"].is_null() ? nlohmann::json(nullptr) : cfg["optimizer"]["name"]},
+          {"runs", n},
+          {"successes", ok},
+          {"success_rate", n ? double(ok) / double(n) : 0.0},
+          {"success_ci95", interval(wilson_interval(ok, n))},
+          {"statuses", statuses},
+          {"metrics", m}};
+      if (with_ref) s["matched_reference"] = double(matched) / double(with_ref);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+nlohmann::json summarize_ratios(const nlohmann::json& suite, const std::vector<nlohmann::json>& runs) {
+  const std::vector<std::string> worlds = world_names(suite), labels = config_labels(suite);
+  std::vector<std::tuple<std::string, std::string, std::string>> specs;  // numerator, denominator, metric
+  for (std::size_t i = 1; i < labels.size(); ++i)
+    for (const char* m : {"time_s", "expansions"}) specs.emplace_back(labels[i], labels[0], m);
+  for (const auto& r : suite["ratios"]) {
+    auto t = std::make_tuple(r["numerator"].get<std::string>(), r["denominator"].get<std::string>(),
+                             r["metric"].get<std::string>());
+    if (std::find(specs.begin(), specs.end(), t) == specs.end()) specs.push_back(t);
+  }
+  // (world, query, trial) -> config -> record
+  using Key = std::tuple<std::string, int, int>;
+  std::map<Key, std::map<std::string, const nlohmann::json*>> by_key;
+  for (const auto& r : runs)
+    by_key[{r["world"].get<std::string>(), r["query"].get<int>(), r["trial"].get<int>()}]
+          [r["config"].get<std::string>()] = &r;
+  std::vector<std::string> groups = worlds;
+  if (worlds.size() > 1) groups.push_back(kPooled);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [num, den, metric] : specs) {
+    for (const std::string& world : groups) {
+      std::vector<double> ratios;
+      for (const auto& [key, cfgs] : by_key) {
+        if (world != kPooled && std::get<0>(key) != world) continue;
+        const auto a = cfgs.find(num), b = cfgs.find(den);
+        if (a == cfgs.end() || b == cfgs.end()) continue;
+        const nlohmann::json &ra = *a->second, &rb = *b->second;
+        if (!ra["success"].get<bool>() || !rb["success"].get<bool>()) continue;
+        if (!ra["metrics"].contains(metric) || !rb["metrics"].contains(metric)) continue;
+        double x = ra["metrics"][metric].get<double>(), y = rb["metrics"][metric].get<double>();
+        if (metric == "expansions") x = std::max(1.0, x), y = std::max(1.0, y);  // zero-expansion runs
+        if (!(x > 0) || !(y > 0)) continue;
+        ratios.push_back(x / y);
+      }
+      if (ratios.empty()) continue;
+      const std::string what = world + "/" + num + "/" + den + "/" + metric;
+      const SampleSummary s = summarize_sample(ratios, stat_seed(suite, what));
+      out.push_back({{"world", world},
+                     {"numerator", num},
+                     {"denominator", den},
+                     {"metric", metric},
+                     {"pairs", s.n},
+                     {"median", s.median},
+                     {"geometric_mean", geometric_mean(ratios)},
+                     {"p5", s.p5},
+                     {"p95", s.p95},
+                     {"median_ci95", interval(s.median_ci95)}});
+    }
+  }
+  return out;
+}
+
+nlohmann::json build_report(ReportInputs in) {
+  std::sort(in.runs.begin(), in.runs.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["run"].get<std::size_t>() < b["run"].get<std::size_t>();
+  });
+  nlohmann::json worlds = nlohmann::json::array();
+  for (const auto& w : in.suite["worlds"]) {
+    const std::string name = w["name"].get<std::string>();
+    if (in.worlds.contains(name)) worlds.push_back(in.worlds[name]);
+  }
+  std::sort(in.shards.begin(), in.shards.end(),
+            [](const Shard& a, const Shard& b) { return a.index < b.index; });
+  nlohmann::json shards = nlohmann::json::array();
+  for (const Shard& s : in.shards) shards.push_back({s.index, s.count});
+  nlohmann::json report = {{"schema_version", kReportSchemaVersion},
+                           {"kind", "benchmark"},
+                           {"provenance", in.provenance},
+                           {"suite", in.suite},
+                           {"suite_fingerprint", in.fingerprint},
+                           {"matrix",
+                            {{"runs_total", in.runs_total},
+                             {"runs_present", in.runs.size()},
+                             {"complete", in.runs.size() == in.runs_total},
+                             {"shards", shards}}},
+                           {"worlds", worlds},
+                           {"wall_seconds", in.wall_seconds}};
+  report["summary"] = summarize_runs(in.suite, in.runs);
+  report["ratios"] = summarize_ratios(in.suite, in.runs);
+  report["runs"] = std::move(in.runs);
+  return report;
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "no such file (or not readable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+  if (j.is_discarded()) throw InputError(path, "invalid JSON");
+  return j;
+}
+
+namespace {
+
+bool is_journal(const std::string& path) {
+  std::ifstream probe(path);
+  if (!probe) throw InputError(path, "no such report or journal (or not readable)");
+  std::string first;
+  std::getline(probe, first);
+  const nlohmann::json head = nlohmann::json::parse(first, nullptr, false);
+  return !head.is_discarded() && head.is_object() && head.value("type", "") == "header";
+}
+
+void check_report(const nlohmann::json& r, const std::string& path) {
+  if (!r.is_object() || r.value("kind", "") != "benchmark")
+    throw InputError(path, "expected a benchmark report (kind benchmark) or a journal");
+  if (r.value("schema_version", 0) != kReportSchemaVersion)
+    throw InputError(path, "schema_version " + r.value("schema_version", nlohmann::json(0)).dump() +
+                               " (expected " + std::to_string(kReportSchemaVersion) + ")");
+  for (const char* k : {"suite", "matrix", "worlds", "runs", "summary"})
+    if (!r.contains(k)) throw InputError(path, std::string("not a complete benchmark report (no ") + k + ")");
+}
+
+}  // namespace
+
+nlohmann::json read_report(const std::string& path, const nlohmann::json& provenance) {
+  if (is_journal(path)) {
+    ReportInputs in = read_report_inputs(path);
+    in.provenance = provenance;
+    return build_report(std::move(in));
+  }
+  nlohmann::json r = read_json_file(path);
+  check_report(r, path);
+  return r;
+}
+
+ReportInputs read_report_inputs(const std::string& path) {
+  ReportInputs in;
+  if (is_journal(path)) {
+    Journal j = read_journal(path);
+    in.suite = j.header["suite"];
+    in.fingerprint = j.header.value("suite_fingerprint", "");
+    in.worlds = j.worlds;
+    in.runs = std::move(j.runs);
+    in.runs_total = j.header["runs_total"].get<std::size_t>();
+    in.shards.push_back({j.header["shard"][0].get<int>(), j.header["shard"][1].get<int>()});
+    return in;
+  }
+  const nlohmann::json r = read_json_file(path);
+  check_report(r, path);
+  in.suite = r["suite"];
+  in.fingerprint = r.value("suite_fingerprint", "");
+  for (const auto& w : r["worlds"]) in.worlds[w["name"].get<std::string>()] = w;
+  in.runs = r["runs"].get<std::vector<nlohmann::json>>();
+  in.runs_total = r["matrix"]["runs_total"].get<std::size_t>();
+  for (const auto& s : r["matrix"]["shards"]) in.shards.push_back({s[0].get<int>(), s[1].get<int>()});
+  in.wall_seconds = r.value("wall_seconds", 0.0);
+  return in;
+}
+
+ReportInputs merge_inputs(const std::vector<std::string>& paths, std::vector<std::string>* warnings) {
+  if (paths.empty()) throw UsageError("report merge", "give at least one report or journal");
+  ReportInputs out;
+  std::map<std::size_t, nlohmann::json> runs;
+  std::set<std::pair<int, int>> shards;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    ReportInputs in = read_report_inputs(paths[i]);
+    if (i == 0) {
+      out.suite = in.suite;
+      out.fingerprint = in.fingerprint;
+      out.runs_total = in.runs_total;
+    } else if (in.fingerprint != out.fingerprint) {
+      throw InputError(paths[i], "another suite (fingerprint " + in.fingerprint + ", " + paths[0] + " has " +
+                                     out.fingerprint + ")");
+    }
+    for (auto& [name, info] : in.worlds.items())
+      if (!out.worlds.contains(name)) out.worlds[name] = info;
+    for (const Shard& s : in.shards) shards.insert({s.index, s.count});
+    out.wall_seconds += in.wall_seconds;
+    for (auto& r : in.runs) {
+      const std::size_t idx = r["run"].get<std::size_t>();
+      const auto it = runs.find(idx);
+      if (it == runs.end()) {
+        runs.emplace(idx, std::move(r));
+        continue;
+      }
+      for (const char* k : {"world", "query", "config", "trial"})
+        if (it->second[k] != r[k])
+          throw InputError(paths[i],
+                           "run " + std::to_string(idx) + " has another " + k + " than in an earlier input");
+      if (warnings)
+        warnings->push_back(paths[i] + ": run " + std::to_string(idx) + " is present twice; kept once");
+    }
+  }
+  for (const auto& [i, n] : shards) out.shards.push_back({i, n});
+  for (auto& [idx, r] : runs) out.runs.push_back(std::move(r));
+  if (warnings && out.runs.size() < out.runs_total)
+    warnings->push_back(std::to_string(out.runs_total - out.runs.size()) + " of " +
+                        std::to_string(out.runs_total) + " runs are missing (matrix.complete is false)");
+  return out;
+}
+
+nlohmann::json strip_timings(const nlohmann::json& j) {
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& e : j) {
+      if (e.is_object() && e.contains("metric") && e["metric"].is_string() &&
+          is_timing_key(e["metric"].get<std::string>()))
+        continue;  // a ratio of timings
+      out.push_back(strip_timings(e));
+    }
+    return out;
+  }
+  if (!j.is_object()) return j;
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [k, v] : j.items()) {
+    if (is_timing_key(k) || k == "provenance" || k == "shards") continue;
+    out[k] = strip_timings(v);
+  }
+  return out;
+}
+
+}  // namespace sarbench::eval

@@ -1,0 +1,240 @@
+#include "sarbench/eval/sweep.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::eval {
+
+namespace {
+
+constexpr int kJournalVersion = 1;
+
+// Appends whole lines to a journal; each line goes out in one write(2), so a killed process leaves at
+// most one partial line.
+class JournalWriter {
+ public:
+  JournalWriter(const std::string& path, std::size_t keep_bytes, bool truncate) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | (truncate ? O_TRUNC : 0), 0644);
+    if (fd_ < 0) throw InputError(path, std::string("cannot open the journal: ") + std::strerror(errno));
+    if (!truncate && ::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0)
+      throw InputError(path,
+                       std::string("cannot truncate the journal's partial line: ") + std::strerror(errno));
+    if (::lseek(fd_, 0, SEEK_END) < 0)
+      throw InputError(path, std::string("cannot seek: ") + std::strerror(errno));
+  }
+  JournalWriter(const JournalWriter&) = delete;
+  JournalWriter& operator=(const JournalWriter&) = delete;
+  ~JournalWriter() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  void write_line(const nlohmann::json& j) {
+    std::string line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    line += '\n';
+    const char* p = line.data();
+    std::size_t left = line.size();
+    while (left > 0) {
+      const ssize_t w = ::write(fd_, p, left);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(path_, std::string("cannot write the journal: ") + std::strerror(errno));
+      }
+      p += w;
+      left -= static_cast<std::size_t>(w);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace
+
+Shard parse_shard(const std::string& text, const std::string& option) {
+  const auto slash = text.find('/');
+  Shard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t a = 0, b = 0;
+    s.index = std::stoi(text.substr(0, slash), &a);
+    s.count = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw UsageError(option, "expected i/N (shard i of N, 0 <= i < N), got '" + text + "'");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count)
+    throw UsageError(option, "expected i/N with 0 <= i < N, got '" + text + "'");
+  return s;
+}
+
+std::vector<std::size_t> world_offsets(const Suite& suite, std::size_t* total) {
+  std::vector<std::size_t> offsets;
+  std::size_t n = 0;
+  const std::size_t per_query = suite.configs.size() * static_cast<std::size_t>(suite.trials);
+  for (const WorldSpec& w : suite.worlds) {
+    offsets.push_back(n);
+    n += count_queries(w) * per_query;
+  }
+  if (total) *total = n;
+  return offsets;
+}
+
+Journal read_journal(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "no such journal (or not readable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  Journal j;
+  std::size_t pos = 0;
+  long line_no = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    ++line_no;
+    if (nl == std::string::npos) {  // a line cut short by a killed process
+      j.partial_tail = true;
+      break;
+    }
+    const std::string line = text.substr(pos, nl - pos);
+    nlohmann::json l = nlohmann::json::parse(line, nullptr, false);
+    if (l.is_discarded() || !l.is_object() || !l.contains("type"))
+      throw InputError(at_line(path, line_no), "expected a journal line (a JSON object with a type)");
+    const std::string type = l["type"].is_string() ? l["type"].get<std::string>() : "";
+    if (line_no == 1) {
+      if (type != "header") throw InputError(at_line(path, 1), "expected the journal header");
+      if (l.value("journal_version", 0) != kJournalVersion)
+        throw InputError(at_line(path, 1),
+                         "unsupported journal_version (expected " + std::to_string(kJournalVersion) + ")");
+      j.header = l;
+    } else if (type == "world") {
+      if (!j.worlds.contains(l.value("name", ""))) j.worlds[l.value("name", "")] = l["info"];
+    } else if (type == "run") {
+      if (!l.contains("record") || !l["record"].contains("run"))
+        throw InputError(at_line(path, line_no), "expected a run record");
+      j.runs.push_back(std::move(l["record"]));
+    } else {
+      throw InputError(at_line(path, line_no), "unknown journal line type '" + type + "'");
+    }
+    pos = nl + 1;
+    j.valid_bytes = pos;
+  }
+  if (j.header.is_null()) throw InputError(path, "empty journal (no header line)");
+  return j;
+}
+
+SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SweepResult out;
+  const std::vector<std::size_t> offsets = world_offsets(suite, &out.runs_total);
+  const std::string fingerprint = suite_fingerprint(suite);
+  const auto in_shard = [&](std::size_t index) {
+    return index % static_cast<std::size_t>(o.shard.count) == static_cast<std::size_t>(o.shard.index);
+  };
+  for (std::size_t i = 0; i < out.runs_total; ++i) out.runs_in_shard += in_shard(i);
+
+  // The journal: resume from it, or start it.
+  std::map<std::size_t, nlohmann::json> done;
+  std::unique_ptr<JournalWriter> journal;
+  const auto journal_line = [&](const nlohmann::json& line) {
+    if (journal) journal->write_line(line);
+  };
+  if (!o.journal_path.empty()) {
+    const bool exists = ::access(o.journal_path.c_str(), F_OK) == 0;
+    if (o.resume && exists) {
+      Journal j = read_journal(o.journal_path);
+      if (j.header.value("suite_fingerprint", "") != fingerprint)
+        throw InputError(o.journal_path, "the journal belongs to another suite (fingerprint " +
+                                             j.header.value("suite_fingerprint", "?") + ", this suite " +
+                                             fingerprint + ")");
+      const nlohmann::json shard = {o.shard.index, o.shard.count};
+      if (j.header["shard"] != shard)
+        throw InputError(o.journal_path, "the journal belongs to shard " + j.header["shard"].dump() +
+                                             ", not " + shard.dump());
+      out.worlds = j.worlds;
+      for (auto& r : j.runs) {
+        const std::size_t idx = r["run"].get<std::size_t>();
+        if (idx < out.runs_total && in_shard(idx)) done.emplace(idx, std::move(r));
+      }
+      out.resumed = done.size();
+      journal = std::make_unique<JournalWriter>(o.journal_path, j.valid_bytes, false);
+    } else {
+      if (exists && !o.resume)
+        throw UsageError("--journal", o.journal_path + " exists: continue it with --resume, or remove it");
+      journal = std::make_unique<JournalWriter>(o.journal_path, 0, true);
+      journal_line({{"type", "header"},
+                    {"journal_version", kJournalVersion},
+                    {"suite_fingerprint", fingerprint},
+                    {"shard", {o.shard.index, o.shard.count}},
+                    {"runs_total", out.runs_total},
+                    {"suite", suite_json(suite)}});
+    }
+  }
+
+  SweepProgress progress;
+  progress.total = out.runs_in_shard;
+  progress.resumed = out.resumed;
+  progress.done = done.size();
+  const std::size_t nc = suite.configs.size(), nt = static_cast<std::size_t>(suite.trials);
+  for (std::size_t wi = 0; wi < suite.worlds.size() && !(o.stop && o.stop->load()); ++wi) {
+    const WorldSpec& spec = suite.worlds[wi];
+    const std::size_t count = count_queries(spec) * nc * nt;
+    std::vector<RunKey> keys;
+    for (std::size_t local = 0; local < count; ++local) {
+      const std::size_t index = offsets[wi] + local;
+      if (!in_shard(index) || done.count(index)) continue;
+      RunKey k;
+      k.index = index;
+      k.query = static_cast<int>(local / (nc * nt));
+      k.config = static_cast<int>((local / nt) % nc);
+      k.trial = static_cast<int>(local % nt);
+      keys.push_back(k);
+    }
+    if (keys.empty()) continue;
+    progress.world = spec.name;
+    if (o.progress) o.progress(progress);
+    const LoadedSuiteWorld world = load_suite_world(spec);
+    if (!out.worlds.contains(spec.name)) {
+      out.worlds[spec.name] = world.info;
+      journal_line({{"type", "world"}, {"name", spec.name}, {"info", world.info}});
+    }
+    const std::vector<Query> queries = make_queries(spec, *world.map, suite.seed);
+    if (queries.size() * nc * nt != count)
+      throw InputError(spec.name, "made " + std::to_string(queries.size()) + " queries, expected " +
+                                      std::to_string(count / (nc * nt)));
+    WorldRuns wr;
+    wr.world = spec.name;
+    wr.map = world.map.get();
+    wr.raw_occupied = &world.world.grid.occupied_bits();
+    wr.queries = &queries;
+    wr.configs = &suite.configs;
+    wr.options = suite.run;
+    wr.suite_seed = suite.seed;
+    run_world(
+        wr, keys, o.jobs,
+        [&](nlohmann::json&& rec) {
+          journal_line({{"type", "run"}, {"record", rec}});
+          const std::size_t idx = rec["run"].get<std::size_t>();
+          done.emplace(idx, std::move(rec));
+          ++progress.done;
+          if (o.progress) o.progress(progress);
+        },
+        o.stop);
+  }
+  out.interrupted = done.size() < out.runs_in_shard;
+  for (auto& [idx, rec] : done) out.runs.push_back(std::move(rec));
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace sarbench::eval

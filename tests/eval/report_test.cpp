@@ -1,0 +1,205 @@
+// Reports: the schema (golden output), gates, and the exports.
+#include "sarbench/eval/report.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/eval/export.hpp"
+#include "sarbench/eval/gate.hpp"
+#include "tests/eval/report_inputs.hpp"
+
+namespace sarbench::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+Suite golden_suite() {
+  return parse_suite(nlohmann::json::parse(R"({
+    "name": "golden", "seed": 11,
+    "worlds": [{"name": "maze", "source": "maze:cells_x=3,cells_y=3,cells_z=1,resolution=0.2", "queries": {"random": 3, "min_distance_m": 1}}],
+    "planners": [{"planner": "astar"}, {"planner": "bidir_astar"}, {"label": "dijkstra-budget", "planner": "dijkstra"}],
+    "expansion_budget": 400
+  })"),
+                     "golden");
+}
+
+nlohmann::json make_report(const Suite& s) {
+  return testing::report_of(s, run_sweep(s, {}));
+}
+
+TEST(Report, SchemaMatchesTheGoldenOutput) {
+  const nlohmann::json r = strip_timings(make_report(golden_suite()));
+  const fs::path golden = fs::path(SARBENCH_SOURCE_DIR) / "tests/data/golden/bench_report.json";
+  if (std::getenv("SARBENCH_UPDATE_GOLDEN")) {
+    fs::create_directories(golden.parent_path());
+    std::ofstream(golden) << r.dump(1) << "\n";
+  }
+  std::ifstream in(golden);
+  ASSERT_TRUE(in) << golden << " is missing (run with SARBENCH_UPDATE_GOLDEN=1 to create it)";
+  const nlohmann::json expected = nlohmann::json::parse(in);
+  EXPECT_EQ(r, expected)
+      << "the report changed; if on purpose, bump schema_version when the shape changed, document "
+         "it in docs/reports.md and regenerate with SARBENCH_UPDATE_GOLDEN=1";
+  // The keys readers rely on.
+  for (const char* k : {"schema_version", "kind", "suite", "suite_fingerprint", "matrix", "worlds", "runs",
+                        "summary", "ratios"})
+    EXPECT_TRUE(r.contains(k)) << k;
+  EXPECT_EQ(r["schema_version"], kReportSchemaVersion);
+  const auto& run = r["runs"][0];
+  for (const char* k : {"run", "world", "query", "config", "planner", "trial", "seed", "start", "goal",
+                        "status", "success", "message", "metrics", "result"})
+    EXPECT_TRUE(run.contains(k)) << k;
+  const auto& s = r["summary"][0];
+  for (const char* k :
+       {"world", "config", "runs", "successes", "success_rate", "success_ci95", "statuses", "metrics"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  for (const char* k : {"n", "median", "p5", "p95", "mean", "median_ci95"})
+    EXPECT_TRUE(s["metrics"]["cost"].contains(k)) << k;
+}
+
+TEST(Report, FailuresAreRunsAndBudgetsAreRecorded) {
+  const nlohmann::json r = make_report(golden_suite());
+  int budget = 0;
+  for (const auto& run : r["runs"]) {
+    if (run["config"] != "dijkstra-budget") continue;
+    if (run["status"] == "budget_exhausted") {
+      ++budget;
+      EXPECT_FALSE(run["success"].get<bool>());
+    }
+  }
+  EXPECT_GT(budget, 0);
+  for (const auto& s : r["summary"]) {
+    if (s["config"] == "dijkstra-budget") {
+      EXPECT_LT(s["success_rate"].get<double>(), 1.0);
+    }
+  }
+}
+
+TEST(Report, TimingKeys) {
+  for (const char* k :
+       {"time_s", "front_end_time_s", "wall_seconds", "load_seconds", "times_s", "expansions_per_second"})
+    EXPECT_TRUE(is_timing_key(k)) << k;
+  for (const char* k : {"duration_s", "time_limit_s", "cost", "knot_span_s", "mission_speed"})
+    EXPECT_FALSE(is_timing_key(k)) << k;
+  const nlohmann::json j = {
+      {"a", 1}, {"time_s", 2}, {"x", {{{"metric", "plan_time_s"}}, {{"metric", "cost"}}}}};
+  EXPECT_EQ(strip_timings(j), nlohmann::json({{"a", 1}, {"x", {{{"metric", "cost"}}}}}));
+}
+
+TEST(Gate, PassesOnItselfAndFailsOnARegression) {
+  const nlohmann::json base = make_report(golden_suite());
+  GateOutcome same = run_gate(base, base, default_gate_rules());
+  EXPECT_TRUE(same.passed) << gate_table(same, true);
+  EXPECT_GT(same.checks.size(), 5U);
+  nlohmann::json worse = base;
+  for (auto& s : worse["summary"]) {
+    if (s["config"] != "astar") continue;
+    s["metrics"]["expansions"]["median"] = s["metrics"]["expansions"]["median"].get<double>() * 1.5;
+    s["success_rate"] = 0.5;
+  }
+  const GateOutcome bad = run_gate(base, worse, default_gate_rules());
+  EXPECT_FALSE(bad.passed);
+  const std::string table = gate_table(bad, true);
+  EXPECT_NE(table.find("| maze | astar | expansions |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| maze | astar | success_rate |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("bidir_astar"), std::string::npos) << table;
+  // An improvement passes (and says so).
+  nlohmann::json better = base;
+  for (auto& s : better["summary"])
+    if (s["config"] == "astar") s["metrics"]["expansions"]["median"] = 1.0;
+  const GateOutcome good = run_gate(base, better, default_gate_rules());
+  EXPECT_TRUE(good.passed);
+  EXPECT_NE(gate_table(good, false).find("improved"), std::string::npos);
+  // A configuration missing from the current report fails.
+  nlohmann::json missing = base;
+  missing["summary"].erase(missing["summary"].begin());
+  EXPECT_FALSE(run_gate(base, missing, default_gate_rules()).passed);
+}
+
+TEST(Gate, TimingsOnlyAsRatiosWithATolerance) {
+  EXPECT_THROW(
+      parse_gate_rules(nlohmann::json::parse(R"({"metrics": [{"metric": "time_s"}]})"), "rules.json"),
+      InputError);
+  EXPECT_THROW(parse_gate_rules(nlohmann::json::parse(R"({"metrics": [{"metric": "cost", "tolerance": 1}]})"),
+                                "rules.json"),
+               InputError);
+  const GateRules rules = parse_gate_rules(nlohmann::json::parse(R"({"ratios": [
+      {"numerator": "bidir_astar", "denominator": "astar", "metric": "time_s", "relative_tolerance": 0.5, "world": "maze"}]})"),
+                                           "rules.json");
+  const nlohmann::json base = make_report(golden_suite());
+  nlohmann::json cur = base;
+  const auto scale = [&](nlohmann::json& r, double f) {
+    for (auto& s : r["summary"])
+      if (s["config"] == "bidir_astar")
+        s["metrics"]["time_s"]["median"] = s["metrics"]["time_s"]["median"].get<double>() * f;
+  };
+  scale(cur, 1.4);
+  EXPECT_TRUE(run_gate(base, cur, rules).passed);
+  scale(cur, 1.2);  // 1.68 x the baseline ratio
+  EXPECT_FALSE(run_gate(base, cur, rules).passed);
+}
+
+TEST(Export, PlannerArenaDatabaseHasOmplsTablesAndEveryRun) {
+  const nlohmann::json r = make_report(golden_suite());
+  const fs::path db_path = fs::temp_directory_path() / ("sarbench_pa_" + std::to_string(::getpid()) + ".db");
+  export_plannerarena(r, db_path.string());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  const auto count = [&](const std::string& sql) {
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK)
+        << sql << ": " << sqlite3_errmsg(db);
+    std::int64_t n = -1;
+    if (sqlite3_step(st) == SQLITE_ROW) n = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return n;
+  };
+  for (const char* t : {"experiments", "plannerConfigs", "enums", "runs", "progress"})
+    EXPECT_EQ(
+        count(std::string("SELECT count(*) FROM sqlite_master WHERE type='table' AND name='") + t + "'"), 1)
+        << t;
+  EXPECT_EQ(count("SELECT count(*) FROM experiments"), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM plannerConfigs"), 3);
+  EXPECT_EQ(count("SELECT count(*) FROM runs"), static_cast<std::int64_t>(r["runs"].size()));
+  EXPECT_EQ(count("SELECT count(*) FROM runs WHERE solved = 1"),
+            static_cast<std::int64_t>(
+                std::count_if(r["runs"].begin(), r["runs"].end(),
+                              [](const nlohmann::json& x) { return x["success"].get<bool>(); })));
+  EXPECT_EQ(count("SELECT count(*) FROM runs WHERE time IS NULL"), 0);
+  EXPECT_EQ(count("SELECT value FROM enums WHERE name='status' AND description='solved'"), 6);
+  EXPECT_EQ(count("SELECT runcount FROM experiments"), 3);
+  sqlite3_close(db);
+  fs::remove(db_path);
+  EXPECT_THROW(export_plannerarena(r, "/nonexistent-dir/x.db"), InputError);
+}
+
+TEST(Export, GoogleBenchmarkJsonAndTable2) {
+  const nlohmann::json r = make_report(golden_suite());
+  const nlohmann::json g = export_gbench(r);
+  ASSERT_TRUE(g.contains("context"));
+  std::size_t iterations = 0, medians = 0;
+  for (const auto& b : g["benchmarks"]) {
+    EXPECT_EQ(b["time_unit"], "ms");
+    iterations += b["run_type"] == "iteration";
+    medians += b.value("aggregate_name", "") == "median";
+  }
+  EXPECT_EQ(iterations, r["runs"].size());
+  EXPECT_EQ(medians, 3U);
+  const std::string md = table2_markdown(r);
+  EXPECT_NE(md.find("| astar |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Bidirectional A* / A*"), std::string::npos) << md;
+  const std::string csv = table2_csv(r);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 configurations
+  EXPECT_NE(csv.find("maze,dijkstra-budget,dijkstra,,3,"), std::string::npos) << csv;
+  const std::string cmp = compare_markdown(r, r, "a", "b");
+  EXPECT_NE(cmp.find("| maze | astar |"), std::string::npos) << cmp;
+}
+
+}  // namespace
+}  // namespace sarbench::eval

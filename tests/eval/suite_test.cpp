@@ -1,0 +1,126 @@
+#include "sarbench/eval/suite.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::eval {
+namespace {
+
+nlohmann::json minimal() {
+  return nlohmann::json::parse(R"({
+    "worlds": [{"name": "m", "source": "maze:cells_z=1", "queries": {"random": 3, "min_distance_m": 1}}],
+    "planners": [{"planner": "astar"}, {"label": "b", "planner": "bidir_astar", "params": {"alternation": "lower_f"}}]
+  })");
+}
+
+std::string error_of(const nlohmann::json& j) {
+  try {
+    parse_suite(j, "s.json");
+  } catch (const InputError& e) {
+    return e.where() + ": " + e.what();
+  }
+  return "";
+}
+
+TEST(Suite, ParsesWithDefaults) {
+  const Suite s = parse_suite(minimal(), "s.json");
+  ASSERT_EQ(s.worlds.size(), 1U);
+  EXPECT_EQ(s.worlds[0].queries.kind, QuerySpec::Kind::kRandom);
+  EXPECT_EQ(s.worlds[0].queries.count, 3);
+  ASSERT_EQ(s.configs.size(), 2U);
+  EXPECT_EQ(s.configs[0].label, "astar");
+  EXPECT_EQ(s.configs[1].settings, std::vector<std::string>{"bidir_astar.alternation=lower_f"});
+  EXPECT_EQ(s.seed, 1U);
+  EXPECT_EQ(s.trials, 1);
+  const nlohmann::json j = suite_json(s);
+  EXPECT_EQ(j["planners"][1]["params"]["alternation"], "lower_f");
+  EXPECT_EQ(j["worlds"][0]["queries"]["seed"], 1);
+}
+
+TEST(Suite, ErrorsNameTheField) {
+  auto j = minimal();
+  j["planners"][0]["optimzer"] = "ego";
+  EXPECT_EQ(error_of(j), "s.json.planners[0].optimzer: unknown key");
+  j = minimal();
+  j["trials"] = "two";
+  EXPECT_EQ(error_of(j), "s.json.trials: expected an integer");
+  j = minimal();
+  j["planners"][1]["label"] = "astar";
+  EXPECT_EQ(error_of(j), "s.json.planners[1].label: duplicate label 'astar'");
+  j = minimal();
+  j["planners"][0]["planner"] = "rrt";
+  EXPECT_NE(error_of(j).find("s.json.planners[0]: rrt: unknown planner"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["planners"][0]["params"] = {{"bogus", 1}};
+  EXPECT_NE(error_of(j).find("unknown parameter 'bogus'"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["worlds"][0]["queries"] = {{"random", 3}, {"local", 3}};
+  EXPECT_EQ(error_of(j), "s.json.worlds[0].queries: expected exactly one of file, random or local");
+  j = minimal();
+  j["worlds"][0].erase("queries");
+  EXPECT_EQ(error_of(j), "s.json.worlds[0].queries: expected the world's queries (or suite-level queries)");
+  j = minimal();
+  j["ratios"] = {{{"numerator", "b"}, {"denominator", "zzz"}}};
+  EXPECT_EQ(error_of(j), "s.json.ratios[0].denominator: names no planner label: 'zzz'");
+  j = minimal();
+  j["planners"][0]["ego"] = {{"max_vel", 3}};
+  EXPECT_NE(error_of(j).find("need optimizer ego"), std::string::npos) << error_of(j);
+}
+
+TEST(Suite, FilesAllowCommentsAndResolvePathsAgainstTheirDirectory) {
+  const auto dir = std::filesystem::temp_directory_path() / "sarbench_suite_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "s.json";
+  std::ofstream(path) << "// a comment\n{\"worlds\": [{\"source\": \"w.bt\", /* inline */ \"queries\": "
+                         "{\"file\": \"q.csv\"}}],\n"
+                         "\"planners\": [{\"planner\": \"astar\"}]}\n";
+  const Suite s = load_suite_file(path.string());
+  EXPECT_EQ(s.worlds[0].source, (dir / "w.bt").string());
+  EXPECT_EQ(s.worlds[0].queries.file, (dir / "q.csv").string());
+  EXPECT_EQ(s.worlds[0].name, "w.bt");
+  std::ofstream(path) << "{\n\"worlds\": [\n}\n";
+  try {
+    load_suite_file(path.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), path.string() + ":3");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Suite, BuiltinTable2ParsesAndFingerprintsAreStable) {
+  const Suite t = builtin_suite("table2");
+  EXPECT_EQ(t.name, "table2");
+  std::vector<std::string> planners;
+  for (const auto& c : t.configs) {
+    planners.push_back(c.name);
+    EXPECT_TRUE(c.ego());
+  }
+  EXPECT_NE(std::find(planners.begin(), planners.end(), "bidir_astar"), planners.end());
+  EXPECT_NE(std::find(planners.begin(), planners.end(), "kino_astar"), planners.end());
+  EXPECT_NE(std::find(planners.begin(), planners.end(), "dijkstra"), planners.end());
+  EXPECT_EQ(suite_fingerprint(t), suite_fingerprint(builtin_suite("table2")));
+  Suite u = t;
+  u.seed = 2;
+  EXPECT_NE(suite_fingerprint(t), suite_fingerprint(u));
+  EXPECT_THROW(builtin_suite("nope"), UsageError);
+}
+
+TEST(Suite, QueryCountsAreKnownBeforeLoading) {
+  Suite s = parse_suite(minimal(), "s.json");
+  s.worlds[0].queries.count = 10;
+  s.worlds[0].queries.stride = 3;
+  EXPECT_EQ(count_queries(s.worlds[0]), 4U);
+  s.worlds[0].queries.max = 2;
+  EXPECT_EQ(count_queries(s.worlds[0]), 2U);
+  const LoadedSuiteWorld w = load_suite_world(s.worlds[0]);
+  EXPECT_EQ(make_queries(s.worlds[0], *w.map, s.seed).size(), 2U);
+  EXPECT_EQ(w.info["name"], "m");
+}
+
+}  // namespace
+}  // namespace sarbench::eval

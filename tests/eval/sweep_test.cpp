@@ -1,0 +1,243 @@
+// Sweeps: thread count, shards, journals, resume after a kill, and the reports built from them.
+#include "sarbench/eval/sweep.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/eval/report.hpp"
+#include "tests/eval/report_inputs.hpp"
+
+extern char** environ;
+
+namespace sarbench::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+Suite small_suite() {
+  return parse_suite(nlohmann::json::parse(R"({
+    "name": "sweep-test", "seed": 5, "trials": 2,
+    "worlds": [
+      {"name": "maze-a", "source": "maze:cells_x=4,cells_y=4,cells_z=1,resolution=0.2", "queries": {"random": 5, "min_distance_m": 1}},
+      {"name": "maze-b", "source": "maze:cells_x=3,cells_y=3,cells_z=2,resolution=0.2,seed=2", "queries": {"random": 4}}
+    ],
+    "planners": [
+      {"planner": "astar"}, {"planner": "bidir_astar"}, {"planner": "dijkstra"},
+      {"label": "bidir+ego", "planner": "bidir_astar", "optimizer": "ego"}
+    ],
+    "ratios": [{"numerator": "bidir_astar", "denominator": "astar", "metric": "expansions"}]
+  })"),
+                     "test");
+}
+
+using testing::report_of;
+
+// Equality with a readable failure: the JSON patch from a to b, not both documents.
+void expect_same(const nlohmann::json& a, const nlohmann::json& b) {
+  const nlohmann::json patch = nlohmann::json::diff(a, b);
+  EXPECT_TRUE(patch.empty()) << patch.dump().substr(0, 3000);
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sarbench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Sweep, ThreadCountDoesNotChangeResults) {
+  const Suite s = small_suite();
+  SweepOptions o;
+  o.jobs = 1;
+  const SweepResult one = run_sweep(s, o);
+  o.jobs = 3;
+  const SweepResult three = run_sweep(s, o);
+  ASSERT_EQ(one.runs.size(), (5U + 4U) * 4 * 2);
+  EXPECT_FALSE(one.interrupted);
+  expect_same(strip_timings(report_of(s, one)), strip_timings(report_of(s, three)));
+}
+
+TEST(Sweep, ShardsMergedEqualTheUnshardedRun) {
+  const Suite s = small_suite();
+  const fs::path dir = temp_dir("shards");
+  const SweepResult full = run_sweep(s, {});
+  std::vector<std::string> paths;
+  for (int i = 0; i < 3; ++i) {
+    SweepOptions o;
+    o.shard = {i, 3};
+    o.jobs = 2;
+    o.journal_path = (dir / ("shard" + std::to_string(i) + ".jsonl")).string();
+    const SweepResult r = run_sweep(s, o);
+    EXPECT_EQ(r.runs.size(), r.runs_in_shard);
+    for (const auto& run : r.runs) EXPECT_EQ(run["run"].get<std::size_t>() % 3, static_cast<std::size_t>(i));
+    if (i < 2) {
+      paths.push_back(o.journal_path);  // two shards as journals, one as a report
+    } else {
+      const std::string rp = (dir / "shard2.json").string();
+      std::ofstream(rp) << report_of(s, r, {{2, 3}}).dump();
+      paths.push_back(rp);
+    }
+  }
+  std::vector<std::string> warnings;
+  ReportInputs merged = merge_inputs(paths, &warnings);
+  EXPECT_TRUE(warnings.empty());
+  merged.provenance = {{"argv", {"test"}}};
+  const nlohmann::json m = build_report(std::move(merged));
+  EXPECT_TRUE(m["matrix"]["complete"].get<bool>());
+  EXPECT_EQ(m["matrix"]["shards"].size(), 3U);
+  expect_same(strip_timings(m), strip_timings(report_of(s, full)));
+  // A missing shard is reported, not hidden.
+  warnings.clear();
+  ReportInputs partial = merge_inputs({paths[0], paths[1]}, &warnings);
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_NE(warnings[0].find("missing"), std::string::npos);
+  EXPECT_FALSE(build_report(std::move(partial))["matrix"]["complete"].get<bool>());
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, MergeRefusesAnotherSuite) {
+  const fs::path dir = temp_dir("merge_other");
+  Suite a = small_suite(), b = small_suite();
+  b.seed = 6;
+  SweepOptions o;
+  o.journal_path = (dir / "a.jsonl").string();
+  o.shard = {0, 4};
+  run_sweep(a, o);
+  o.journal_path = (dir / "b.jsonl").string();
+  run_sweep(b, o);
+  EXPECT_THROW(merge_inputs({(dir / "a.jsonl").string(), (dir / "b.jsonl").string()}, nullptr), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, StopFlagLeavesAConsistentJournalThatResumes) {
+  const Suite s = small_suite();
+  const fs::path dir = temp_dir("stop");
+  std::atomic<bool> stop{false};
+  SweepOptions o;
+  o.journal_path = (dir / "j.jsonl").string();
+  o.stop = &stop;
+  o.progress = [&](const SweepProgress& p) {
+    if (p.done >= 10) stop = true;
+  };
+  const SweepResult first = run_sweep(s, o);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_GE(first.runs.size(), 10U);
+  EXPECT_LT(first.runs.size(), first.runs_in_shard);
+  // Without --resume an existing journal is not overwritten.
+  SweepOptions again;
+  again.journal_path = o.journal_path;
+  EXPECT_THROW(run_sweep(s, again), UsageError);
+  // A partial last line (a process killed mid-write) is dropped on resume.
+  { std::ofstream(o.journal_path, std::ios::app) << R"({"type": "run", "record": {"run": 9)"; }
+  const Journal j = read_journal(o.journal_path);
+  EXPECT_TRUE(j.partial_tail);
+  EXPECT_EQ(j.runs.size(), first.runs.size());
+  again.resume = true;
+  const SweepResult rest = run_sweep(s, again);
+  EXPECT_FALSE(rest.interrupted);
+  EXPECT_EQ(rest.resumed, first.runs.size());
+  EXPECT_EQ(rest.runs.size(), rest.runs_in_shard);
+  EXPECT_FALSE(read_journal(o.journal_path).partial_tail);
+  EXPECT_EQ(read_journal(o.journal_path).runs.size(), rest.runs_in_shard);
+  expect_same(strip_timings(report_of(s, rest)), strip_timings(report_of(s, run_sweep(s, {}))));
+  // A journal of another shard or suite is refused.
+  SweepOptions other = again;
+  other.shard = {1, 2};
+  EXPECT_THROW(run_sweep(s, other), InputError);
+  fs::remove_all(dir);
+}
+
+// Runs the sarbench binary; returns its pid.
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0);
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::size_t journal_runs(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) n += line.find("\"type\":\"run\"") != std::string::npos;
+  return n;
+}
+
+// A sweep slow enough to be interrupted: Dijkstra across a larger maze.
+const char* kSlowSuite = R"({"name": "slow", "seed": 3,
+  "worlds": [{"name": "maze", "source": "maze:cells_x=10,cells_y=10,cells_z=2,resolution=0.1", "queries": {"random": 60, "min_distance_m": 3}}],
+  "planners": [{"planner": "dijkstra"}, {"planner": "astar"}]})";
+
+void kill_and_resume(int sig, int expected_exit) {
+  const fs::path dir = temp_dir("kill" + std::to_string(sig));
+  const std::string suite = (dir / "suite.json").string(), out = (dir / "report.json").string(),
+                    journal = out + ".journal.jsonl";
+  std::ofstream(suite) << kSlowSuite;
+  const pid_t pid = spawn({SARBENCH_BIN, "bench", suite, "-o", out, "--no-progress"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_runs(journal) < 8 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, sig);
+  EXPECT_EQ(wait_for(pid), expected_exit);
+  ASSERT_FALSE(fs::exists(out)) << "the sweep finished before it was interrupted: make the suite slower";
+  const std::size_t before = journal_runs(journal);
+  EXPECT_GE(before, 8U);
+  EXPECT_LT(before, 120U);
+  EXPECT_EQ(
+      wait_for(spawn({SARBENCH_BIN, "bench", suite, "-o", out, "--resume", "--no-progress", "--jobs", "2"})),
+      0);
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(journal));  // removed once the report holds every run
+  const nlohmann::json resumed = read_json_file(out);
+  ASSERT_EQ(resumed["runs"].size(), 120U);
+  for (std::size_t i = 0; i < 120; ++i) EXPECT_EQ(resumed["runs"][i]["run"].get<std::size_t>(), i);
+  const std::string fresh = (dir / "fresh.json").string();
+  EXPECT_EQ(wait_for(spawn({SARBENCH_BIN, "bench", suite, "-o", fresh, "--no-progress"})), 0);
+  expect_same(strip_timings(resumed), strip_timings(read_json_file(fresh)));
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, KilledChildResumesWithNoRunMissingOrDuplicated) {
+  kill_and_resume(SIGKILL, 128 + SIGKILL);
+}
+
+TEST(Sweep, SigintStopsCleanlyAndResumes) {
+  kill_and_resume(SIGINT, 130);
+}
+
+TEST(Sweep, ShardSpecs) {
+  EXPECT_EQ(parse_shard("2/3", "--shard").index, 2);
+  EXPECT_EQ(parse_shard("2/3", "--shard").count, 3);
+  EXPECT_THROW(parse_shard("3/3", "--shard"), UsageError);
+  EXPECT_THROW(parse_shard("1", "--shard"), UsageError);
+  EXPECT_THROW(parse_shard("a/b", "--shard"), UsageError);
+  EXPECT_THROW(parse_shard("1/2x", "--shard"), UsageError);
+}
+
+}  // namespace
+}  // namespace sarbench::eval
