@@ -35,7 +35,7 @@ void register_gate_command(CLI::App& app) {
     const eval::GateOutcome o = eval::run_gate(b, c, rules);
     std::size_t bad = 0;
     for (const auto& ch : o.checks) bad += ch.verdict == "regressed" || ch.verdict == "missing";
-    std::cout << eval::gate_table(o, !a->all);
+    if (!o.passed || a->all) std::cout << eval::gate_table(o, !a->all);
     std::cout << (o.passed ? "gate passed: " : "gate FAILED: ") << o.checks.size() << " checks, " << bad
               << " regressed or missing\n";
     if (!o.passed)

@@ -1,11 +1,17 @@
 #!/usr/bin/python3
-"""Compact summaries of sarbench benchmark reports.
+"""Compact summaries of sarbench benchmark reports (schema_version 2, docs/reports.md).
 
-summarize_bench.py REPORT.json            -> the report without its per-run rows (stdout)
-summarize_bench.py --markdown S.json ...  -> a Markdown table of summaries and ratios (stdout)
+summarize_bench.py REPORT.json            -> the report without its per-run rows, plus per-summary figures
+                                             that need the runs (stdout)
+summarize_bench.py --markdown S.json ...  -> front-end table (summaries and bidir/A* ratios)
+summarize_bench.py --ego S.json ...       -> EGO local-replanning table
+summarize_bench.py --frontends S.json ... -> every front end into EGO
+summarize_bench.py --ompl S.json ...      -> OMPL baselines
 """
 import json
 import sys
+
+NAN = float("nan")
 
 
 def relative_paths(x):
@@ -23,34 +29,75 @@ def relative_paths(x):
 def compact(path):
     with open(path) as f:
         r = json.load(f)
+    if r.get("schema_version") != 2:
+        sys.exit("%s: expected a benchmark report with schema_version 2" % path)
+    # Figures that need the runs: EGO's own check (first 2/3 collision-free among optimizer successes),
+    # refinements, and the peak search memory.
+    extra = {}
+    for run in r["runs"]:
+        for key in ((run["world"], run["config"]), ("*", run["config"])):
+            e = extra.setdefault(key, {"own_check_two_thirds": 0, "refined": 0, "optimizer_ran": 0})
+            o = run.get("optimizer")
+            if o and "metrics" in o:
+                e["optimizer_ran"] += 1
+                e["refined"] += int(o["counters"]["refined"])
+                if o["status"] in ("success", "collides", "infeasible"):
+                    e["own_check_two_thirds"] += int(o["metrics"]["collision_free_first_two_thirds"])
+    for s in r["summary"]:
+        s.update(extra.get((s["world"], s["config"]), {}))
     r.pop("runs", None)
-    r["world"].pop("warnings", None)
+    for w in r["worlds"]:
+        w.pop("warnings", None)
     return relative_paths(r)
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def stat(s, metric, key="median"):
+    m = s["metrics"].get(metric)
+    return m[key] if m and m.get(key) is not None else NAN
+
+
+def per_world(r):
+    """Summaries of the report's worlds (the pooled '*' entries left out)."""
+    return [s for s in r["summary"] if s["world"] != "*"]
+
+
+def name_of(p):
+    return p.split("/")[-1].replace(".json", "")
 
 
 def markdown(paths):
     out = ["# Front-end benchmark results", "",
-           "Produced by `scripts/bench_frontends ../shared/data` (one job; times are wall-clock medians on the machine",
-           "in each file's provenance). `matched` = share of runs whose cost equals the reference optimal cost to 1e-9.",
-           "Ratios: bidir_astar / astar per query (solved by both), median and geometric mean.", "",
+           "Produced by `scripts/bench_frontends ../shared/data` (one job; times are wall-clock medians over the",
+           "solved runs on the machine in each file's provenance). `matched` = share of runs whose cost equals the",
+           "reference optimal cost to 1e-9. expansions/s = total expansions / total search time of the solved runs.",
+           "Ratios: per query (solved by both), median and geometric mean.", "",
            "| set | world | planner | runs | solved | matched | median ms | p95 ms | median expansions | expansions/s | peak memory MiB (max) |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     ratios = []
     for p in paths:
-        with open(p) as f:
-            r = json.load(f)
-        name = p.split("/")[-1].replace(".json", "")
-        world = r["world"]["source"].split("/")[-1]
-        for s in r["summary"]:
+        r = load(p)
+        for s in per_world(r):
             m = s.get("matched_reference")
-            out.append("| %s | %s | %s | %d | %d | %s | %.3f | %.3f | %.0f | %.3g | %s |" % (
-                name, world, s["planner"], s["runs"], s["solved"], "-" if m is None else "%.4f" % m,
-                1e3 * s["time_s"]["median"], 1e3 * s["time_s"]["p95"], s["expansions"]["median"],
-                s["expansions_per_second"], "%.1f" % (s.get("peak_memory_bytes_max", 0) / 2**20)))
+            t = stat(s, "time_s", "mean")
+            out.append("| %s | %s | %s | %d | %d | %s | %.3f | %.3f | %.0f | %.3g | %.1f |" % (
+                name_of(p), s["world"], s["config"], s["runs"], s["successes"], "-" if m is None else "%.4f" % m,
+                1e3 * stat(s, "time_s"), 1e3 * stat(s, "time_s", "p95"), stat(s, "expansions"),
+                stat(s, "expansions", "mean") / t if t > 0 else NAN, stat(s, "peak_memory_bytes", "max") / 2**20))
+        by = {}
         for q in r.get("ratios", []):
+            if q["world"] != "*" and q["metric"] in ("expansions", "time_s"):
+                by.setdefault((q["numerator"], q["denominator"]), {})[q["metric"]] = q
+        for (num, den), q in by.items():
+            e, t = q.get("expansions"), q.get("time_s")
+            if not e or not t:
+                continue
             ratios.append("| %s | %s / %s | %d | %.3f | %.3f | %.3f | %.3f |" % (
-                name, q["planner"], q["baseline"], q["queries"], q["expansions_ratio"]["median"],
-                q["expansions_ratio"]["geometric_mean"], q["time_ratio"]["median"], q["time_ratio"]["geometric_mean"]))
+                name_of(p), num, den, e["pairs"], e["median"], e["geometric_mean"], t["median"], t["geometric_mean"]))
     out += ["", "| set | ratio | queries | expansions median | expansions geo-mean | time median | time geo-mean |",
             "|---|---|---|---|---|---|---|"] + ratios
     return "\n".join(out) + "\n"
@@ -62,39 +109,31 @@ def ego_markdown(paths):
            "only if its trajectory is collision-free over its FULL length (inflated map, 0.01 s samples, chords",
            "traversed exactly) and within the limits (5 % tolerance). `own check` = collision-free over the first",
            "2/3 (EGO's criterion) among runs the optimizer itself reported as successful. Times: the full replan",
-           "(initialisation + rebound + refinement, segment searches included), median and p95.", "",
+           "(initialisation + rebound + refinement, segment searches included), median and p95 over successful runs.", "",
            "| set | segment search | runs | success | own check (2/3) | median ms | p95 ms | refined | median rebounds | median duration s | median mean speed m/s |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for p in paths:
-        with open(p) as f:
-            r = json.load(f)
-        name = p.split("/")[-1].replace(".json", "")
-        for s in r["summary"]:
-            o = s["optimizer"]
+        for s in per_world(load(p)):
             out.append("| %s | %s | %d | %.3f | %d | %.3f | %.3f | %d | %.0f | %.2f | %.2f |" % (
-                name, s["planner"], s["runs"], s["success_rate"], o["collision_free_first_two_thirds"],
-                1e3 * o["time_s"]["median"], 1e3 * o["time_s"]["p95"], o["refined"], o["rebounds_median"],
-                o["duration_s_median"] or 0, o["mean_speed_mps_median"] or 0))
+                name_of(p), s["config"], s["runs"], s["success_rate"], s.get("own_check_two_thirds", 0),
+                1e3 * stat(s, "optimizer_time_s"), 1e3 * stat(s, "optimizer_time_s", "p95"), s.get("refined", 0),
+                stat(s, "rebounds"), stat(s, "duration_s"), stat(s, "mean_speed_mps")))
     return "\n".join(out) + "\n"
 
 
 def frontends_markdown(paths):
     out = ["# Every front end into the EGO optimizer", "",
            "Produced by `scripts/bench_ego_frontends ../shared/data` (one job). Success = the optimized trajectory is",
-           "collision-free over its full length and feasible. Times are medians: the front end's search, the",
-           "optimizer, and the whole plan.", "",
+           "collision-free over its full length and feasible. Times are medians over successful runs: the front",
+           "end's search, the optimizer, and the whole plan.", "",
            "| world | front end | runs | success | front end ms | optimizer ms | plan ms | duration s | mean speed m/s |",
            "|---|---|---|---|---|---|---|---|---|"]
     for p in paths:
-        with open(p) as f:
-            r = json.load(f)
-        world = r["world"]["source"].split("/")[-1]
-        for s in r["summary"]:
-            o = s["optimizer"]
+        for s in per_world(load(p)):
             out.append("| %s | %s | %d | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f |" % (
-                world, s["planner"], s["runs"], s["success_rate"], 1e3 * o.get("front_end_time_s_median", float("nan")),
-                1e3 * o["time_s"]["median"], 1e3 * o["plan_time_s"]["median"],
-                o["duration_s_median"] or 0, o["mean_speed_mps_median"] or 0))
+                s["world"], s["config"], s["runs"], s["success_rate"], 1e3 * stat(s, "front_end_time_s"),
+                1e3 * stat(s, "optimizer_time_s"), 1e3 * stat(s, "plan_time_s"), stat(s, "duration_s"),
+                stat(s, "mean_speed_mps")))
     return "\n".join(out) + "\n"
 
 
@@ -107,30 +146,21 @@ def ompl_markdown(paths):
            "| world | planner | runs | success | median time to first solution ms | length ratio median | length ratio p95 | statuses |",
            "|---|---|---|---|---|---|---|---|"]
     for p in paths:
-        with open(p) as f:
-            r = json.load(f)
-        world = r["world"]["source"].split("/")[-1]
-        ratios = {q["planner"]: q for q in r.get("ratios", [])}
-        for s in r["summary"]:
-            q = ratios.get(s["planner"])
-            lr = q["length_ratio"] if q else None
+        r = load(p)
+        ratios = {(q["world"], q["numerator"]): q for q in r.get("ratios", []) if q["metric"] == "length_m"}
+        for s in per_world(r):
+            q = ratios.get((s["world"], s["config"]))
             out.append("| %s | %s | %d | %.2f | %.2f | %s | %s | %s |" % (
-                world, s["planner"], s["runs"], s["success_rate"], 1e3 * s["time_s"]["median"],
-                "%.3f" % lr["median"] if lr and lr["median"] == lr["median"] else "-",
-                "%.3f" % lr["p95"] if lr and lr["p95"] == lr["p95"] else "-",
+                s["world"], s["config"], s["runs"], s["success_rate"], 1e3 * stat(s, "time_s"),
+                "%.3f" % q["median"] if q else "-", "%.3f" % q["p95"] if q else "-",
                 ", ".join("%s %d" % kv for kv in sorted(s["statuses"].items()))))
     return "\n".join(out) + "\n"
 
 
 if __name__ == "__main__":
-    if sys.argv[1] == "--ompl":
-        sys.stdout.write(ompl_markdown(sys.argv[2:]))
-    elif sys.argv[1] == "--frontends":
-        sys.stdout.write(frontends_markdown(sys.argv[2:]))
-    elif sys.argv[1] == "--ego":
-        sys.stdout.write(ego_markdown(sys.argv[2:]))
-    elif sys.argv[1] == "--markdown":
-        sys.stdout.write(markdown(sys.argv[2:]))
+    modes = {"--ompl": ompl_markdown, "--frontends": frontends_markdown, "--ego": ego_markdown, "--markdown": markdown}
+    if sys.argv[1] in modes:
+        sys.stdout.write(modes[sys.argv[1]](sys.argv[2:]))
     else:
         json.dump(compact(sys.argv[1]), sys.stdout, indent=2)
         sys.stdout.write("\n")

@@ -66,3 +66,37 @@ sarbench_cli_test(detect_eval_unknown_metric EXIT 2 STDERR "--metric: 'ultralyti
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric ultralytics)
 sarbench_cli_test(detect_eval_voc EXIT 0 STDOUT "mAP \\(VOC all-point, IoU >= 0\\.5.* = 0\\.5000"
   ARGS detect-eval --metric voc --gt ${DATA}/voc_gt --pred ${DATA}/voc_pred -o ${OUT}/voc.json)
+
+# Suites, shards, merge, Table II, exports and the gate.
+set(SUITES ${CMAKE_SOURCE_DIR}/tests/data/suites)
+sarbench_cli_test(bench_suite EXIT 0 FILE ${OUT}/suite.json
+  ARGS bench ${SUITES}/tiny.json --jobs 2 --no-progress -o ${OUT}/suite.json --table2 ${OUT}/suite_table2.md)
+sarbench_cli_test(bench_suite_shard0 EXIT 0 FILE ${OUT}/shard0.json ARGS bench ${SUITES}/tiny.json --shard 0/2 --no-progress -o ${OUT}/shard0.json)
+sarbench_cli_test(bench_suite_shard1 EXIT 0 FILE ${OUT}/shard1.json ARGS bench ${SUITES}/tiny.json --shard 1/2 --no-progress -o ${OUT}/shard1.json)
+sarbench_cli_test(bench_suite_budget EXIT 0 FILE ${OUT}/budget.json ARGS bench ${SUITES}/tiny_budget.json --no-progress -o ${OUT}/budget.json)
+set_tests_properties(cli.bench_suite PROPERTIES FIXTURES_SETUP suite_report)
+set_tests_properties(cli.bench_suite_shard0 cli.bench_suite_shard1 PROPERTIES FIXTURES_SETUP suite_shards)
+set_tests_properties(cli.bench_suite_budget PROPERTIES FIXTURES_SETUP suite_budget)
+sarbench_cli_test(report_merge EXIT 0 FILE ${OUT}/merged.json ARGS report merge ${OUT}/shard0.json ${OUT}/shard1.json -o ${OUT}/merged.json)
+set_tests_properties(cli.report_merge PROPERTIES FIXTURES_REQUIRED suite_shards FIXTURES_SETUP suite_merged)
+sarbench_cli_test(report_merge_other_suite EXIT 3 STDERR "budget.json: another suite" NO_FILE ${OUT}/merged_bad.json
+  ARGS report merge ${OUT}/shard0.json ${OUT}/budget.json -o ${OUT}/merged_bad.json)
+set_tests_properties(cli.report_merge_other_suite PROPERTIES FIXTURES_REQUIRED "suite_shards;suite_budget")
+sarbench_cli_test(report_table2 EXIT 0 STDOUT "Table II of the seed paper.*bidir_astar" FILE ${OUT}/table2.csv
+  ARGS report table2 ${OUT}/merged.json --csv ${OUT}/table2.csv)
+sarbench_cli_test(report_export EXIT 0 FILE ${OUT}/arena.db ARGS report export ${OUT}/merged.json --plannerarena ${OUT}/arena.db --gbench ${OUT}/gbench.json)
+sarbench_cli_test(report_compare EXIT 0 STDOUT "configuration.*maze.*dijkstra" ARGS report compare ${OUT}/suite.json ${OUT}/merged.json)
+sarbench_cli_test(report_not_a_report EXIT 3 STDERR "bad_key.json: expected a benchmark report" ARGS report table2 ${SUITES}/bad_key.json)
+set_tests_properties(cli.report_table2 cli.report_export cli.report_compare PROPERTIES FIXTURES_REQUIRED "suite_merged;suite_report")
+sarbench_cli_test(gate_pass EXIT 0 STDOUT "gate passed" ARGS gate --baseline ${OUT}/suite.json --current ${OUT}/merged.json)
+sarbench_cli_test(gate_fail EXIT 1 STDOUT "dijkstra . success_rate .* regressed.*gate FAILED" STDERR "regressed or missing"
+  ARGS gate --baseline ${OUT}/suite.json --current ${OUT}/budget.json)
+sarbench_cli_test(gate_timing_rule EXIT 3 STDERR "timing_rule.json.metrics.0..metric: 'time_s' is a timing"
+  ARGS gate --baseline ${OUT}/suite.json --current ${OUT}/suite.json --rules ${SUITES}/timing_rule.json)
+set_tests_properties(cli.gate_pass cli.gate_fail cli.gate_timing_rule PROPERTIES FIXTURES_REQUIRED "suite_merged;suite_report;suite_budget")
+sarbench_cli_test(bench_bad_suite EXIT 3 STDERR "bad_key.json.planners.0..optimzer: unknown key" NO_FILE ${OUT}/bad.json
+  ARGS bench ${SUITES}/bad_key.json -o ${OUT}/bad.json)
+sarbench_cli_test(bench_missing_suite EXIT 3 STDERR "nope.json: no such suite file" ARGS bench nope.json)
+sarbench_cli_test(bench_print_suite EXIT 0 STDOUT "\"name\": \"table2\"" ARGS bench --print-suite)
+sarbench_cli_test(bench_bad_shard EXIT 2 STDERR "--shard: expected i/N with 0 <= i < N" ARGS bench ${SUITES}/tiny.json --shard 2/2)
+sarbench_cli_test(bench_suite_and_world EXIT 2 STDERR "give a SUITE or --world, not both" ARGS bench ${SUITES}/tiny.json --world maze)
