@@ -32,9 +32,9 @@ constexpr const char* kTable2Suite =
   "time_limit_s": 10,
   "worlds": [
     {"name": "forest-local", "source": "forest:seed=1", "inflate_m": 0.099,
-     "queries": {"local": 40, "length_m": 7.5, "height_m": 1.0}},
+     "queries": {"local": 100, "length_m": 7.5, "height_m": 1.0}},
     {"name": "forest-3m", "source": "forest:seed=2", "inflate_m": 0.099,
-     "queries": {"random": 40, "min_distance_m": 2.5, "max_distance_m": 3.5}}
+     "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5}}
   ],
   "planners": [
     {"label": "bidir_astar", "planner": "bidir_astar", "optimizer": "ego"},
