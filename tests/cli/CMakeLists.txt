@@ -4,12 +4,17 @@ set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
 set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${OUT})
 
-# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] ARGS ...)
+# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] [ENV VAR=value...] ARGS ...)
 function(sarbench_cli_test name)
-  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS;ENV" ${ARGN})
   string(REPLACE ";" "|" args "${ARG_ARGS}")
+  set(prefix "")
+  if(ARG_ENV)
+    string(REPLACE ";" "|" env "${ARG_ENV}")
+    set(prefix "${CMAKE_COMMAND}|-E|env|${env}|")
+  endif()
   add_test(NAME cli.${name}
-           COMMAND ${CMAKE_COMMAND} "-DCMD=${SB}|${args}" -DEXIT=${ARG_EXIT} "-DSTDOUT=${ARG_STDOUT}"
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${prefix}${SB}|${args}" -DEXIT=${ARG_EXIT} "-DSTDOUT=${ARG_STDOUT}"
                    "-DSTDERR=${ARG_STDERR}" "-DNO_FILE=${ARG_NO_FILE}" "-DFILE=${ARG_FILE}" -P ${CHECK})
 endfunction()
 
@@ -100,3 +105,5 @@ sarbench_cli_test(bench_missing_suite EXIT 3 STDERR "nope.json: no such suite fi
 sarbench_cli_test(bench_print_suite EXIT 0 STDOUT "\"name\": \"table2\"" ARGS bench --print-suite)
 sarbench_cli_test(bench_bad_shard EXIT 2 STDERR "--shard: expected i/N with 0 <= i < N" ARGS bench ${SUITES}/tiny.json --shard 2/2)
 sarbench_cli_test(bench_suite_and_world EXIT 2 STDERR "give a SUITE or --world, not both" ARGS bench ${SUITES}/tiny.json --world maze)
+sarbench_cli_test(bench_slurm_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*1,[^0-9]*3" ENV SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3
+  ARGS bench ${SUITES}/tiny.json --no-progress)
