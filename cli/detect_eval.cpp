@@ -1,6 +1,8 @@
 // sarbench detect-eval: detector metrics on a labelled image set (COCO-exact so far).
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -91,10 +93,35 @@ void run_detect_eval(const DetectEvalArgs& a) {
     per_class.push_back({{"category_id", gt.category_ids[k]},
                          {"name", gt.category_names.at(gt.category_ids[k])},
                          {"AP", r.per_category_ap[k]}});
+  // Precision-recall curves (pycocotools' interpolated precision at its 101 recall thresholds, maxDets =
+  // the last value) per class and area range, at IoU 0.50 and 0.75: what `sarbench plot detection` draws.
+  nlohmann::json pr = nlohmann::json::array();
+  for (const double iou : {0.5, 0.75}) {
+    int t = -1;
+    for (int i = 0; i < r.T; ++i)
+      if (std::abs(r.iou_thresholds[static_cast<std::size_t>(i)] - iou) < 1e-9) t = i;
+    if (t < 0) continue;
+    for (int k = 0; k < r.K; ++k)
+      for (int ar = 0; ar < r.A; ++ar) {
+        nlohmann::json prec = nlohmann::json::array();
+        for (int ri = 0; ri < r.R; ++ri) {
+          const double p = r.precision_at(t, ri, k, ar, r.M - 1);
+          prec.push_back(p < 0 ? nlohmann::json(nullptr) : nlohmann::json(p));
+        }
+        const int cat = gt.category_ids[static_cast<std::size_t>(k)];
+        pr.push_back({{"category_id", cat},
+                      {"name", gt.category_names.at(cat)},
+                      {"iou", iou},
+                      {"area", o.area_labels[static_cast<std::size_t>(ar)]},
+                      {"precision", prec}});
+      }
+  }
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "detect_eval"},
                            {"provenance", eval::provenance(process_argv())},
                            {"metric", "coco"},
+                           {"recall_thresholds", r.recall_thresholds},
+                           {"pr_curves", pr},
                            {"ground_truth",
                             {{"file", a.gt},
                              {"images", gt.image_ids.size()},

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   register_detect_eval_command(app);
   register_report_command(app);
   register_gate_command(app);
+  register_plot_command(app);
 
   try {
     app.parse(argc, argv);

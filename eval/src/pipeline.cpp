@@ -112,7 +112,7 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
         {"feasibility", st.final_feasibility},
         {"fitness", st.final_fitness}}},
   };
-  if (r.front) j["front_end"] = plan_result_json(*r.front, false);
+  if (r.front) j["front_end"] = plan_result_json(*r.front, rate > 0);  // the path too, with the trajectory
   if (r.ran_optimizer && r.ego.trajectory.size() >= 4) {
     j["metrics"] = {{"duration_s", m.duration_s},
                     {"length_m", m.length_m},

@@ -107,3 +107,14 @@ sarbench_cli_test(bench_bad_shard EXIT 2 STDERR "--shard: expected i/N with 0 <=
 sarbench_cli_test(bench_suite_and_world EXIT 2 STDERR "give a SUITE or --world, not both" ARGS bench ${SUITES}/tiny.json --world maze)
 sarbench_cli_test(bench_slurm_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*1,[^0-9]*3" ENV SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3
   ARGS bench ${SUITES}/tiny.json --no-progress)
+
+# Figures (matplotlib through /usr/bin/python3).
+add_test(NAME cli.plot_every_kind_deterministic
+         COMMAND ${CMAKE_COMMAND} -DSB=${SB} -DDATA=${CMAKE_SOURCE_DIR}/tests/data/reports -DOUT=${OUT}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.cmake)
+sarbench_cli_test(plot_missing_matplotlib EXIT 1 STDERR "matplotlib is missing: install python3-matplotlib"
+  ENV SARBENCH_PYTHON=/bin/false ARGS plot bidir ${CMAKE_SOURCE_DIR}/tests/data/reports/bench_ego.json -o ${OUT}/plots_nompl)
+sarbench_cli_test(plot_wrong_report EXIT 3 STDERR "plan_ego.json: the bidir figure reads a 'benchmark' report, this is 'plan'"
+  ARGS plot bidir ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
+sarbench_cli_test(plot_unknown_kind EXIT 2 STDERR "unknown figure kind 'pie'"
+  ARGS plot pie ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)

@@ -1,0 +1,247 @@
+#!/usr/bin/python3
+"""Figures from the tidy data `sarbench plot` writes (DIR/data/*.json), with matplotlib (Agg, headless).
+
+    /usr/bin/python3 results/plots/sarbench_plots.py [--format pdf,png,svg] -o DIR DATA.json...
+
+Edit this file to restyle a figure, then rerun it on the same data: `sarbench plot` only extracts data
+from reports and calls this script. Output is deterministic (no dates in PDF/SVG metadata, a fixed SVG
+hash salt), sized for a two-column paper (3.5 in single column, 7.2 in double), with the colour-blind-safe
+Okabe-Ito palette and units on every axis.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+OKABE_ITO = ["#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#F0E442", "#000000"]
+SINGLE, DOUBLE = 3.5, 7.2  # inches
+
+
+def setup():
+    try:
+        import matplotlib
+    except ImportError:
+        sys.exit("sarbench_plots.py: matplotlib is missing for %s: install python3-matplotlib "
+                 "(apt-get install python3-matplotlib)" % sys.executable)
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from cycler import cycler
+    plt.rcParams.update({
+        "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
+        "xtick.labelsize": 7, "ytick.labelsize": 7, "axes.prop_cycle": cycler(color=OKABE_ITO),
+        "axes.grid": True, "grid.alpha": 0.3, "grid.linewidth": 0.5, "lines.linewidth": 1.2,
+        "savefig.dpi": 300, "savefig.bbox": "tight", "pdf.fonttype": 42, "svg.hashsalt": "sarbench",
+        "figure.constrained_layout.use": True,
+    })
+    return plt
+
+
+def save(plt, fig, out_dir, name, formats):
+    paths = []
+    for fmt in formats:
+        meta = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate": None, "Producer": None},
+                "svg": {"Date": None}}[fmt]
+        path = os.path.join(out_dir, "%s.%s" % (name, fmt))
+        fig.savefig(path, format=fmt, metadata=meta)
+        paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def trajectory(plt, d):
+    import numpy as np
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import ListedColormap
+    m = d["map"]
+    grid = np.array([[int(c) for c in row] for row in m["rows"]])
+    x0, y0, res = m["origin"][0], m["origin"][1], m["resolution"]
+    extent = [x0, x0 + m["width"] * res, y0, y0 + m["height"] * res]
+    fig, ax = plt.subplots(figsize=(SINGLE, SINGLE * m["height"] / max(m["width"], 1) + 0.5))
+    ax.imshow(grid, origin="lower", extent=extent, cmap=ListedColormap(["#FFFFFF", "#C8C8C8", "#404040"]),
+              vmin=0, vmax=2, interpolation="nearest")
+    if d["path"]:
+        p = np.array(d["path"])
+        ax.plot(p[:, 0], p[:, 1], "--", color="#000000", lw=0.8, label="front-end path")
+    cp = np.array(d["control_points"])
+    ax.plot(cp[:, 0], cp[:, 1], ".", color=OKABE_ITO[3], ms=2.5, label="control points")
+    pts = np.array([s["p"] for s in d["samples"]])
+    speed = np.array([s["speed"] for s in d["samples"]])
+    segs = np.stack([pts[:-1, :2], pts[1:, :2]], axis=1)
+    lc = LineCollection(segs, cmap="viridis", norm=plt.Normalize(0, max(d["max_vel"], speed.max())), lw=1.6)
+    lc.set_array(0.5 * (speed[:-1] + speed[1:]))
+    ax.add_collection(lc)
+    fig.colorbar(lc, ax=ax, label="speed (m/s)", shrink=0.8)
+    ax.plot(*d["start"][:2], "^", color=OKABE_ITO[2], ms=6, label="start")
+    ax.plot(*d["goal"][:2], "*", color=OKABE_ITO[1], ms=8, label="goal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.grid(False)
+    ax.set_title("%s\nobstacles at z %.1f-%.1f m, grey: inflated %.2f m" % (d["title"], m["z_range"][0], m["z_range"][1],
+                                                                            m["inflation_m"]))
+    ax.legend(loc="upper left", framealpha=0.8)
+    return fig
+
+
+def profiles(plt, d):
+    import numpy as np
+    t = np.array([s["t"] for s in d["samples"]])
+    fig, axes = plt.subplots(2, 1, figsize=(SINGLE, 3.6), sharex=True)
+    for ax, key, limit, unit, name in ((axes[0], "v", d["max_vel"], "m/s", "velocity"),
+                                       (axes[1], "a", d["max_acc"], "m/s$^2$", "acceleration")):
+        x = np.array([s[key] for s in d["samples"]])
+        ax.plot(t, np.linalg.norm(x, axis=1), color="#000000", label="norm")
+        for i, axis in enumerate("xyz"):
+            ax.plot(t, x[:, i], color=OKABE_ITO[i], lw=0.9, label=axis)
+        ax.axhline(limit, color=OKABE_ITO[3], ls=":", lw=1, label="limit per axis")
+        ax.axhline(-limit, color=OKABE_ITO[3], ls=":", lw=1)
+        ax.set_ylabel("%s (%s)" % (name, unit))
+    axes[1].set_xlabel("time (s)")
+    axes[0].legend(ncol=5, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
+    fig.suptitle(d["title"], fontsize=8)
+    return fig
+
+
+def planners(plt, d):
+    cs = d["configs"]
+    labels = [c["label"] for c in cs]
+    second = "duration_s" if any(c["duration_s"] for c in cs) else "length_m"
+    fig, axes = plt.subplots(1, 3, figsize=(DOUBLE, 2.4))
+    data = [[1e3 * t for t in c["time_s"]] or [math.nan] for c in cs]
+    axes[0].boxplot(data, labels=labels, showfliers=True, flierprops={"markersize": 2})
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("planning time (ms, log)")
+    axes[1].boxplot([c[second] or [math.nan] for c in cs], labels=labels, flierprops={"markersize": 2})
+    axes[1].set_ylabel("trajectory duration (s)" if second == "duration_s" else "path length (m)")
+    rates = [c["success_rate"] for c in cs]
+    err = [[r - c["success_ci95"][0] for r, c in zip(rates, cs)], [c["success_ci95"][1] - r for r, c in zip(rates, cs)]]
+    axes[2].bar(range(len(cs)), rates, yerr=err, color=OKABE_ITO[0], capsize=2)
+    axes[2].set_xticks(range(len(cs)), labels)
+    axes[2].set_ylim(0, 1.05)
+    axes[2].set_ylabel("success rate (Wilson 95 %)")
+    for ax in axes:
+        ax.tick_params(axis="x", labelrotation=45)
+        for lab in ax.get_xticklabels():
+            lab.set_horizontalalignment("right")
+    fig.suptitle(d["title"], fontsize=8)
+    return fig
+
+
+def table2(plt, d):
+    import numpy as np
+    rows = d["rows"]
+    labels = [r["label"] for r in rows]
+    x = np.arange(len(rows))
+    fig, axes = plt.subplots(1, 2, figsize=(DOUBLE, 2.5))
+
+    def bars(ax, series, width):
+        for i, (key, name, colour) in enumerate(series):
+            med = [r[key]["median"] if r[key] else math.nan for r in rows]
+            lo = [m - r[key]["ci95"][0] if r[key] else 0 for m, r in zip(med, rows)]
+            hi = [r[key]["ci95"][1] - m if r[key] else 0 for m, r in zip(med, rows)]
+            ax.bar(x + (i - (len(series) - 1) / 2) * width, med, width, yerr=[lo, hi], capsize=2, color=colour, label=name)
+
+    width = 0.22
+    bars(axes[0], [("plan_time_s", "planning", OKABE_ITO[5]), ("kinematic_mission_time_s", "planning + L/v_max", OKABE_ITO[0]),
+                   ("mission_time_s", "planning + flight", OKABE_ITO[2])], width)
+    paper_t = [r["paper"]["time_s"] if r["paper"] else math.nan for r in rows]
+    axes[0].scatter(x, paper_t, marker="D", color=OKABE_ITO[3], zorder=3, s=14, label="paper (time)")
+    axes[0].set_ylabel("time (s)")
+    bars(axes[1], [("mean_speed_mps", "sarbench: length / duration", OKABE_ITO[0])], 0.5)
+    paper_v = [r["paper"]["speed_mps"] if r["paper"] else math.nan for r in rows]
+    axes[1].scatter(x, paper_v, marker="D", color=OKABE_ITO[3], zorder=3, s=14, label="paper (speed)")
+    axes[1].set_ylabel("mean speed (m/s)")
+    for ax in axes:
+        ax.set_xticks(x, labels, rotation=45, ha="right")
+        ax.set_ylim(0, 1.7 * ax.get_ylim()[1])  # headroom for the legend
+        ax.legend(loc="upper right", ncol=2)
+    fig.suptitle("Table II: %s (medians, bootstrap 95 %% intervals)" % d["title"], fontsize=8)
+    return fig
+
+
+def bidir(plt, d):
+    fig, axes = plt.subplots(1, 2, figsize=(DOUBLE, 3.0))
+    worlds = sorted({p["world"] for p in d["points"]})
+    for ax, key, scale, unit in ((axes[0], "expansions", 1.0, "expansions"), (axes[1], "time_s", 1e3, "search time (ms)")):
+        lo, hi = math.inf, 0
+        for i, w in enumerate(worlds):
+            xs = [max(scale * p["astar_" + key], 1e-6) for p in d["points"] if p["world"] == w]
+            ys = [max(scale * p["bidir_" + key], 1e-6) for p in d["points"] if p["world"] == w]
+            ax.scatter(xs, ys, s=5, alpha=0.7, color=OKABE_ITO[i % len(OKABE_ITO)], label=w, linewidths=0)
+            lo, hi = min(lo, *xs, *ys), max(hi, *xs, *ys)
+        ax.plot([lo, hi], [lo, hi], color="#000000", lw=0.8, label="equal")
+        ax.plot([lo, hi], [0.5 * lo, 0.5 * hi], ":", color=OKABE_ITO[3], lw=0.8, label="50 % less (paper)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("%s: %s" % (d["astar"], unit))
+        ax.set_ylabel("%s: %s" % (d["bidir"], unit))
+        ax.set_aspect("equal", adjustable="datalim")
+    axes[0].legend(loc="upper left", markerscale=2)
+    fig.suptitle("Bidirectional A* against A*, per query", fontsize=8)
+    return fig
+
+
+def detection(plt, d):
+    rec = d["recall_thresholds"]
+    curves = [c for c in d["pr_curves"] if c["iou"] == 0.5]
+    ap = {c["name"]: c["AP"] for c in d["per_class"] if c["AP"] is not None and c["AP"] >= 0}
+    top = sorted(ap, key=lambda n: -ap[n])[:8]
+    fig, axes = plt.subplots(1, 3, figsize=(DOUBLE, 2.5))
+    for i, name in enumerate(top):
+        c = next(c for c in curves if c["name"] == name and c["area"] == "all")
+        axes[0].plot(rec, [math.nan if p is None else p for p in c["precision"]], color=OKABE_ITO[i % 8], lw=0.9,
+                     label="%s (AP %.2f)" % (name, ap[name]))
+    axes[0].set_title("per class, IoU 0.50, all sizes")
+    for i, area in enumerate(["all", "small", "medium", "large"]):
+        cs = [c for c in curves if c["area"] == area]
+        mean = []
+        for r in range(len(rec)):
+            vals = [c["precision"][r] for c in cs if c["precision"][r] is not None]
+            mean.append(sum(vals) / len(vals) if vals else math.nan)
+        axes[1].plot(rec, mean, color=OKABE_ITO[i], label=area)
+    axes[1].set_title("mean over classes, IoU 0.50, by size")
+    for ax in axes[:2]:
+        ax.set_xlabel("recall")
+        ax.set_ylabel("precision")
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1.02)
+        ax.legend(loc="lower left", fontsize=6)
+    names = sorted(ap, key=lambda n: -ap[n])[:20]
+    axes[2].barh(range(len(names)), [ap[n] for n in names], color=OKABE_ITO[0])
+    axes[2].set_yticks(range(len(names)), names, fontsize=6)
+    axes[2].invert_yaxis()
+    axes[2].set_xlabel("AP@[.50:.95]")
+    axes[2].set_title("AP per class (top %d)" % len(names))
+    return fig
+
+
+FIGURES = {"trajectory": trajectory, "profiles": profiles, "planners": planners, "table2": table2, "bidir": bidir,
+           "detection": detection}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("data", nargs="+", help="figure data written by sarbench plot (DIR/data/*.json)")
+    ap.add_argument("-o", "--output", required=True, help="output folder")
+    ap.add_argument("--format", default="pdf,png", help="comma-separated: pdf, png, svg")
+    a = ap.parse_args()
+    formats = [f for f in a.format.split(",") if f]
+    for f in formats:
+        if f not in ("pdf", "png", "svg"):
+            sys.exit("sarbench_plots.py: --format: expected pdf, png or svg, got '%s'" % f)
+    plt = setup()
+    os.makedirs(a.output, exist_ok=True)
+    for path in a.data:
+        try:
+            with open(path) as fh:
+                d = json.load(fh)
+            fig = FIGURES[d["figure"]](plt, d)
+        except Exception as e:  # one line, not a traceback
+            sys.exit("sarbench_plots.py: %s: cannot draw (%s: %s)" % (path, type(e).__name__, e))
+        for p in save(plt, fig, a.output, d["name"], formats):
+            print(p)
+
+
+if __name__ == "__main__":
+    main()
