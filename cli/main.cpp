@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   register_report_command(app);
   register_gate_command(app);
   register_plot_command(app);
+  register_mission_command(app);
 
   try {
     app.parse(argc, argv);

@@ -48,6 +48,7 @@ sarbench_test(eval_tests
     eval/suite_test.cpp
     eval/sweep_test.cpp
     eval/report_test.cpp
+    eval/mission_test.cpp
   LIBS sarbench::eval SQLite::SQLite3)
 # The sweep tests interrupt and resume the real binary.
 target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarbench>")

@@ -1,0 +1,180 @@
+// sarbench mission: one closed-loop flight through an unknown world (the vehicle sees only what its sensor
+// shows it), replanning with a front end into the EGO optimizer.
+#include <spdlog/spdlog.h>
+
+#include "common.hpp"
+#include "sarbench/core/error.hpp"
+#include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/mission.hpp"
+#include "sarbench/eval/pipeline.hpp"
+#include "sarbench/eval/provenance.hpp"
+#include "sarbench/eval/report.hpp"
+#include "sarbench/planners/registry.hpp"
+
+namespace sarbench::cli {
+namespace {
+
+struct MissionArgs {
+  WorldOptions world;
+  std::string start, goal, planner = "bidir_astar", init = "frontend", sensor = "d435i", profile, output;
+  std::vector<std::string> params;
+  eval::MissionOptions o;
+  double ray_step_deg = -1;
+};
+
+nlohmann::json options_json(const eval::MissionOptions& o) {
+  const auto& s = o.sensor;
+  return {{"step_us", o.step_us},
+          {"sense_rate_hz", o.sense_rate_hz},
+          {"check_rate_hz", o.check_rate_hz},
+          {"sensor",
+           {{"preset", s.preset},
+            {"hfov_deg", s.hfov_deg},
+            {"vfov_deg", s.vfov_deg},
+            {"min_range_m", s.min_range_m},
+            {"max_range_m", s.max_range_m},
+            {"ray_step_deg", s.ray_step_deg},
+            {"occlusion", s.occlusion},
+            {"cone", s.cone},
+            {"half_space", s.half_space},
+            {"max_dz_m", s.max_dz_m},
+            {"range_noise_m", s.range_noise_m},
+            {"drop_probability", s.drop_probability}}},
+          {"latency",
+           {{"mode", o.latency.mode},
+            {"wall_factor", o.latency.wall_factor},
+            {"budget_s", o.latency.budget_s},
+            {"profile", o.latency.profile.is_null() ? eval::default_work_profile() : o.latency.profile}}},
+          {"guide", o.guide},
+          {"replan_distance_m", o.replan_distance_m},
+          {"no_replan_goal_m", o.no_replan_goal_m},
+          {"horizon_m", o.horizon_m},
+          {"emergency_time_s", o.emergency_time_s},
+          {"ceiling_m", o.ceiling_m},
+          {"inflate_m", o.inflate_m},
+          {"unknown_free", o.unknown_free},
+          {"goal_tolerance_m", o.goal_tolerance_m},
+          {"radius_m", o.radius_m},
+          {"safety_distance_m", o.safety_distance_m},
+          {"timeout_s", o.timeout_s},
+          {"stuck_window_s", o.stuck_window_s},
+          {"stuck_progress_m", o.stuck_progress_m},
+          {"max_failed_plans", o.max_failed_plans},
+          {"max_emergency_stops", o.max_emergency_stops},
+          {"tracking", "ideal"},
+          {"seed", o.seed}};
+}
+
+void run_mission_command(MissionArgs& a) {
+  const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
+  eval::PlannerConfig c;
+  c.name = c.label = a.planner;
+  c.optimizer = "ego";
+  c.init = a.init;
+  for (const std::string& s : a.params) (s.rfind("ego.", 0) == 0 ? c.ego_settings : c.settings).push_back(s);
+  eval::validate_config(c);
+  auto front = planners::default_registry().create(a.planner);
+  for (const std::string& s : c.settings) planners::apply_setting(*front, s);
+  planners::trajopt::EgoOptimizer ego;
+  eval::apply_ego_settings(ego, c.ego_settings);
+  if (a.init == "polynomial") ego.params().set("segment_search", a.planner, "--planner");
+  const std::string mode = a.o.latency.mode;
+  if (mode != "work" && mode != "wall" && mode != "zero" && mode != "budget")
+    throw UsageError("--latency", "expected work, wall, zero or budget, got '" + mode + "'");
+  if (a.o.guide != "line" && a.o.guide != "frontend")
+    throw UsageError("--guide", "expected line or frontend");
+  const double rate = a.o.trace_rate_hz;
+  const bool trace = a.o.trace;
+  const auto lat = a.o.latency;
+  a.o.sensor = eval::sensor_preset(a.sensor);
+  if (a.ray_step_deg > 0) a.o.sensor.ray_step_deg = a.ray_step_deg;
+  a.o.latency = lat;
+  a.o.trace = trace;
+  a.o.trace_rate_hz = rate;
+  a.o.inflate_m = a.world.inflate_m;
+  if (!a.profile.empty()) a.o.latency.profile = eval::read_json_file(a.profile);
+  const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
+  log_warnings(w.report);
+  maps::VoxelGrid truth = w.grid;
+  if (!truth.all_known()) truth.mark_all_known();  // the true world: unknown voxels of a file are free
+  const eval::MissionResult r =
+      eval::run_mission(truth, start, goal, a.init == "polynomial" ? nullptr : front.get(), ego, a.o);
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : ego.params().values()) params[k] = v;
+  nlohmann::json report = {
+      {"schema_version", 1},
+      {"kind", "mission"},
+      {"provenance", eval::provenance(process_argv())},
+      {"world", world_json(w, nullptr, a.world)},
+      {"planner", eval::config_json(c)},
+      {"problem", {{"start", {start.x(), start.y(), start.z()}}, {"goal", {goal.x(), goal.y(), goal.z()}}}},
+      {"options", options_json(a.o)},
+      {"optimizer", {{"name", "ego"}, {"params", params}}},
+      {"result", {{"status", r.status}, {"message", r.message}, {"metrics", r.metrics}}}};
+  if (a.o.trace) report["trace"] = r.trace;
+  write_json(a.output, report);
+  spdlog::info(
+      "{}: {} after {:.2f} s simulated ({:.2f} m, {:.2f} m/s, {} replans, {:.3f} s modelled planning)",
+      a.planner, r.status, r.metrics["mission_duration_s"].get<double>(),
+      r.metrics["distance_m"].get<double>(), r.metrics["average_speed_mps"].get<double>(),
+      r.metrics["replans"].get<int>(), r.metrics["modelled_planning_s"].get<double>());
+  if (r.status != "reached")
+    throw Failure{kExitFailed, "mission", r.status + (r.message.empty() ? "" : ": " + r.message)};
+}
+
+}  // namespace
+
+void register_mission_command(CLI::App& app) {
+  auto a = std::make_shared<MissionArgs>();
+  CLI::App* cmd = app.add_subcommand("mission",
+                                     "Fly one closed-loop mission through an unknown world (sensing, map "
+                                     "building, replanning); exit 1 unless reached");
+  cmd->add_option("--world", a->world.world, "The TRUE world: file or generator spec")->required();
+  cmd->add_option("--start", a->start, "Start x,y,z in metres")->required();
+  cmd->add_option("--goal", a->goal, "Goal x,y,z in metres")->required();
+  cmd->add_option("--planner", a->planner, "Front end run at every replan (see sarbench planners)")
+      ->capture_default_str();
+  cmd->add_option("--init", a->init,
+                  "EGO initialisation: frontend (the front end's path) or polynomial (the front end resolves "
+                  "colliding segments)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frontend", "polynomial"}));
+  cmd->add_option("--param", a->params,
+                  "Planner parameter planner.name=value or ego.name=value (repeatable)");
+  cmd->add_option("--sensor", a->sensor,
+                  "d435i (87x58 deg, 0.2-5 m, occlusion), ego (120-deg cone, 5 m, no occlusion), fastplanner "
+                  "(half space, no occlusion)")
+      ->capture_default_str();
+  cmd->add_option("--ray-step", a->ray_step_deg, "Angle between depth rays, degrees (d435i default 0.5)");
+  cmd->add_option("--latency", a->o.latency.mode,
+                  "Compute latency: work (counted work x profile; reproducible), wall (measured x "
+                  "--wall-factor), zero, budget")
+      ->capture_default_str();
+  cmd->add_option("--wall-factor", a->o.latency.wall_factor, "With --latency wall")->capture_default_str();
+  cmd->add_option("--budget-s", a->o.latency.budget_s, "With --latency budget: seconds per plan")
+      ->capture_default_str();
+  cmd->add_option("--profile", a->profile,
+                  "Work profile JSON (from sarbench calibrate); default: the shipped one");
+  cmd->add_option("--guide", a->o.guide,
+                  "line (EGO: straight to the goal, local target 7.5 m ahead) or frontend (the front end's "
+                  "path to the goal)")
+      ->capture_default_str();
+  cmd->add_option("--horizon", a->o.horizon_m, "Local target distance, metres")->capture_default_str();
+  cmd->add_option("--replan-distance", a->o.replan_distance_m,
+                  "Replan after this far along the current trajectory, metres")
+      ->capture_default_str();
+  cmd->add_option("--timeout", a->o.timeout_s, "Mission time limit, seconds (-1: 10 + 5 x distance / v_max)")
+      ->capture_default_str();
+  cmd->add_option("--radius", a->o.radius_m, "Vehicle radius for collisions with the true world, metres")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->o.seed,
+                  "Seed of everything random (noise, dropped frames, randomised planners)")
+      ->capture_default_str();
+  cmd->add_flag("--trace", a->o.trace,
+                "Record states at 20 Hz, every replan (paths, control points) and the sensed map");
+  add_world_options(*cmd, a->world, true);
+  cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically) instead of stdout");
+  cmd->callback([a] { run_mission_command(*a); });
+}
+
+}  // namespace sarbench::cli

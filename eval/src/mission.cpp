@@ -1,0 +1,569 @@
+#include "sarbench/eval/mission.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/core/rng.hpp"
+#include "sarbench/maps/collision_map.hpp"
+#include "sarbench/maps/distance_field.hpp"
+#include "sarbench/maps/raycast.hpp"
+#include "sarbench/planners/trajopt/bspline.hpp"
+
+namespace sarbench::eval {
+
+using maps::Index3;
+using maps::Vec3;
+using planners::trajopt::UniformBspline;
+using Bspline = UniformBspline;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double seconds(std::int64_t us) {
+  return static_cast<double>(us) * 1e-6;
+}
+std::int64_t micros(double s) {
+  return static_cast<std::int64_t>(std::llround(s * 1e6));
+}
+nlohmann::json v3(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// The vehicle's map: what the sensor saw of the true world. Voxels above the virtual ceiling start (and
+// stay) occupied.
+class VehicleMap {
+ public:
+  VehicleMap(const maps::GridGeometry& g, double ceiling_m) : grid_(g, maps::VoxelState::kUnknown) {
+    ceiling_z_ = static_cast<int>(std::clamp(std::floor((ceiling_m - g.origin.z()) / g.resolution), 0.0,
+                                             static_cast<double>(g.size.z())));
+    for (int z = ceiling_z_; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) grid_.set_state(Index3(x, y, z), maps::VoxelState::kOccupied);
+  }
+  void mark(const Index3& i, bool occupied) {
+    if (i.z() >= ceiling_z_) return;
+    const maps::VoxelState s = occupied ? maps::VoxelState::kOccupied : maps::VoxelState::kFree;
+    if (grid_.state(i) == s) return;
+    if (grid_.state(i) == maps::VoxelState::kUnknown) ++known_;
+    grid_.set_state(i, s);
+    dirty_ = true;
+  }
+  /// Fast path of mark(i, false) for the rays: most voxels a ray crosses are known free already.
+  void mark_free(const Index3& i) {
+    if (!grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
+  }
+  const maps::VoxelGrid& grid() const { return grid_; }
+  bool dirty() const { return dirty_; }
+  void clean() { dirty_ = false; }
+  std::int64_t known() const { return known_; }
+
+ private:
+  maps::VoxelGrid grid_;
+  int ceiling_z_ = 0;
+  bool dirty_ = true;
+  std::int64_t known_ = 0;
+};
+
+// One depth ray through the TRUE world (Amanatides & Woo's traversal, inlined: sensing casts about 20,000
+// rays per frame): voxels before the first occupied one are marked free in the vehicle's map from
+// min_range on; returns the first occupied voxel and the distance at which the ray enters it, if within
+// range.
+struct RayHit {
+  double t;
+  Index3 voxel;
+};
+std::optional<RayHit> cast_ray(const maps::VoxelGrid& truth, VehicleMap& map, const Vec3& p, const Vec3& dir,
+                               double min_range, double max_range) {
+  const maps::GridGeometry& g = truth.geometry();
+  Index3 i = g.index_of(p);
+  if (!g.in_bounds(i)) return std::nullopt;
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int k = 0; k < 3; ++k) {
+    const double lo = g.origin[k] + i[k] * g.resolution;
+    if (dir[k] > 0) {
+      step[k] = 1;
+      t_delta[k] = g.resolution / dir[k];
+      t_max[k] = (lo + g.resolution - p[k]) / dir[k];
+    } else if (dir[k] < 0) {
+      step[k] = -1;
+      t_delta[k] = -g.resolution / dir[k];
+      t_max[k] = (lo - p[k]) / dir[k];
+    } else {
+      step[k] = 0;
+      t_delta[k] = t_max[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  const maps::BitGrid& occ = truth.occupied_bits();
+  double t = 0.0;
+  while (t <= max_range) {
+    if (occ.get(i)) return RayHit{t, i};
+    if (t >= min_range) map.mark_free(i);
+    const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    t = t_max[k];
+    t_max[k] += t_delta[k];
+    i[k] += step[k];
+    if (i[k] < 0 || i[k] >= g.size[k]) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// One sensor frame from position p looking along yaw.
+void sense(const maps::VoxelGrid& truth, VehicleMap& map, const Vec3& p, double yaw, const SensorModel& s,
+           Rng& rng) {
+  const maps::GridGeometry& g = truth.geometry();
+  const Vec3 forward(std::cos(yaw), std::sin(yaw), 0.0);
+  if (!s.occlusion) {  // the reference simulators: every voxel of the sensed region, seen through walls
+    const Vec3 r = Vec3::Constant(s.max_range_m);
+    const Index3 lo =
+        g.index_of(p - Vec3(r.x(), r.y(), std::min(r.z(), s.max_dz_m))).cwiseMax(Index3::Zero());
+    const Index3 hi =
+        g.index_of(p + Vec3(r.x(), r.y(), std::min(r.z(), s.max_dz_m))).cwiseMin(g.size - Index3::Ones());
+    const double cos_half = std::cos(0.5 * s.hfov_deg * kDeg);
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Index3 i(x, y, z);
+          const Vec3 d = g.center(i) - p;
+          const double n = d.norm();
+          if (n > s.max_range_m || n < s.min_range_m || std::abs(d.z()) > s.max_dz_m) continue;
+          if (s.half_space ? d.dot(forward) < 0 : d.dot(forward) < cos_half * n) continue;
+          map.mark(i, truth.occupied(i));
+        }
+    return;
+  }
+  const double h = 0.5 * s.hfov_deg * kDeg, v = 0.5 * s.vfov_deg * kDeg, step = s.ray_step_deg * kDeg;
+  const int nh = static_cast<int>(std::floor(2 * h / step)) + 1,
+            nv = static_cast<int>(std::floor(2 * v / step)) + 1;
+  for (int iv = 0; iv < nv; ++iv) {
+    const double el = -v + iv * step;
+    for (int ih = 0; ih < nh; ++ih) {
+      const double az = yaw - h + ih * step;
+      const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const double noise = s.range_noise_m > 0 ? s.range_noise_m * rng.normal() : 0.0;
+      const std::optional<RayHit> hit = cast_ray(truth, map, p, dir, s.min_range_m, s.max_range_m);
+      if (hit && hit->t >= s.min_range_m) {
+        // With range noise the hit lands noise metres along the ray from the middle of the hit voxel.
+        const Index3 i =
+            noise == 0.0 ? hit->voxel : g.index_of(p + dir * (hit->t + 0.5 * g.resolution + noise));
+        if (g.in_bounds(i)) map.mark(i, true);
+      }
+    }
+  }
+}
+
+struct Active {
+  std::optional<Bspline> traj;
+  std::int64_t t0_us = 0;     // sim time of the trajectory's t = 0
+  Vec3 hover = Vec3::Zero();  // position when there is no trajectory
+  Vec3 start_pos = Vec3::Zero();
+};
+
+struct State {
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero(), j = Vec3::Zero();
+};
+
+State state_at(const Active& act, std::int64_t t_us) {
+  State s;
+  if (!act.traj) {
+    s.p = act.hover;
+    return s;
+  }
+  const double T = act.traj->duration();
+  const double t = std::clamp(seconds(t_us - act.t0_us), 0.0, T);
+  s.p = act.traj->position(t);
+  if (seconds(t_us - act.t0_us) < T) {  // past the end the vehicle holds the end position
+    s.v = act.traj->velocity(t);
+    s.a = act.traj->acceleration(t);
+    s.j = act.traj->jerk(t);
+  }
+  return s;
+}
+
+double profile_value(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0;
+}
+
+}  // namespace
+
+SensorModel sensor_preset(const std::string& name) {
+  SensorModel s;
+  s.preset = name;
+  if (name == "d435i") return s;
+  if (name == "ego") {
+    s.hfov_deg = s.vfov_deg = 120.0;
+    s.min_range_m = 0.0;
+    s.occlusion = false;
+    s.cone = true;
+    s.max_dz_m = 2.89;
+    return s;
+  }
+  if (name == "fastplanner") {
+    s.hfov_deg = s.vfov_deg = 180.0;
+    s.min_range_m = 0.0;
+    s.occlusion = false;
+    s.half_space = true;
+    s.max_dz_m = 1.34;
+    return s;
+  }
+  throw UsageError("--sensor", "expected d435i, ego or fastplanner, got '" + name + "'");
+}
+
+maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double yaw, const SensorModel& s,
+                            std::uint64_t seed) {
+  VehicleMap map(truth.geometry(), 1e300);
+  Rng rng(seed);
+  sense(truth, map, p, yaw, s, rng);
+  return map.grid();
+}
+
+nlohmann::json default_work_profile() {
+  // Least-squares fits of front-end search time on expansions and of optimizer time on evaluations and
+  // segment-search expansions, over the successful runs of results/table2.json (2026-12-14).
+  return {{"name", "vm-2026-12-14 (sarbench calibrate results/table2.json)"},
+          {"front_end",
+           {{"astar", {{"fixed_s", 5.58e-4}, {"per_expansion_s", 9.23e-7}}},
+            {"bidir_astar", {{"fixed_s", 1.04e-3}, {"per_expansion_s", 9.69e-7}}},
+            {"dijkstra", {{"fixed_s", 5.01e-3}, {"per_expansion_s", 3.09e-7}}},
+            {"kino_astar", {{"fixed_s", 4.13e-3}, {"per_expansion_s", 3.43e-5}}},
+            {"default", {{"fixed_s", 1.0e-3}, {"per_expansion_s", 1.0e-6}}}}},
+          {"optimizer",
+           {{"fixed_s", 5.25e-4}, {"per_evaluation_s", 3.06e-6}, {"per_segment_expansion_s", 3.2e-7}}}};
+}
+
+MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const Vec3& goal,
+                          planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
+                          const MissionOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const maps::GridGeometry& g = truth.geometry();
+  MissionResult out;
+  Rng rng(o.seed);
+  VehicleMap vmap(g, o.ceiling_m);
+  const maps::DistanceField clearance(g, truth.occupied_bits(), Index3::Zero(), g.size - Index3::Ones(), 2.0);
+  const double vmax = ego.options().max_vel;
+  const double distance0 = (goal - start).norm();
+  const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 10.0 + 5.0 * distance0 / vmax;
+  const std::int64_t sense_us = micros(1.0 / o.sense_rate_hz), check_us = micros(1.0 / o.check_rate_hz),
+                     trace_us = micros(1.0 / o.trace_rate_hz);
+  maps::InflationOptions inflation;
+  inflation.radius_m = o.inflate_m;
+  const maps::UnknownPolicy unknown =
+      o.unknown_free ? maps::UnknownPolicy::kFree : maps::UnknownPolicy::kOccupied;
+  std::optional<maps::CollisionMap> plan_map;
+  const auto planning_map = [&]() -> const maps::CollisionMap& {
+    if (!plan_map || vmap.dirty()) {
+      plan_map.emplace(vmap.grid(), inflation, unknown);
+      vmap.clean();
+    }
+    return *plan_map;
+  };
+  const nlohmann::json& profile = o.latency.profile.is_null() ? default_work_profile() : o.latency.profile;
+  const auto fe_profile = [&](const std::string& name) {
+    const auto& f = profile["front_end"];
+    return f.contains(name) ? f[name] : f["default"];
+  };
+
+  Active act;
+  act.hover = start;
+  struct Pending {
+    Bspline traj;
+    std::int64_t t0_us, ready_us;
+  };
+  std::optional<Pending> pending;
+  double yaw = std::atan2(goal.y() - start.y(), goal.x() - start.x());
+  double last_latency_s = 0.0, modelled_total = 0.0, wall_planning = 0.0, first_latency = -1.0,
+         max_jump = 0.0;
+  int replans = 0, failed = 0, emergencies = 0;
+  double distance = 0.0, int_jerk = 0.0, int_acc = 0.0, min_clear = 1e9, sum_clear = 0.0, unsafe_s = 0.0;
+  std::int64_t steps = 0, first_motion_us = -1;
+  bool blocked_ahead = false;
+  double blocked_in_s = 1e9;
+  State prev = state_at(act, 0);
+  nlohmann::json states = nlohmann::json::array(), events = nlohmann::json::array();
+  double best_dist = distance0, window_best = distance0;
+  std::int64_t window_start_us = 0;
+  const double dt = seconds(o.step_us);
+  const Vec3 line_u = distance0 > 0 ? Vec3((goal - start) / distance0) : Vec3::UnitX();
+
+  const auto local_target = [&](const Vec3& p) {
+    if ((goal - p).norm() <= o.horizon_m) return goal;
+    const double s0 = (p - start).dot(line_u);
+    const double dperp = (p - (start + s0 * line_u)).norm();
+    const double s =
+        std::min(distance0, s0 + std::sqrt(std::max(0.0, o.horizon_m * o.horizon_m - dperp * dperp)));
+    return Vec3(start + s * line_u);
+  };
+
+  // One replan from the state predicted at now + the last latency. Returns false when it failed.
+  const auto replan = [&](std::int64_t now_us, const char* reason) {
+    const std::int64_t t0_us = now_us + micros(last_latency_s);
+    const State s0 = state_at(act, t0_us);
+    const maps::CollisionMap& map = planning_map();
+    const Vec3 target = o.guide == "frontend" ? goal : local_target(s0.p);
+    const auto wt = std::chrono::steady_clock::now();
+    planners::trajopt::EgoProblem prob;
+    prob.map = &map;
+    prob.start = s0.p;
+    prob.start_vel = s0.v;
+    prob.start_acc = s0.a;
+    std::int64_t expansions = 0;
+    nlohmann::json path = nlohmann::json::array();
+    std::string status = "ok";
+    Vec3 end = target;
+    if (front) {
+      planners::PlanningProblem pp;
+      pp.map = &map;
+      pp.start = s0.p;
+      pp.goal = target;
+      pp.start_velocity = s0.v;
+      pp.start_acceleration = s0.a;
+      pp.snap_radius_m = 1.0;
+      pp.seed = mix_seed(o.seed, static_cast<std::uint64_t>(replans + failed));
+      const planners::PlanResult fr =
+          front->solve(pp, planners::Termination::after_seconds(o.plan_time_limit_s));
+      expansions = fr.counters.expansions;
+      if (!fr.solved()) {
+        status = std::string("front_end_") + planners::to_string(fr.status);
+      } else {
+        std::vector<Vec3> wp = fr.waypoints;
+        if (o.guide == "frontend") {  // cut the path at horizon_m of arc length
+          std::vector<Vec3> cut = {wp.front()};
+          double len = 0;
+          for (std::size_t k = 1; k < wp.size() && len < o.horizon_m; ++k) {
+            const double seg = (wp[k] - wp[k - 1]).norm();
+            if (len + seg >= o.horizon_m) {
+              cut.push_back(wp[k - 1] + (wp[k] - wp[k - 1]) * ((o.horizon_m - len) / seg));
+              len = o.horizon_m;
+            } else {
+              cut.push_back(wp[k]);
+              len += seg;
+            }
+          }
+          wp = cut;
+        }
+        wp.front() = s0.p;
+        end = wp.back();
+        if (fr.goal_snapped && o.guide != "frontend") end = fr.goal_used;
+        for (const auto& q : wp) path.push_back(v3(q));
+        if (!fr.trajectory.empty() && o.guide != "frontend")
+          prob.guide_trajectory = fr.trajectory;
+        else
+          prob.guide = wp;
+      }
+    }
+    planners::trajopt::EgoResult er;
+    if (status == "ok") {
+      prob.goal = end;
+      const bool final_leg = (end - goal).norm() < 1e-6;
+      // EGO's local target: at rest at the goal, else moving on at v_max along the guide.
+      if (!final_leg) {
+        const Vec3 before = prob.guide.size() >= 2 ? prob.guide[prob.guide.size() - 2] : s0.p;
+        const Vec3 d = end - before;
+        prob.goal_vel =
+            d.norm() > 1e-9 ? Vec3(d.normalized() * vmax * o.target_speed_fraction) : Vec3::Zero();
+      }
+      er = ego.optimize(prob, planners::Termination::after_seconds(o.plan_time_limit_s));
+      if (!er.ok()) status = std::string("optimizer_") + planners::trajopt::to_string(er.status);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wt).count();
+    double latency = 0.0;
+    if (o.latency.mode == "work") {
+      const auto& fp = front ? fe_profile(front->spec().name) : nlohmann::json::object();
+      const auto& op = profile["optimizer"];
+      latency = (front ? profile_value(fp, "fixed_s") +
+                             profile_value(fp, "per_expansion_s") * static_cast<double>(expansions)
+                       : 0.0) +
+                (status.rfind("front_end_", 0) == 0
+                     ? 0.0
+                     : profile_value(op, "fixed_s") +
+                           profile_value(op, "per_evaluation_s") * static_cast<double>(er.stats.evaluations) +
+                           profile_value(op, "per_segment_expansion_s") *
+                               static_cast<double>(er.stats.segment_expansions));
+    } else if (o.latency.mode == "wall") {
+      latency = wall * o.latency.wall_factor;
+    } else if (o.latency.mode == "budget") {
+      latency = o.latency.budget_s;
+    }
+    modelled_total += latency;
+    wall_planning += wall;
+    if (first_latency < 0) first_latency = latency;
+    last_latency_s = latency;
+    const bool ok = status == "ok";
+    if (o.trace) {
+      nlohmann::json cps = nlohmann::json::array();
+      if (ok)
+        for (int k = 0; k < er.trajectory.size(); ++k)
+          cps.push_back(v3(er.trajectory.control_points().row(k).transpose()));
+      events.push_back({{"t_s", seconds(now_us)},
+                        {"reason", reason},
+                        {"status", status},
+                        {"latency_s", latency},
+                        {"start", v3(s0.p)},
+                        {"target", v3(end)},
+                        {"expansions", expansions},
+                        {"evaluations", er.stats.evaluations},
+                        {"front_end_path", path},
+                        {"control_points", cps}});
+    }
+    if (!ok) {
+      ++failed;
+      return false;
+    }
+    ++replans;
+    pending = Pending{er.trajectory, t0_us, now_us + micros(latency)};
+    return true;
+  };
+
+  std::string status;
+  std::int64_t t_us = 0;
+  std::int64_t last_replan_us = -1;
+  for (;; t_us += o.step_us, ++steps) {
+    // Switch to a finished plan once its computation has ended and its start time has come.
+    if (pending && t_us >= std::max(pending->ready_us, pending->t0_us)) {
+      const State before = state_at(act, t_us);
+      act.traj = pending->traj;
+      act.t0_us = pending->t0_us;
+      act.start_pos = pending->traj.position(0);
+      pending.reset();
+      max_jump = std::max(max_jump, (state_at(act, t_us).p - before.p).norm());
+    }
+    const State s = state_at(act, t_us);
+    // Metrics of this step.
+    if (steps > 0) {
+      distance += (s.p - prev.p).norm();
+      int_acc += s.a.squaredNorm() * dt;
+      int_jerk += s.j.squaredNorm() * dt;
+    }
+    if (first_motion_us < 0 && s.v.norm() > 1e-3) first_motion_us = t_us;
+    const double c = clearance.at_point(s.p);
+    min_clear = std::min(min_clear, c);
+    sum_clear += c;
+    if (c < o.safety_distance_m) unsafe_s += dt;
+    prev = s;
+    if (s.v.head<2>().norm() > 0.1) yaw = std::atan2(s.v.y(), s.v.x());
+    if (o.trace && t_us % trace_us == 0)
+      states.push_back({{"t_s", seconds(t_us)}, {"p", v3(s.p)}, {"v", v3(s.v)}});
+    // Termination.
+    const double dgoal = (s.p - goal).norm();
+    if (c < o.radius_m) {
+      status = "collision";
+      out.message = "within " + std::to_string(c) +
+                    " m of an occupied voxel at t = " + std::to_string(seconds(t_us)) + " s";
+      break;
+    }
+    if (dgoal <= o.goal_tolerance_m) {
+      status = "reached";
+      break;
+    }
+    if (seconds(t_us) > timeout_s) {
+      status = "timeout";
+      out.message = "not at the goal after " + std::to_string(timeout_s) + " s";
+      break;
+    }
+    best_dist = std::min(best_dist, dgoal);
+    if (t_us - window_start_us >= micros(o.stuck_window_s)) {
+      if (window_best - best_dist < o.stuck_progress_m) {
+        status = "stuck";
+        out.message = "under " + std::to_string(o.stuck_progress_m) + " m of progress in " +
+                      std::to_string(o.stuck_window_s) + " s";
+        break;
+      }
+      window_best = best_dist;
+      window_start_us = t_us;
+    }
+    if (failed >= o.max_failed_plans || emergencies >= o.max_emergency_stops) {
+      status = "stuck";
+      out.message =
+          std::to_string(failed) + " failed plans, " + std::to_string(emergencies) + " emergency stops";
+      break;
+    }
+    // Sensing and map fusion.
+    if (t_us % sense_us == 0 && !(o.sensor.drop_probability > 0 && rng.uniform() < o.sensor.drop_probability))
+      sense(truth, vmap, s.p, yaw, o.sensor, rng);
+    // Collision check of the rest of the current trajectory on the vehicle's map.
+    if (t_us % check_us == 0) {
+      blocked_ahead = false;
+      blocked_in_s = 1e9;
+      if (act.traj) {
+        const maps::CollisionMap& map = planning_map();
+        const double T = act.traj->duration();
+        for (double t = std::max(0.0, seconds(t_us - act.t0_us)); t <= T; t += 0.05)
+          if (map.blocked_at(act.traj->position(t))) {
+            blocked_ahead = true;
+            blocked_in_s = t - seconds(t_us - act.t0_us);
+            break;
+          }
+      }
+    }
+    // Replanning (one computation at a time).
+    if (!pending && t_us % check_us == 0) {
+      const char* reason = nullptr;
+      if (!act.traj)
+        reason = "start";
+      else if (blocked_ahead)
+        reason = "collision_ahead";
+      else if ((s.p - act.start_pos).norm() >= o.replan_distance_m && dgoal > o.no_replan_goal_m &&
+               (act.traj->position(act.traj->duration()) - goal).norm() > 1e-6)
+        reason = "distance";
+      if (reason && last_replan_us != t_us) {
+        last_replan_us = t_us;
+        const bool ok = replan(t_us, reason);
+        if (!ok && blocked_ahead && blocked_in_s < o.emergency_time_s) {  // EGO's emergency stop
+          act.traj.reset();
+          act.hover = s.p;
+          ++emergencies;
+          if (o.trace)
+            events.push_back({{"t_s", seconds(t_us)}, {"reason", "emergency_stop"}, {"status", "stopped"}});
+        }
+      }
+    }
+  }
+  out.status = status;
+  const double T = seconds(t_us);
+  out.metrics = {{"mission_duration_s", T},
+                 {"flight_duration_s", first_motion_us < 0 ? 0.0 : T - seconds(first_motion_us)},
+                 {"hover_before_motion_s", first_motion_us < 0 ? T : seconds(first_motion_us)},
+                 {"distance_m", distance},
+                 {"straight_distance_m", distance0},
+                 {"average_speed_mps", T > 0 ? distance / T : 0.0},
+                 {"replans", replans},
+                 {"failed_plans", failed},
+                 {"emergency_stops", emergencies},
+                 {"modelled_planning_s", modelled_total},
+                 {"first_plan_latency_s", std::max(0.0, first_latency)},
+                 {"wall_planning_seconds", wall_planning},
+                 {"min_clearance_m", min_clear},
+                 {"mean_clearance_m", steps ? sum_clear / static_cast<double>(steps + 1) : min_clear},
+                 {"unsafe_fraction", T > 0 ? unsafe_s / T : 0.0},
+                 {"integrated_squared_jerk", int_jerk},
+                 {"integrated_squared_acc", int_acc},
+                 {"max_switch_jump_m", max_jump},
+                 {"known_voxels", vmap.known()},
+                 {"simulation_wall_seconds",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+  if (o.trace) {
+    nlohmann::json occ = nlohmann::json::array();
+    const auto& vg = vmap.grid();
+    const int ceiling_z =
+        std::clamp(static_cast<int>(std::floor((o.ceiling_m - g.origin.z()) / g.resolution)), 0, g.size.z());
+    for (int z = 0; z < ceiling_z; ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x)
+          if (vg.occupied(Index3(x, y, z))) occ.push_back({x, y, z});
+    out.trace = {{"states", states},
+                 {"events", events},
+                 {"sensed_occupied_voxels", occ},
+                 {"geometry",
+                  {{"origin", v3(g.origin)},
+                   {"resolution", g.resolution},
+                   {"size", {g.size.x(), g.size.y(), g.size.z()}}}}};
+  }
+  return out;
+}
+
+}  // namespace sarbench::eval

@@ -1,0 +1,121 @@
+// The closed-loop mission simulator: determinism, sensing, map building, replanning, termination, latency.
+#include "sarbench/eval/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "sarbench/planners/registry.hpp"
+
+namespace sarbench::eval {
+namespace {
+
+using maps::Index3;
+using maps::Vec3;
+using maps::VoxelState;
+
+// A 20 x 10 x 3 m box at 0.1 m, free; optionally a wall across x = 10 m from y = 0 up to wall_to_y.
+maps::VoxelGrid world(double wall_to_y = 0.0) {
+  maps::GridGeometry g;
+  g.resolution = 0.1;
+  g.size = Index3(200, 100, 30);
+  maps::VoxelGrid w(g, VoxelState::kFree);
+  for (int x = 100; x < 103; ++x)
+    for (int y = 0; y < static_cast<int>(wall_to_y / 0.1); ++y)
+      for (int z = 0; z < 30; ++z) w.set_state(Index3(x, y, z), VoxelState::kOccupied);
+  return w;
+}
+
+MissionResult fly(const maps::VoxelGrid& w, const std::string& planner, MissionOptions o,
+                  Vec3 start = Vec3(1, 2, 1), Vec3 goal = Vec3(19, 2, 1)) {
+  auto front = planners::default_registry().create(planner);
+  planners::trajopt::EgoOptimizer ego;
+  return run_mission(w, start, goal, front.get(), ego, o);
+}
+
+TEST(Mission, SameSeedSameTraceByteForByte) {
+  const auto w = world(7.0);
+  MissionOptions o;
+  o.trace = true;
+  o.sensor.ray_step_deg = 2.0;
+  const MissionResult a = fly(w, "astar", o), b = fly(w, "astar", o);
+  ASSERT_EQ(a.status, "reached") << a.message;
+  nlohmann::json ma = a.metrics, mb = b.metrics;
+  for (auto* m : {&ma, &mb}) m->erase("wall_planning_seconds"), m->erase("simulation_wall_seconds");
+  EXPECT_EQ(a.trace.dump(), b.trace.dump());
+  EXPECT_EQ(ma.dump(), mb.dump());
+}
+
+TEST(Mission, AWallHidesWhatIsBehindIt) {
+  maps::VoxelGrid w = world(10.0);  // a full wall at x = 10..10.3 m
+  for (int y = 40; y < 60; ++y)     // and a pillar behind it
+    for (int z = 0; z < 30; ++z) w.set_state(Index3(125, y, z), VoxelState::kOccupied);
+  const Vec3 p(8.0, 5.0, 1.0);
+  const maps::VoxelGrid seen = sense_frame(w, p, 0.0, sensor_preset("d435i"));
+  EXPECT_EQ(seen.state(Index3(100, 50, 10)), VoxelState::kOccupied);  // the wall's face
+  EXPECT_EQ(seen.state(Index3(95, 50, 10)), VoxelState::kFree);       // in front of it
+  EXPECT_EQ(seen.state(Index3(125, 50, 10)), VoxelState::kUnknown);   // the pillar behind it
+  EXPECT_EQ(seen.state(Index3(115, 50, 10)), VoxelState::kUnknown);
+  EXPECT_EQ(seen.state(Index3(70, 50, 10)), VoxelState::kUnknown);  // behind the camera
+  // EGO's simulator sees through walls.
+  const maps::VoxelGrid cone = sense_frame(w, p, 0.0, sensor_preset("ego"));
+  EXPECT_EQ(cone.state(Index3(115, 50, 10)), VoxelState::kFree);
+  EXPECT_EQ(cone.state(Index3(125, 50, 10)), VoxelState::kOccupied);
+}
+
+TEST(Mission, EmptyWorldIsCrossedNearMaxSpeed) {
+  MissionOptions o;
+  o.sensor.ray_step_deg = 2.0;
+  const MissionResult r = fly(world(), "bidir_astar", o);
+  ASSERT_EQ(r.status, "reached") << r.message;
+  EXPECT_GT(r.metrics["average_speed_mps"].get<double>(), 1.3);  // 18 m from rest to rest at v_max 2, a_max 3
+  EXPECT_EQ(r.metrics["failed_plans"], 0);
+  EXPECT_GT(r.metrics["min_clearance_m"].get<double>(), 0.5);
+}
+
+TEST(Mission, AWallUnknownAtTheStartIsDiscoveredAndPassed) {
+  const auto w = world(7.0);  // gap at y 7-10 m
+  MissionOptions o;
+  o.trace = true;
+  o.sensor.ray_step_deg = 1.0;
+  const MissionResult r = fly(w, "astar", o);
+  ASSERT_EQ(r.status, "reached") << r.message;
+  EXPECT_GT(r.metrics["distance_m"].get<double>(), 20.0);  // around the wall, not through it
+  std::set<std::string> reasons;
+  for (const auto& e : r.trace["events"]) reasons.insert(e["reason"].get<std::string>());
+  EXPECT_TRUE(reasons.count("start"));
+  EXPECT_TRUE(reasons.count("distance"));
+  EXPECT_TRUE(reasons.count("collision_ahead")) << r.trace["events"].dump().substr(0, 500);
+  EXPECT_GT(r.metrics["min_clearance_m"].get<double>(), 0.15);
+}
+
+TEST(Mission, TimeoutAndStuckAreDetected) {
+  MissionOptions o;
+  o.sensor.ray_step_deg = 2.0;
+  o.timeout_s = 3.0;
+  EXPECT_EQ(fly(world(), "astar", o).status, "timeout");
+  o.timeout_s = 60.0;
+  const MissionResult blocked = fly(world(10.0), "astar", o);  // a wall from side to side
+  EXPECT_EQ(blocked.status, "stuck") << blocked.message;
+}
+
+TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
+  MissionOptions o;
+  o.sensor.ray_step_deg = 2.0;
+  const MissionResult fast = fly(world(7.0), "astar", o), slow = fly(world(7.0), "dijkstra", o);
+  ASSERT_EQ(fast.status, "reached");
+  ASSERT_EQ(slow.status, "reached");
+  EXPECT_GT(slow.metrics["first_plan_latency_s"].get<double>(),
+            fast.metrics["first_plan_latency_s"].get<double>());
+  EXPECT_GT(slow.metrics["modelled_planning_s"].get<double>(),
+            3 * fast.metrics["modelled_planning_s"].get<double>());
+  // With a fixed budget the front ends wait the same.
+  o.latency.mode = "budget";
+  o.latency.budget_s = 0.5;
+  const MissionResult b = fly(world(), "astar", o);
+  EXPECT_NEAR(b.metrics["first_plan_latency_s"].get<double>(), 0.5, 1e-12);
+  EXPECT_GE(b.metrics["hover_before_motion_s"].get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace sarbench::eval
