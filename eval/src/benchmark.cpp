@@ -55,6 +55,9 @@ void validate_config(const PlannerConfig& c) {
     throw UsageError(c.label + ": optimizer", "expected none or ego, got '" + c.optimizer + "'");
   if (c.init != "frontend" && c.init != "polynomial")
     throw UsageError(c.label + ": init", "expected frontend or polynomial, got '" + c.init + "'");
+  if (c.mode != "plan" && c.mode != "mission")
+    throw UsageError(c.label + ": mode", "expected plan or mission, got '" + c.mode + "'");
+  if (c.mission() && !c.ego()) throw UsageError(c.label + ": mode", "missions need optimizer ego");
   if (!c.ego() && (!c.ego_settings.empty() || !c.segment_search.empty() || c.init != "frontend"))
     throw UsageError(c.label, "optimizer settings (ego.*, segment_search, init) need optimizer ego");
   make_planner(c);
@@ -65,11 +68,8 @@ nlohmann::json config_json(const PlannerConfig& c) {
   const auto p = make_planner(c);
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : p->params().values()) params[k] = v;
-  nlohmann::json j = {{"label", c.label},
-                      {"planner", c.name},
-                      {"optimal", p->optimal_with_current_params()},
-                      {"params", params},
-                      {"optimizer", nullptr}};
+  nlohmann::json j = {{"label", c.label}, {"planner", c.name}, {"optimal", p->optimal_with_current_params()},
+                      {"params", params}, {"mode", c.mode},    {"optimizer", nullptr}};
   if (c.ego()) {
     const auto e = make_ego(c);
     nlohmann::json ep = nlohmann::json::object();
@@ -144,6 +144,20 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
   nlohmann::json metrics = nlohmann::json::object();
   PlanResult front;
   bool have_front = true;
+  if (cfg.mission()) {
+    MissionOptions mo = *w.mission;
+    mo.seed = seed;
+    mo.inflate_m = w.inflate_m;
+    const MissionResult mr =
+        run_mission(*w.truth, q.start, q.goal, cfg.init == "polynomial" ? nullptr : &planner, *ego, mo);
+    rec["status"] = mr.status;
+    rec["success"] = mr.status == "reached";
+    rec["message"] = mr.message;
+    metrics = mr.metrics;
+    metrics["time_s"] = mr.metrics["simulation_wall_seconds"];
+    rec["metrics"] = metrics;
+    return rec;
+  }
   if (ego) {
     const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego, *w.map,
                                            *w.raw_occupied, q.start, q.goal, w.options.time_limit_s);

@@ -125,13 +125,16 @@ std::string table2_markdown(const nlohmann::json& report) {
     const std::string w = s["world"].get<std::string>();
     if (worlds_seen.insert(w).second) order.push_back(w);
   }
+  std::map<std::string, bool> is_mission;
+  for (const auto& c : suite["planners"])
+    is_mission[c["label"].get<std::string>()] = c.value("mode", "plan") == "mission";
   for (const std::string& w : order) {
     os << "## " << world_title(w) << "\n\n";
     os << "| configuration | success | front-end search (ms) | planning (ms) | duration (s) | speed (m/s) | "
           "mission (s) "
           "| kinematic (s) | paper time / speed |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : report["summary"]) {
-      if (s["world"] != w) continue;
+      if (s["world"] != w || is_mission[s["config"].get<std::string>()]) continue;
       const auto ci = s["success_ci95"];
       const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
       os << "| " << s["config"].get<std::string>() << (s["optimizer"].is_null() ? "" : " + EGO") << " | "
@@ -143,6 +146,35 @@ std::string table2_markdown(const nlohmann::json& report) {
          << with_ci(stat(s, "mean_speed_mps"), 1, "%.3g") << " | "
          << with_ci(stat(s, "mission_time_s"), 1, "%.3g") << " | "
          << with_ci(stat(s, "kinematic_mission_time_s"), 1, "%.3g") << " | "
+         << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
+                   : std::string("-"))
+         << " |\n";
+    }
+    os << "\n";
+    bool any_mission = false;
+    for (const auto& s : report["summary"])
+      any_mission = any_mission || (s["world"] == w && is_mission[s["config"].get<std::string>()]);
+    if (!any_mission) continue;
+    os << "Closed-loop missions on `" << w
+       << "` (simulated: the vehicle starts knowing nothing, senses, replans; "
+       << "mission = simulated time from the start, hovering while the first plan is computed included; "
+          "speed = "
+       << "distance flown / mission time; planning = modelled compute time over all replans):\n\n"
+       << "| configuration | reached | mission (s) | speed (m/s) | hover before moving (s) | planning (s) | "
+          "replans | paper time / speed |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& s : report["summary"]) {
+      if (s["world"] != w || !is_mission[s["config"].get<std::string>()]) continue;
+      const auto ci = s["success_ci95"];
+      const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
+      os << "| " << s["config"].get<std::string>() << " | " << fmt("%.3f", num(s["success_rate"])) << " ["
+         << fmt("%.3f", num(ci[0])) << ", " << fmt("%.3f", num(ci[1])) << "] ("
+         << s["successes"].get<std::int64_t>() << "/" << s["runs"].get<std::int64_t>() << ") | "
+         << with_ci(stat(s, "mission_duration_s"), 1, "%.3g") << " | "
+         << with_ci(stat(s, "average_speed_mps"), 1, "%.3g") << " | "
+         << with_ci(stat(s, "hover_before_motion_s"), 1, "%.3g") << " | "
+         << with_ci(stat(s, "modelled_planning_s"), 1, "%.3g") << " | "
+         << with_ci(stat(s, "replans"), 1, "%.3g") << " | "
          << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
                    : std::string("-"))
          << " |\n";
@@ -182,7 +214,7 @@ std::string table2_csv(const nlohmann::json& report) {
   os.precision(17);
   os << "world,config,planner,optimizer,runs,successes,success_rate,success_ci95_low,success_ci95_high,"
         "front_end_time_s,plan_time_s,duration_s,mean_speed_mps,mission_time_s,kinematic_mission_time_s,"
-        "paper_time_s,paper_speed_mps\n";
+        "simulated_mission_s,simulated_speed_mps,paper_time_s,paper_speed_mps\n";
   const auto cell = [&](double x) {
     if (std::isfinite(x)) os << x;
   };
@@ -197,7 +229,7 @@ std::string table2_csv(const nlohmann::json& report) {
     os << ",";
     cell(num(s["success_ci95"][1]));
     for (const char* m : {"front_end_time_s", "plan_time_s", "duration_s", "mean_speed_mps", "mission_time_s",
-                          "kinematic_mission_time_s"}) {
+                          "kinematic_mission_time_s", "mission_duration_s", "average_speed_mps"}) {
       os << ",";
       cell(stat(s, m).median);
     }

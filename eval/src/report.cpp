@@ -84,6 +84,7 @@ nlohmann::json summarize_runs(const nlohmann::json& suite, const std::vector<nlo
         for (const auto& [k, v] : r["metrics"].items())
           if (v.is_number()) metrics[k].push_back(v.get<double>());
       }
+      if (n == 0) continue;  // not run on this world
       nlohmann::json m = nlohmann::json::object();
       for (const auto& [k, v] : metrics)
         m[k] = sample_json(v, stat_seed(suite, world + "/" + label + "/" + k));

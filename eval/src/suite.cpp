@@ -19,22 +19,35 @@ namespace {
 // `sarbench bench` with no suite reproduces it anywhere; `sarbench bench --print-suite` prints it.
 constexpr const char* kTable2Suite =
     R"json(// sarbench built-in suite "table2": the seed paper's Table II on generated forests.
-// Every front end into the EGO optimizer (the paper's pipeline), on two seeded forest worlds:
+// Every front end into the EGO optimizer (the paper's pipeline), on seeded forest worlds:
 //  - forest-local: EGO's local replanning queries (a free start at 1 m height, the goal 7.5 m away, the
-//    planning horizon of EGO-Planner);
+//    planning horizon of EGO-Planner), one plan each;
 //  - forest-3m: random queries between free points 2.5 to 3.5 m apart (the ~3 m mission Table II implies:
-//    time x speed = 3.0-3.1 m in every row).
+//    time x speed = 3.0-3.1 m in every row), one plan each;
+//  - forest-3m-missions: the first 40 of those queries flown as closed-loop missions (unknown world, depth
+//    camera, replanning, modelled compute latency: the vehicle waits for its plans);
+//  - forest-crossing: 36 m crossings of the forest at 1 m height flown as missions (EGO's classic experiment).
+// The depth camera casts a ray every 1 degree here (the mission command's default is 0.5) to keep this job
+// about three minutes long.
 {
   "name": "table2",
-  "description": "Seed paper Table II: bidirectional A*, kinodynamic A*, Dijkstra (plus A*, OMPL RRT* and BIT*) into the EGO optimizer on seeded forests",
+  "description": "Seed paper Table II: bidirectional A*, kinodynamic A*, Dijkstra (plus A*, OMPL RRT* and BIT*) into the EGO optimizer on seeded forests, as single plans and as closed-loop missions",
   "seed": 1,
   "trials": 1,
   "time_limit_s": 10,
   "worlds": [
     {"name": "forest-local", "source": "forest:seed=1", "inflate_m": 0.099,
+     "planners": ["bidir_astar", "kino_astar", "dijkstra", "astar", "ompl_rrtstar", "ompl_bitstar"],
      "queries": {"local": 100, "length_m": 7.5, "height_m": 1.0}},
     {"name": "forest-3m", "source": "forest:seed=2", "inflate_m": 0.099,
-     "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5}}
+     "planners": ["bidir_astar", "kino_astar", "dijkstra", "astar", "ompl_rrtstar", "ompl_bitstar"],
+     "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5}},
+    {"name": "forest-3m-missions", "source": "forest:seed=2", "inflate_m": 0.099,
+     "planners": ["bidir_astar mission", "kino_astar mission", "dijkstra mission", "astar mission"],
+     "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5, "max": 40}},
+    {"name": "forest-crossing", "source": "forest:seed=1", "inflate_m": 0.099,
+     "planners": ["bidir_astar mission", "kino_astar mission", "dijkstra mission", "astar mission"],
+     "queries": {"local": 5, "length_m": 36, "height_m": 1.0}}
   ],
   "planners": [
     {"label": "bidir_astar", "planner": "bidir_astar", "optimizer": "ego"},
@@ -42,12 +55,19 @@ constexpr const char* kTable2Suite =
     {"label": "dijkstra", "planner": "dijkstra", "optimizer": "ego"},
     {"label": "astar", "planner": "astar", "optimizer": "ego"},
     {"label": "ompl_rrtstar", "planner": "ompl:RRTstar", "optimizer": "ego"},
-    {"label": "ompl_bitstar", "planner": "ompl:BITstar", "optimizer": "ego"}
+    {"label": "ompl_bitstar", "planner": "ompl:BITstar", "optimizer": "ego"},
+    {"label": "bidir_astar mission", "planner": "bidir_astar", "optimizer": "ego", "mode": "mission"},
+    {"label": "kino_astar mission", "planner": "kino_astar", "optimizer": "ego", "mode": "mission"},
+    {"label": "dijkstra mission", "planner": "dijkstra", "optimizer": "ego", "mode": "mission"},
+    {"label": "astar mission", "planner": "astar", "optimizer": "ego", "mode": "mission"}
   ],
+  "mission": {"sensor": "d435i", "ray_step_deg": 1.0, "latency": "work", "guide": "line"},
   "ratios": [
     {"numerator": "bidir_astar", "denominator": "astar", "metric": "front_end_time_s"},
     {"numerator": "bidir_astar", "denominator": "astar", "metric": "expansions"},
-    {"numerator": "bidir_astar", "denominator": "astar", "metric": "plan_time_s"}
+    {"numerator": "bidir_astar", "denominator": "astar", "metric": "plan_time_s"},
+    {"numerator": "bidir_astar mission", "denominator": "astar mission", "metric": "mission_duration_s"},
+    {"numerator": "bidir_astar mission", "denominator": "astar mission", "metric": "modelled_planning_s"}
   ]
 }
 )json";
@@ -195,6 +215,7 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where) {
   c.optimizer = f.str("optimizer", "none");
   c.init = f.str("init", "frontend");
   c.segment_search = f.str("segment_search", "");
+  c.mode = f.str("mode", "plan");
   if (f.has("params")) {
     const auto& p = f.raw("params");
     if (!p.is_object()) throw InputError(f.path("params"), "expected an object of parameter values");
@@ -330,6 +351,16 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
       throw InputError(wf.path("kernel"), "expected cube or sphere");
     if (!maps::unknown_policy_from_string(w.unknown))
       throw InputError(wf.path("unknown"), "expected free or occupied");
+    if (wf.has("planners")) {
+      const auto& pl = wf.raw("planners");
+      if (!pl.is_array()) throw InputError(wf.path("planners"), "expected an array of planner labels");
+      for (const auto& l : pl) {
+        if (!l.is_string()) throw InputError(wf.path("planners"), "expected an array of planner labels");
+        w.planners.push_back(l.get<std::string>());
+      }
+    } else {
+      wf.str("planners", "");
+    }
     if (wf.has("queries"))
       w.queries = parse_queries(wf.raw("queries"), wf.path("queries"), base_dir);
     else if (default_queries)
@@ -348,6 +379,41 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     PlannerConfig c = parse_config(configs[i], cp);
     if (!labels.insert(c.label).second) throw InputError(cp + ".label", "duplicate label '" + c.label + "'");
     s.configs.push_back(c);
+  }
+  for (std::size_t i = 0; i < s.worlds.size(); ++i)
+    for (const std::string& l : s.worlds[i].planners)
+      if (!labels.count(l))
+        throw InputError(f.path("worlds") + "[" + std::to_string(i) + "].planners",
+                         "names no planner label: '" + l + "'");
+  if (f.has("mission")) {
+    Fields mf(f.raw("mission"), f.path("mission"));
+    MissionOptions& m = s.mission;
+    try {
+      m.sensor = sensor_preset(mf.str("sensor", "d435i"));
+    } catch (const UsageError& e) {
+      throw InputError(mf.path("sensor"), e.what());
+    }
+    m.sensor.ray_step_deg = mf.num("ray_step_deg", m.sensor.ray_step_deg);
+    m.sensor.range_noise_m = mf.num("range_noise_m", 0.0);
+    m.sensor.drop_probability = mf.num("drop_probability", 0.0);
+    m.latency.mode = mf.str("latency", "work");
+    if (m.latency.mode != "work" && m.latency.mode != "wall" && m.latency.mode != "zero" &&
+        m.latency.mode != "budget")
+      throw InputError(mf.path("latency"), "expected work, wall, zero or budget");
+    m.latency.wall_factor = mf.num("wall_factor", 1.0);
+    m.latency.budget_s = mf.num("budget_s", 0.1);
+    m.guide = mf.str("guide", "line");
+    if (m.guide != "line" && m.guide != "frontend")
+      throw InputError(mf.path("guide"), "expected line or frontend");
+    m.horizon_m = mf.num("horizon_m", m.horizon_m);
+    m.replan_distance_m = mf.num("replan_distance_m", m.replan_distance_m);
+    m.timeout_s = mf.num("timeout_s", m.timeout_s);
+    m.radius_m = mf.num("radius_m", m.radius_m);
+    m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
+    m.unknown_free = mf.boolean("unknown_free", true);
+    mf.done();
+  } else {
+    f.str("mission", "");
   }
   if (f.has("ratios")) {
     const auto& rs = f.raw("ratios");
@@ -414,6 +480,7 @@ nlohmann::json suite_json(const Suite& s) {
          {"kernel", w.kernel},
          {"unknown", w.unknown},
          {"memory_budget_mib", w.memory_budget_mib},
+         {"planners", w.planners},
          {"queries", queries_json(w.queries, s.seed)}});
   }
   nlohmann::json configs = nlohmann::json::array();
@@ -421,18 +488,45 @@ nlohmann::json suite_json(const Suite& s) {
   nlohmann::json ratios = nlohmann::json::array();
   for (const RatioSpec& r : s.ratios)
     ratios.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
-  return {{"name", s.name},
-          {"description", s.description},
-          {"seed", s.seed},
-          {"trials", s.trials},
-          {"time_limit_s", s.run.time_limit_s},
-          {"expansion_budget", s.run.expansion_budget},
-          {"snap_radius_m", s.run.snap_radius_m},
-          {"optimal_tolerance", s.run.optimal_tolerance},
-          {"save_paths", s.run.save_paths},
-          {"worlds", worlds},
-          {"planners", configs},
-          {"ratios", ratios}};
+  return {
+      {"name", s.name},
+      {"description", s.description},
+      {"seed", s.seed},
+      {"trials", s.trials},
+      {"time_limit_s", s.run.time_limit_s},
+      {"expansion_budget", s.run.expansion_budget},
+      {"snap_radius_m", s.run.snap_radius_m},
+      {"optimal_tolerance", s.run.optimal_tolerance},
+      {"save_paths", s.run.save_paths},
+      {"worlds", worlds},
+      {"planners", configs},
+      {"ratios", ratios},
+      {"mission",
+       {{"sensor", s.mission.sensor.preset},
+        {"ray_step_deg", s.mission.sensor.ray_step_deg},
+        {"range_noise_m", s.mission.sensor.range_noise_m},
+        {"drop_probability", s.mission.sensor.drop_probability},
+        {"latency", s.mission.latency.mode},
+        {"wall_factor", s.mission.latency.wall_factor},
+        {"budget_s", s.mission.latency.budget_s},
+        {"profile", s.mission.latency.profile.is_null() ? default_work_profile() : s.mission.latency.profile},
+        {"guide", s.mission.guide},
+        {"horizon_m", s.mission.horizon_m},
+        {"replan_distance_m", s.mission.replan_distance_m},
+        {"timeout_s", s.mission.timeout_s},
+        {"radius_m", s.mission.radius_m},
+        {"ceiling_m", s.mission.ceiling_m},
+        {"unknown_free", s.mission.unknown_free}}}};
+}
+
+std::vector<int> Suite::configs_of(std::size_t w) const {
+  std::vector<int> out;
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    const auto& f = worlds[w].planners;
+    if (f.empty() || std::find(f.begin(), f.end(), configs[c].label) != f.end())
+      out.push_back(static_cast<int>(c));
+  }
+  return out;
 }
 
 std::string suite_fingerprint(const Suite& s) {

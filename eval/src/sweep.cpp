@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -81,10 +82,9 @@ Shard parse_shard(const std::string& text, const std::string& option) {
 std::vector<std::size_t> world_offsets(const Suite& suite, std::size_t* total) {
   std::vector<std::size_t> offsets;
   std::size_t n = 0;
-  const std::size_t per_query = suite.configs.size() * static_cast<std::size_t>(suite.trials);
-  for (const WorldSpec& w : suite.worlds) {
+  for (std::size_t w = 0; w < suite.worlds.size(); ++w) {
     offsets.push_back(n);
-    n += count_queries(w) * per_query;
+    n += count_queries(suite.worlds[w]) * suite.configs_of(w).size() * static_cast<std::size_t>(suite.trials);
   }
   if (total) *total = n;
   return offsets;
@@ -185,9 +185,11 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
   progress.total = out.runs_in_shard;
   progress.resumed = out.resumed;
   progress.done = done.size();
-  const std::size_t nc = suite.configs.size(), nt = static_cast<std::size_t>(suite.trials);
+  const std::size_t nt = static_cast<std::size_t>(suite.trials);
   for (std::size_t wi = 0; wi < suite.worlds.size() && !(o.stop && o.stop->load()); ++wi) {
     const WorldSpec& spec = suite.worlds[wi];
+    const std::vector<int> world_configs = suite.configs_of(wi);
+    const std::size_t nc = world_configs.size();
     const std::size_t count = count_queries(spec) * nc * nt;
     std::vector<RunKey> keys;
     for (std::size_t local = 0; local < count; ++local) {
@@ -196,7 +198,7 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
       RunKey k;
       k.index = index;
       k.query = static_cast<int>(local / (nc * nt));
-      k.config = static_cast<int>((local / nt) % nc);
+      k.config = world_configs[(local / nt) % nc];
       k.trial = static_cast<int>(local % nt);
       keys.push_back(k);
     }
@@ -220,6 +222,15 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
     wr.configs = &suite.configs;
     wr.options = suite.run;
     wr.suite_seed = suite.seed;
+    maps::VoxelGrid truth;
+    if (std::any_of(world_configs.begin(), world_configs.end(),
+                    [&](int c) { return suite.configs[static_cast<std::size_t>(c)].mission(); })) {
+      truth = world.world.grid;
+      if (!truth.all_known()) truth.mark_all_known();
+      wr.truth = &truth;
+    }
+    wr.mission = &suite.mission;
+    wr.inflate_m = spec.inflate_m;
     run_world(
         wr, keys, o.jobs,
         [&](nlohmann::json&& rec) {

@@ -241,3 +241,49 @@ TEST(Sweep, ShardSpecs) {
 
 }  // namespace
 }  // namespace sarbench::eval
+
+namespace sarbench::eval {
+namespace {
+
+TEST(Sweep, WorldsRunTheirOwnPlannersAndMissionsAreRuns) {
+  const Suite s = parse_suite(nlohmann::json::parse(R"({
+    "name": "missions", "seed": 4,
+    "worlds": [
+      {"name": "plans", "source": "forest:seed=3,pillars=40,hoops=0", "inflate_m": 0.099, "planners": ["astar"],
+       "queries": {"local": 3, "length_m": 4}},
+      {"name": "flights", "source": "forest:seed=3,pillars=40,hoops=0", "inflate_m": 0.099, "planners": ["astar mission"],
+       "queries": {"local": 2, "length_m": 6}}
+    ],
+    "planners": [{"planner": "astar"},
+                 {"label": "astar mission", "planner": "astar", "optimizer": "ego", "mode": "mission"}],
+    "mission": {"sensor": "d435i", "ray_step_deg": 2.0}
+  })"),
+                              "test");
+  std::size_t total = 0;
+  world_offsets(s, &total);
+  EXPECT_EQ(total, 5U);
+  const SweepResult r = run_sweep(s, {});
+  ASSERT_EQ(r.runs.size(), 5U);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(r.runs[i]["config"], "astar");
+  for (std::size_t i = 3; i < 5; ++i) {
+    EXPECT_EQ(r.runs[i]["config"], "astar mission");
+    EXPECT_EQ(r.runs[i]["status"], "reached") << r.runs[i]["message"];
+    EXPECT_GT(r.runs[i]["metrics"]["mission_duration_s"].get<double>(), 2.0);
+  }
+  const nlohmann::json rep = testing::report_of(s, r);
+  for (const auto& sm : rep["summary"])
+    EXPECT_GT(sm["runs"].get<int>(), 0);  // no empty (world, planner) rows
+  EXPECT_THROW(
+      parse_suite(nlohmann::json::parse(
+                      R"({"worlds": [{"source": "maze", "planners": ["x"], "queries": {"random": 1}}],
+                                                    "planners": [{"planner": "astar"}]})"),
+                  "t"),
+      InputError);
+  EXPECT_THROW(parse_suite(nlohmann::json::parse(R"({"worlds": [{"source": "maze", "queries": {"random": 1}}],
+                                                    "planners": [{"planner": "astar", "mode": "mission"}]})"),
+                           "t"),
+               InputError);  // missions need the optimizer
+}
+
+}  // namespace
+}  // namespace sarbench::eval

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/planners/planner.hpp"
@@ -30,8 +31,12 @@ struct PlannerConfig {
   std::string init = "frontend";
   std::vector<std::string> ego_settings;  ///< "ego.name=value"
   std::string segment_search;             ///< empty: the optimizer's default (bidir_astar)
+  /// plan (one query, front end then optimizer) or mission (a closed-loop flight from the query's start to
+  /// its goal through the unknown world, replanning; needs the optimizer).
+  std::string mode = "plan";
 
   bool ego() const { return optimizer == "ego"; }
+  bool mission() const { return mode == "mission"; }
 };
 
 /// Per-run limits and checks.
@@ -77,6 +82,9 @@ struct WorldRuns {
   const maps::BitGrid* raw_occupied = nullptr;  ///< uninflated occupancy (clearance, with the optimizer)
   const std::vector<Query>* queries = nullptr;
   const std::vector<PlannerConfig>* configs = nullptr;
+  const maps::VoxelGrid* truth = nullptr;   ///< the world, every voxel known (missions)
+  const MissionOptions* mission = nullptr;  ///< (missions)
+  double inflate_m = 0.0;                   ///< the world's inflation (missions inflate the vehicle's map so)
   RunOptions options;
   std::uint64_t suite_seed = 1;
 };

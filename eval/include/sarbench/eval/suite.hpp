@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sarbench/eval/benchmark.hpp"
+#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps/io.hpp"
@@ -41,6 +42,7 @@ struct WorldSpec {
   std::string unknown = "free";
   double memory_budget_mib = 4096;
   QuerySpec queries;
+  std::vector<std::string> planners;  ///< labels of the configurations run on this world (empty: all)
 
   maps::LoadOptions load_options() const;
   maps::InflationOptions inflation() const;    ///< throws UsageError for a bad kernel
@@ -61,7 +63,11 @@ struct Suite {
   std::vector<WorldSpec> worlds;
   std::vector<PlannerConfig> configs;
   std::vector<RatioSpec>
-      ratios;  ///< always also: every configuration against the first, in time_s and expansions
+      ratios;              ///< always also: every configuration against the first, in time_s and expansions
+  MissionOptions mission;  ///< for configurations with mode "mission"
+
+  /// Indices of the configurations run on world w, in suite order.
+  std::vector<int> configs_of(std::size_t w) const;
 };
 
 /// Parses a suite; `where` prefixes errors (the file name). Relative world and query paths are resolved
