@@ -11,6 +11,7 @@
 #include <map>
 #include <queue>
 
+#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/generators.hpp"
 #include "sarbench/maps/io.hpp"
@@ -65,8 +66,10 @@ void run_planner(benchmark::State& state, const std::string& map, const std::str
       benchmark::DoNotOptimize(r.cost);
     }
   }
-  state.counters["expansions_per_s"] = benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
-  state.counters["queries_per_s"] = benchmark::Counter(static_cast<double>(queries), benchmark::Counter::kIsRate);
+  state.counters["expansions_per_s"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+  state.counters["queries_per_s"] =
+      benchmark::Counter(static_cast<double>(queries), benchmark::Counter::kIsRate);
 }
 
 // The baseline the issue quotes: dense per-voxel arrays, std::priority_queue, same cost model.
@@ -132,7 +135,8 @@ void run_dense_baseline(benchmark::State& state, const std::string& map) {
       }
     }
   }
-  state.counters["expansions_per_s"] = benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+  state.counters["expansions_per_s"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
 }
 
 void register_all() {
@@ -151,10 +155,38 @@ void register_all() {
   }
 }
 
+// A 36 m crossing of the seeded forest as a closed-loop mission (issue target: at most 2 s of wall time with
+// the D435i model, 10 x faster than real time). Counter: simulated seconds per wall second.
+void bm_mission(benchmark::State& state, const std::string& sensor, double ray_step_deg) {
+  const maps::LoadedWorld w = maps::load_world("forest:seed=1");
+  eval::MissionOptions o;
+  o.sensor = eval::sensor_preset(sensor);
+  o.sensor.ray_step_deg = ray_step_deg;
+  double simulated = 0;
+  for (auto _ : state) {
+    auto front = planners::default_registry().create("bidir_astar");
+    planners::trajopt::EgoOptimizer ego;
+    const eval::MissionResult r =
+        eval::run_mission(w.grid, maps::Vec3(-18, 0, 1), maps::Vec3(18, 0, 1), front.get(), ego, o);
+    if (r.status != "reached") state.SkipWithError(("mission " + r.status).c_str());
+    simulated += r.metrics["mission_duration_s"].get<double>();
+  }
+  state.counters["simulated_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   register_all();
+  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_0.5deg", bm_mission, std::string("d435i"), 0.5)
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
+  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_1deg", bm_mission, std::string("d435i"), 1.0)
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
+  benchmark::RegisterBenchmark("mission/forest_crossing/ego_cone", bm_mission, std::string("ego"), 0.5)
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -53,6 +53,9 @@ class VehicleMap {
     grid_.set_state(i, s);
     dirty_ = true;
   }
+  bool known_free(const Index3& i) const {
+    return grid_.known_bits().get(i) && !grid_.occupied_bits().get(i);
+  }
   /// Fast path of mark(i, false) for the rays: most voxels a ray crosses are known free already.
   void mark_free(const Index3& i) {
     if (!grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
@@ -69,55 +72,93 @@ class VehicleMap {
   std::int64_t known_ = 0;
 };
 
-// One depth ray through the TRUE world (Amanatides & Woo's traversal, inlined: sensing casts about 20,000
-// rays per frame): voxels before the first occupied one are marked free in the vehicle's map from
-// min_range on; returns the first occupied voxel and the distance at which the ray enters it, if within
-// range.
+// A pinhole depth camera (a D435i-like sensor): square pixels of `ray_step_deg` at the image centre, the
+// image spanning the field of view.
+struct DepthCamera {
+  int width = 0, height = 0;
+  double f = 0, cx = 0, cy = 0;
+  explicit DepthCamera(const SensorModel& s) {
+    f = 1.0 / std::tan(s.ray_step_deg * kDeg);
+    width = 2 * static_cast<int>(std::floor(std::tan(0.5 * s.hfov_deg * kDeg) * f)) + 1;
+    height = 2 * static_cast<int>(std::floor(std::tan(0.5 * s.vfov_deg * kDeg) * f)) + 1;
+    cx = 0.5 * (width - 1);
+    cy = 0.5 * (height - 1);
+  }
+};
+
 struct RayHit {
   double t;
   Index3 voxel;
 };
-std::optional<RayHit> cast_ray(const maps::VoxelGrid& truth, VehicleMap& map, const Vec3& p, const Vec3& dir,
-                               double min_range, double max_range) {
-  const maps::GridGeometry& g = truth.geometry();
-  Index3 i = g.index_of(p);
-  if (!g.in_bounds(i)) return std::nullopt;
-  int step[3];
-  double t_max[3], t_delta[3];
-  for (int k = 0; k < 3; ++k) {
-    const double lo = g.origin[k] + i[k] * g.resolution;
-    if (dir[k] > 0) {
-      step[k] = 1;
-      t_delta[k] = g.resolution / dir[k];
-      t_max[k] = (lo + g.resolution - p[k]) / dir[k];
-    } else if (dir[k] < 0) {
-      step[k] = -1;
-      t_delta[k] = -g.resolution / dir[k];
-      t_max[k] = (lo - p[k]) / dir[k];
-    } else {
-      step[k] = 0;
-      t_delta[k] = t_max[k] = std::numeric_limits<double>::infinity();
-    }
+
+// The true world's distance to the nearest occupied voxel centre, as a flat array (the ray tracer reads it
+// about a million times per simulated second).
+class Clearance {
+ public:
+  explicit Clearance(const maps::VoxelGrid& truth) : g_(truth.geometry()) {
+    const maps::DistanceField f(g_, truth.occupied_bits(), Index3::Zero(), g_.size - Index3::Ones(), 2.0);
+    d_.resize(static_cast<std::size_t>(g_.num_voxels()));
+    for (int z = 0; z < g_.size.z(); ++z)
+      for (int y = 0; y < g_.size.y(); ++y)
+        for (int x = 0; x < g_.size.x(); ++x)
+          d_[index(Index3(x, y, z))] = static_cast<float>(f.at(Index3(x, y, z)));
   }
+  double at(const Index3& i) const { return d_[index(i)]; }
+  double at_point(const Vec3& p) const {
+    const Index3 i = g_.index_of(p);
+    return g_.in_bounds(i) ? at(i) : 0.0;
+  }
+
+ private:
+  std::size_t index(const Index3& i) const {
+    return (static_cast<std::size_t>(i.z()) * g_.size.y() + i.y()) * g_.size.x() + i.x();
+  }
+  maps::GridGeometry g_;
+  std::vector<float> d_;
+};
+
+// The first occupied voxel of the TRUE world along p + t dir, t <= max_range: sphere tracing on the true
+// world's distance field (a step never passes an occupied voxel: every point within field - sqrt(3) res
+// of the voxel centre is outside every occupied cube), and single voxel steps near obstacles.
+std::optional<RayHit> trace_ray(const maps::VoxelGrid& truth, const Clearance& field, const Vec3& p,
+                                const Vec3& dir, double max_range) {
+  const maps::GridGeometry& g = truth.geometry();
   const maps::BitGrid& occ = truth.occupied_bits();
+  const double res = g.resolution, inv = 1.0 / res, diag = std::sqrt(3.0) * res;
+  const Vec3 o = (p - g.origin) * inv, d = dir * inv;  // in voxel units
   double t = 0.0;
   while (t <= max_range) {
+    const Vec3 q = o + d * t;
+    const Index3 i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+                   static_cast<int>(std::floor(q.z())));
+    if (!g.in_bounds(i)) return std::nullopt;
     if (occ.get(i)) return RayHit{t, i};
-    if (t >= min_range) map.mark_free(i);
-    const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    t = t_max[k];
-    t_max[k] += t_delta[k];
-    i[k] += step[k];
-    if (i[k] < 0 || i[k] >= g.size[k]) return std::nullopt;
+    const double safe = field.at(i) - diag;
+    if (safe > res) {
+      t += safe;
+      continue;
+    }
+    double exit = std::numeric_limits<double>::infinity();  // leave voxel i along the ray
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] > 1e-12)
+        exit = std::min(exit, (i[k] + 1 - q[k]) / d[k]);
+      else if (d[k] < -1e-12)
+        exit = std::min(exit, (i[k] - q[k]) / d[k]);
+    }
+    t += exit + 1e-9;
   }
   return std::nullopt;
 }
 
-// One sensor frame from position p looking along yaw.
-void sense(const maps::VoxelGrid& truth, VehicleMap& map, const Vec3& p, double yaw, const SensorModel& s,
-           Rng& rng) {
+// One sensor frame from position p looking along yaw. Occluding sensors: a depth image (one ray per
+// pixel), then every voxel of the frustum whose centre lies in front of its pixel's depth (by half a
+// voxel) is marked free, and each ray's hit voxel occupied; free marking never clears an occupied voxel
+// of the true world (the camera would have seen its surface).
+void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map, const Vec3& p, double yaw,
+           const SensorModel& s, Rng& rng) {
   const maps::GridGeometry& g = truth.geometry();
-  const Vec3 forward(std::cos(yaw), std::sin(yaw), 0.0);
+  const Vec3 forward(std::cos(yaw), std::sin(yaw), 0.0), left(-std::sin(yaw), std::cos(yaw), 0.0),
+      up(0, 0, 1);
   if (!s.occlusion) {  // the reference simulators: every voxel of the sensed region, seen through walls
     const Vec3 r = Vec3::Constant(s.max_range_m);
     const Index3 lo =
@@ -137,24 +178,55 @@ void sense(const maps::VoxelGrid& truth, VehicleMap& map, const Vec3& p, double 
         }
     return;
   }
-  const double h = 0.5 * s.hfov_deg * kDeg, v = 0.5 * s.vfov_deg * kDeg, step = s.ray_step_deg * kDeg;
-  const int nh = static_cast<int>(std::floor(2 * h / step)) + 1,
-            nv = static_cast<int>(std::floor(2 * v / step)) + 1;
-  for (int iv = 0; iv < nv; ++iv) {
-    const double el = -v + iv * step;
-    for (int ih = 0; ih < nh; ++ih) {
-      const double az = yaw - h + ih * step;
-      const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const DepthCamera cam(s);
+  const double R = s.max_range_m, res = g.resolution;
+  std::vector<double> depth(static_cast<std::size_t>(cam.width) * cam.height);
+  Vec3 lo = p, hi = p;
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Vec3 dir = (forward + left * ((cam.cx - u) / cam.f) + up * ((v - cam.cy) / cam.f)).normalized();
+      const std::optional<RayHit> hit = trace_ray(truth, field, p, dir, R);
       const double noise = s.range_noise_m > 0 ? s.range_noise_m * rng.normal() : 0.0;
-      const std::optional<RayHit> hit = cast_ray(truth, map, p, dir, s.min_range_m, s.max_range_m);
-      if (hit && hit->t >= s.min_range_m) {
-        // With range noise the hit lands noise metres along the ray from the middle of the hit voxel.
-        const Index3 i =
-            noise == 0.0 ? hit->voxel : g.index_of(p + dir * (hit->t + 0.5 * g.resolution + noise));
-        if (g.in_bounds(i)) map.mark(i, true);
+      double& d = depth[static_cast<std::size_t>(v) * cam.width + u];
+      d = R + res;  // nothing within range: free up to the range
+      if (hit) {
+        d = hit->t + noise;
+        if (hit->t >= s.min_range_m) {
+          const Index3 i = noise == 0.0 ? hit->voxel : g.index_of(p + dir * (hit->t + 0.5 * res + noise));
+          if (g.in_bounds(i)) map.mark(i, true);
+        }
+      }
+      if ((u == 0 || u == cam.width - 1 || u == cam.width / 2) &&
+          (v == 0 || v == cam.height - 1 || v == cam.height / 2)) {
+        const Vec3 far = p + dir * R;
+        lo = lo.cwiseMin(far);
+        hi = hi.cwiseMax(far);
       }
     }
-  }
+  const Index3 a = g.index_of(lo - Vec3::Constant(res)).cwiseMax(Index3::Zero());
+  const Index3 b = g.index_of(hi + Vec3::Constant(res)).cwiseMin(g.size - Index3::Ones());
+  const double r2max = R * R, r2min = s.min_range_m * s.min_range_m;
+  for (int z = a.z(); z <= b.z(); ++z)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int x = a.x(); x <= b.x(); ++x) {
+        const Index3 i(x, y, z);
+        const bool occupied = truth.occupied(i);
+        if (!occupied && map.known_free(i)) continue;  // most of the frustum after the first frames
+        const Vec3 d = g.center(i) - p;
+        const double xc = d.dot(forward);
+        if (xc <= 1e-9) continue;
+        const double r2 = d.squaredNorm();
+        if (r2 > r2max || r2 < r2min) continue;
+        const long u = std::lround(cam.cx - cam.f * d.dot(left) / xc),
+                   v = std::lround(cam.cy + cam.f * d.z() / xc);
+        if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
+        const double dp = depth[static_cast<std::size_t>(v) * cam.width + u];
+        if (occupied) {  // the surface its pixel measured (fills the gaps between rays)
+          if (std::abs(std::sqrt(r2) - dp) <= res) map.mark(i, true);
+        } else if (dp - 0.5 * res > 0 && r2 < (dp - 0.5 * res) * (dp - 0.5 * res)) {
+          map.mark_free(i);
+        }
+      }
 }
 
 struct Active {
@@ -218,7 +290,8 @@ maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double 
                             std::uint64_t seed) {
   VehicleMap map(truth.geometry(), 1e300);
   Rng rng(seed);
-  sense(truth, map, p, yaw, s, rng);
+  const Clearance field(truth);
+  sense(truth, field, map, p, yaw, s, rng);
   return map.grid();
 }
 
@@ -244,7 +317,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
   MissionResult out;
   Rng rng(o.seed);
   VehicleMap vmap(g, o.ceiling_m);
-  const maps::DistanceField clearance(g, truth.occupied_bits(), Index3::Zero(), g.size - Index3::Ones(), 2.0);
+  const Clearance clearance(truth);
   const double vmax = ego.options().max_vel;
   const double distance0 = (goal - start).norm();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 10.0 + 5.0 * distance0 / vmax;
@@ -290,12 +363,19 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
   const double dt = seconds(o.step_us);
   const Vec3 line_u = distance0 > 0 ? Vec3((goal - start) / distance0) : Vec3::UnitX();
 
+  int consecutive_failures = 0;
+  // EGO's retries vary the problem; here a failed plan halves the horizon of the next one (down to 1 m).
+  const auto horizon = [&] {
+    return std::max(1.0, o.horizon_m * std::pow(0.5, std::min(consecutive_failures, 8)));
+  };
   const auto local_target = [&](const Vec3& p) {
-    if ((goal - p).norm() <= o.horizon_m) return goal;
+    const double h = horizon();
+    if ((goal - p).norm() <= h) return goal;
     const double s0 = (p - start).dot(line_u);
-    const double dperp = (p - (start + s0 * line_u)).norm();
-    const double s =
-        std::min(distance0, s0 + std::sqrt(std::max(0.0, o.horizon_m * o.horizon_m - dperp * dperp)));
+    const Vec3 foot = start + s0 * line_u;
+    const double dperp = (p - foot).norm();
+    if (dperp >= h) return Vec3(p + (foot - p).normalized() * h);  // back towards the line
+    const double s = std::min(distance0, s0 + std::sqrt(h * h - dperp * dperp));
     return Vec3(start + s * line_u);
   };
 
@@ -334,11 +414,12 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
         if (o.guide == "frontend") {  // cut the path at horizon_m of arc length
           std::vector<Vec3> cut = {wp.front()};
           double len = 0;
-          for (std::size_t k = 1; k < wp.size() && len < o.horizon_m; ++k) {
+          const double h = horizon();
+          for (std::size_t k = 1; k < wp.size() && len < h; ++k) {
             const double seg = (wp[k] - wp[k - 1]).norm();
-            if (len + seg >= o.horizon_m) {
-              cut.push_back(wp[k - 1] + (wp[k] - wp[k - 1]) * ((o.horizon_m - len) / seg));
-              len = o.horizon_m;
+            if (len + seg >= h) {
+              cut.push_back(wp[k - 1] + (wp[k] - wp[k - 1]) * ((h - len) / seg));
+              len = h;
             } else {
               cut.push_back(wp[k]);
               len += seg;
@@ -412,8 +493,10 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     }
     if (!ok) {
       ++failed;
+      ++consecutive_failures;
       return false;
     }
+    consecutive_failures = 0;
     ++replans;
     pending = Pending{er.trajectory, t0_us, now_us + micros(latency)};
     return true;
@@ -484,7 +567,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     }
     // Sensing and map fusion.
     if (t_us % sense_us == 0 && !(o.sensor.drop_probability > 0 && rng.uniform() < o.sensor.drop_probability))
-      sense(truth, vmap, s.p, yaw, o.sensor, rng);
+      sense(truth, clearance, vmap, s.p, yaw, o.sensor, rng);
     // Collision check of the rest of the current trajectory on the vehicle's map.
     if (t_us % check_us == 0) {
       blocked_ahead = false;

@@ -24,8 +24,8 @@ constexpr const char* kTable2Suite =
 //    planning horizon of EGO-Planner), one plan each;
 //  - forest-3m: random queries between free points 2.5 to 3.5 m apart (the ~3 m mission Table II implies:
 //    time x speed = 3.0-3.1 m in every row), one plan each;
-//  - forest-3m-missions: the first 40 of those queries flown as closed-loop missions (unknown world, depth
-//    camera, replanning, modelled compute latency: the vehicle waits for its plans);
+//  - forest-3m-missions: 40 closed-loop missions of 3 m at 1 m height (unknown world, depth camera,
+//    replanning, modelled compute latency: the vehicle waits for its plans);
 //  - forest-crossing: 36 m crossings of the forest at 1 m height flown as missions (EGO's classic experiment).
 // The depth camera casts a ray every 1 degree here (the mission command's default is 0.5) to keep this job
 // about three minutes long.
@@ -44,7 +44,7 @@ constexpr const char* kTable2Suite =
      "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5}},
     {"name": "forest-3m-missions", "source": "forest:seed=2", "inflate_m": 0.099,
      "planners": ["bidir_astar mission", "kino_astar mission", "dijkstra mission", "astar mission"],
-     "queries": {"random": 100, "min_distance_m": 2.5, "max_distance_m": 3.5, "max": 40}},
+     "queries": {"local": 40, "length_m": 3.0, "height_m": 1.0}},
     {"name": "forest-crossing", "source": "forest:seed=1", "inflate_m": 0.099,
      "planners": ["bidir_astar mission", "kino_astar mission", "dijkstra mission", "astar mission"],
      "queries": {"local": 5, "length_m": 36, "height_m": 1.0}}

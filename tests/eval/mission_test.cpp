@@ -39,7 +39,7 @@ TEST(Mission, SameSeedSameTraceByteForByte) {
   o.trace = true;
   o.sensor.ray_step_deg = 2.0;
   const MissionResult a = fly(w, "astar", o), b = fly(w, "astar", o);
-  ASSERT_EQ(a.status, "reached") << a.message;
+  ASSERT_EQ(a.status, "reached") << a.message << " " << a.trace["events"].dump();
   nlohmann::json ma = a.metrics, mb = b.metrics;
   for (auto* m : {&ma, &mb}) m->erase("wall_planning_seconds"), m->erase("simulation_wall_seconds");
   EXPECT_EQ(a.trace.dump(), b.trace.dump());
