@@ -70,5 +70,6 @@ void register_report_command(CLI::App& app);
 void register_gate_command(CLI::App& app);
 void register_plot_command(CLI::App& app);
 void register_mission_command(CLI::App& app);
+void register_calibrate_command(CLI::App& app);
 
 }  // namespace sarbench::cli

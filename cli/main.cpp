@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   register_gate_command(app);
   register_plot_command(app);
   register_mission_command(app);
+  register_calibrate_command(app);
 
   try {
     app.parse(argc, argv);

@@ -177,4 +177,21 @@ void register_mission_command(CLI::App& app) {
   cmd->callback([a] { run_mission_command(*a); });
 }
 
+void register_calibrate_command(CLI::App& app) {
+  struct CalibrateArgs {
+    std::string report, output;
+  };
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand("calibrate",
+                                     "Fit a mission work profile (per-unit compute costs) to a benchmark "
+                                     "report measured on this machine, e.g. "
+                                     "the main job's results/table2.json");
+  cmd->add_option("report", a->report, "Benchmark report with front ends into EGO")->required();
+  cmd->add_option("-o,--output", a->output, "Write the profile here (atomically) instead of stdout");
+  cmd->callback([a] {
+    const nlohmann::json r = eval::read_report(a->report, nlohmann::json::object());
+    write_json(a->output, eval::calibrate_work_profile(r, a->report));
+  });
+}
+
 }  // namespace sarbench::cli

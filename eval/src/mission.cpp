@@ -1,9 +1,13 @@
 #include "sarbench/eval/mission.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+
+#include <array>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include "sarbench/core/error.hpp"
@@ -309,6 +313,55 @@ nlohmann::json default_work_profile() {
            {{"fixed_s", 5.25e-4}, {"per_evaluation_s", 3.06e-6}, {"per_segment_expansion_s", 3.2e-7}}}};
 }
 
+nlohmann::json calibrate_work_profile(const nlohmann::json& report, const std::string& where) {
+  if (!report.contains("runs")) throw InputError(where, "expected a benchmark report with runs");
+  std::map<std::string, std::vector<std::pair<double, double>>> fe;  // planner -> (expansions, seconds)
+  std::vector<std::array<double, 4>> opt;  // 1, evaluations, segment expansions, seconds
+  for (const auto& r : report["runs"]) {
+    if (!r.value("success", false)) continue;
+    const auto& m = r["metrics"];
+    if (m.contains("front_end_time_s") && m.contains("expansions"))
+      fe[r["planner"].get<std::string>()].emplace_back(m["expansions"].get<double>(),
+                                                       m["front_end_time_s"].get<double>());
+    if (m.contains("optimizer_time_s") && m.contains("evaluations"))
+      opt.push_back({1.0, m["evaluations"].get<double>(), m.value("segment_expansions", 0.0),
+                     m["optimizer_time_s"].get<double>()});
+  }
+  nlohmann::json front = nlohmann::json::object();
+  for (const auto& [name, pts] : fe) {
+    if (pts.size() < 3) continue;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : pts) sx += x, sy += y, sxx += x * x, sxy += x * y;
+    const double n = static_cast<double>(pts.size()), den = n * sxx - sx * sx;
+    double slope = den > 0 ? (n * sxy - sx * sy) / den : 0.0;
+    slope = std::max(0.0, slope);
+    const double fixed = std::max(0.0, (sy - slope * sx) / n);
+    front[name] = {{"fixed_s", fixed}, {"per_expansion_s", slope}, {"runs", pts.size()}};
+  }
+  if (front.empty()) throw InputError(where, "no front end with 3 or more successful runs to fit");
+  front["default"] = front.begin().value();
+  nlohmann::json optimizer = default_work_profile()["optimizer"];
+  if (opt.size() >= 4) {
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (const auto& r : opt) {
+      const Eigen::Vector3d x(r[0], r[1], r[2]);
+      a += x * x.transpose();
+      b += x * r[3];
+    }
+    const Eigen::Vector3d c = a.ldlt().solve(b).cwiseMax(0.0);
+    optimizer = {{"fixed_s", c[0]},
+                 {"per_evaluation_s", c[1]},
+                 {"per_segment_expansion_s", c[2]},
+                 {"runs", opt.size()}};
+  }
+  const auto& prov = report.value("provenance", nlohmann::json::object());
+  return {{"name", "calibrated from " + where + " (" + prov.value("host", "?") + ", " +
+                       prov.value("cpu_model", "?") + ", " + prov.value("date", "?") + ")"},
+          {"front_end", front},
+          {"optimizer", optimizer}};
+}
+
 MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const Vec3& goal,
                           planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
                           const MissionOptions& o) {
@@ -395,7 +448,9 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     nlohmann::json path = nlohmann::json::array();
     std::string status = "ok";
     Vec3 end = target;
-    if (front) {
+    // After a failed plan every other attempt uses EGO's own polynomial initialisation (EGO's retries).
+    const bool use_front = front && consecutive_failures % 2 == 0;
+    if (use_front) {
       planners::PlanningProblem pp;
       pp.map = &map;
       pp.start = s0.p;
@@ -454,11 +509,11 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wt).count();
     double latency = 0.0;
     if (o.latency.mode == "work") {
-      const auto& fp = front ? fe_profile(front->spec().name) : nlohmann::json::object();
+      const auto& fp = use_front ? fe_profile(front->spec().name) : nlohmann::json::object();
       const auto& op = profile["optimizer"];
-      latency = (front ? profile_value(fp, "fixed_s") +
-                             profile_value(fp, "per_expansion_s") * static_cast<double>(expansions)
-                       : 0.0) +
+      latency = (use_front ? profile_value(fp, "fixed_s") +
+                                 profile_value(fp, "per_expansion_s") * static_cast<double>(expansions)
+                           : 0.0) +
                 (status.rfind("front_end_", 0) == 0
                      ? 0.0
                      : profile_value(op, "fixed_s") +
@@ -593,6 +648,9 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
       else if ((s.p - act.start_pos).norm() >= o.replan_distance_m && dgoal > o.no_replan_goal_m &&
                (act.traj->position(act.traj->duration()) - goal).norm() > 1e-6)
         reason = "distance";
+      else if (seconds(t_us - act.t0_us) >= act.traj->duration() &&
+               (act.traj->position(act.traj->duration()) - goal).norm() > 1e-6)
+        reason = "target_reached";  // a shortened plan ended short of the goal
       if (reason && last_replan_us != t_us) {
         last_replan_us = t_us;
         const bool ok = replan(t_us, reason);

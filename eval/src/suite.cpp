@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/eval/report.hpp"
 #include "sarbench/maps/generators.hpp"
 
 namespace sarbench::eval {
@@ -411,6 +412,18 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     m.radius_m = mf.num("radius_m", m.radius_m);
     m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
     m.unknown_free = mf.boolean("unknown_free", true);
+    if (mf.has("profile")) {
+      const auto& pr = mf.raw("profile");
+      if (pr.is_string())
+        m.latency.profile =
+            read_json_file(resolve_path(expand_env(pr.get<std::string>(), mf.path("profile")), base_dir));
+      else if (pr.is_object())
+        m.latency.profile = pr;
+      else
+        throw InputError(mf.path("profile"), "expected a profile file or object (sarbench calibrate)");
+    } else {
+      mf.str("profile", "");
+    }
     mf.done();
   } else {
     f.str("mission", "");

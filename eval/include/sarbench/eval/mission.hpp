@@ -54,6 +54,11 @@ struct LatencyModel {
 /// in README "Missions" (2-core AMD EPYC VM).
 nlohmann::json default_work_profile();
 
+/// A work profile fitted to a benchmark report's successful runs (least squares, coefficients clamped at
+/// zero): each front end's search time on its expansions, the optimizer's time on its evaluations and
+/// segment-search expansions. Throws InputError when the report has too few runs to fit.
+nlohmann::json calibrate_work_profile(const nlohmann::json& report, const std::string& where);
+
 struct MissionOptions {
   std::int64_t step_us = 10000;  ///< simulation step
   double sense_rate_hz = 20.0;   ///< sensing and map fusion
