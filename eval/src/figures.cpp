@@ -261,6 +261,54 @@ std::vector<nlohmann::json> bidir_figure(const nlohmann::json& r, const std::str
            {"points", points}}};
 }
 
+std::vector<nlohmann::json> mission_figure(const nlohmann::json& r, const std::string& stem,
+                                           const std::string& where) {
+  need_kind(r, "mission", where, "mission");
+  need(r.contains("trace"), where, "no trace in this mission report: run `sarbench mission ... --trace`");
+  const auto& tr = r["trace"];
+  const auto& geo = tr["geometry"];
+  const double res = geo["resolution"].get<double>();
+  const double ox = geo["origin"][0].get<double>(), oy = geo["origin"][1].get<double>();
+  const int nx = geo["size"][0].get<int>(), ny = geo["size"][1].get<int>();
+  // Top-down projection of what the vehicle sensed, and of the true world, over its flight band.
+  std::vector<maps::Vec3> pts;
+  for (const auto& st : tr["states"])
+    pts.emplace_back(st["p"][0].get<double>(), st["p"][1].get<double>(), st["p"][2].get<double>());
+  need(!pts.empty(), where, "the trace has no states");
+  nlohmann::json truth = map_projection(r["world"], pts, where);
+  const int x0 = static_cast<int>(std::llround((truth["origin"][0].get<double>() - ox) / res));
+  const int y0 = static_cast<int>(std::llround((truth["origin"][1].get<double>() - oy) / res));
+  const int w = truth["width"].get<int>(), h = truth["height"].get<int>();
+  const double zlo = truth["z_range"][0].get<double>(), zhi = truth["z_range"][1].get<double>();
+  std::vector<std::string> sensed(static_cast<std::size_t>(h), std::string(static_cast<std::size_t>(w), '0'));
+  for (const auto& v : tr["sensed_occupied_voxels"]) {
+    const int x = v[0].get<int>() - x0, y = v[1].get<int>() - y0;
+    const double z = geo["origin"][2].get<double>() + (v[2].get<double>() + 0.5) * res;
+    if (x >= 0 && y >= 0 && x < w && y < h && z >= zlo && z <= zhi)
+      sensed[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = '2';
+  }
+  (void)nx;
+  (void)ny;
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : tr["events"])
+    events.push_back({{"t_s", e["t_s"]},
+                      {"reason", e["reason"]},
+                      {"status", e["status"]},
+                      {"start", e.value("start", nlohmann::json(nullptr))},
+                      {"path", e.value("front_end_path", nlohmann::json::array())}});
+  return {{{"figure", "mission"},
+           {"name", stem + "_mission"},
+           {"title", r["planner"]["label"].get<std::string>() +
+                         " mission: " + r["result"]["status"].get<std::string>()},
+           {"map", truth},
+           {"sensed_rows", sensed},
+           {"states", tr["states"]},
+           {"events", events},
+           {"start", r["problem"]["start"]},
+           {"goal", r["problem"]["goal"]},
+           {"metrics", r["result"]["metrics"]}}};
+}
+
 std::vector<nlohmann::json> detection_figure(const nlohmann::json& r, const std::string& stem,
                                              const std::string& where) {
   need_kind(r, "detect_eval", where, "detection");
@@ -285,7 +333,9 @@ const std::vector<FigureKind>& figure_kinds() {
        "planning time (log) and path length / duration box plots, success rates with intervals"},
       {"table2", "benchmark", "the paper's Table II values beside sarbench's, with intervals"},
       {"bidir", "benchmark", "bidirectional A* against A* per query: expansions and time, log-log"},
-      {"detection", "detect_eval", "precision-recall curves per class and object size, AP per class"}};
+      {"detection", "detect_eval", "precision-recall curves per class and object size, AP per class"},
+      {"mission", "mission",
+       "a mission: the true and the sensed map, the flown path coloured by speed, the replans"}};
   return k;
 }
 
@@ -297,6 +347,7 @@ std::vector<nlohmann::json> figure_data(const std::string& kind, const nlohmann:
   if (kind == "table2") return table2_figure(report, stem, where);
   if (kind == "bidir") return bidir_figure(report, stem, where);
   if (kind == "detection") return detection_figure(report, stem, where);
+  if (kind == "mission") return mission_figure(report, stem, where);
   std::string names;
   for (const auto& k : figure_kinds()) names += std::string(names.empty() ? "" : ", ") + k.name;
   throw UsageError("plot", "unknown figure kind '" + kind + "' (" + names + ")");

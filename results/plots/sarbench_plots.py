@@ -25,6 +25,8 @@ def setup():
         sys.exit("sarbench_plots.py: matplotlib is missing for %s: install python3-matplotlib "
                  "(apt-get install python3-matplotlib)" % sys.executable)
     matplotlib.use("Agg")
+    import warnings
+    warnings.filterwarnings("ignore", category=RuntimeWarning)  # empty samples are drawn as NaN on purpose
     import matplotlib.pyplot as plt
     from cycler import cycler
     plt.rcParams.update({
@@ -216,7 +218,52 @@ def detection(plt, d):
     return fig
 
 
-FIGURES = {"trajectory": trajectory, "profiles": profiles, "planners": planners, "table2": table2, "bidir": bidir,
+def mission(plt, d):
+    import numpy as np
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import ListedColormap
+    m = d["map"]
+    truth = np.array([[int(c) for c in row] for row in m["rows"]])
+    sensed = np.array([[int(c) for c in row] for row in d["sensed_rows"]])
+    # 0 free, 1 true obstacle never sensed, 2 inflated, 3 sensed obstacle
+    img = np.where(sensed == 2, 3, np.where(truth == 2, 1, np.where(truth == 1, 2, 0)))
+    x0, y0, res = m["origin"][0], m["origin"][1], m["resolution"]
+    extent = [x0, x0 + m["width"] * res, y0, y0 + m["height"] * res]
+    fig, ax = plt.subplots(figsize=(DOUBLE, DOUBLE * m["height"] / max(m["width"], 1) + 0.8))
+    ax.imshow(img, origin="lower", extent=extent, interpolation="nearest", vmin=0, vmax=3,
+              cmap=ListedColormap(["#FFFFFF", "#D9D9D9", "#EFEFEF", "#404040"]))
+    for e in d["events"]:
+        if e["path"]:
+            p = np.array(e["path"])
+            ax.plot(p[:, 0], p[:, 1], "-", color=OKABE_ITO[5], lw=0.5, alpha=0.6)
+    pts = np.array([s["p"] for s in d["states"]])
+    speed = np.array([np.linalg.norm(s["v"]) for s in d["states"]])
+    segs = np.stack([pts[:-1, :2], pts[1:, :2]], axis=1)
+    lc = LineCollection(segs, cmap="viridis", norm=plt.Normalize(0, max(2.0, speed.max())), lw=1.6)
+    lc.set_array(0.5 * (speed[:-1] + speed[1:]))
+    ax.add_collection(lc)
+    fig.colorbar(lc, ax=ax, label="speed (m/s)", shrink=0.7)
+    starts = np.array([e["start"][:2] for e in d["events"] if e.get("start") and e["status"] == "ok"] or np.zeros((0, 2)))
+    fails = np.array([e["start"][:2] for e in d["events"] if e.get("start") and e["status"] != "ok"] or np.zeros((0, 2)))
+    if len(starts):
+        ax.plot(starts[:, 0], starts[:, 1], "o", ms=2.5, color=OKABE_ITO[1], label="replans")
+    if len(fails):
+        ax.plot(fails[:, 0], fails[:, 1], "x", ms=4, color=OKABE_ITO[3], label="failed plans")
+    ax.plot(*d["start"][:2], "^", color=OKABE_ITO[2], ms=6, label="start")
+    ax.plot(*d["goal"][:2], "*", color=OKABE_ITO[1], ms=8, label="goal")
+    ax.plot([], [], "-", color=OKABE_ITO[5], lw=0.8, label="front-end paths")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.grid(False)
+    mt = d["metrics"]
+    ax.set_title("%s: %.1f s, %.1f m, %.2f m/s, %d replans (dark: sensed obstacles; light: never seen)" % (
+        d["title"], mt["mission_duration_s"], mt["distance_m"], mt["average_speed_mps"], mt["replans"]))
+    ax.legend(loc="upper left", fontsize=6, framealpha=0.8)
+    return fig
+
+
+FIGURES = {"mission": mission, "trajectory": trajectory, "profiles": profiles, "planners": planners, "table2": table2, "bidir": bidir,
            "detection": detection}
 
 

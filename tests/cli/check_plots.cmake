@@ -1,6 +1,6 @@
 # Renders every figure kind from the small committed reports twice and checks the files: each kind
 # present, PNGs valid (signature, non-trivial size), PDFs and SVGs non-empty, the two renderings identical.
-set(REPORTS ${DATA}/bench_ego.json ${DATA}/plan_ego.json ${DATA}/detect_coco.json)
+set(REPORTS ${DATA}/bench_ego.json ${DATA}/plan_ego.json ${DATA}/detect_coco.json ${DATA}/mission.json)
 foreach(run a b)
   file(REMOVE_RECURSE ${OUT}/plots_${run})
   execute_process(COMMAND ${SB} plot all ${REPORTS} -o ${OUT}/plots_${run} --format png,pdf,svg
@@ -9,7 +9,7 @@ foreach(run a b)
     message(FATAL_ERROR "sarbench plot failed (${rc}):\n${out}\n${err}")
   endif()
 endforeach()
-foreach(kind trajectory profiles planners table2 bidir detection)
+foreach(kind trajectory profiles planners table2 bidir detection mission)
   file(GLOB pngs ${OUT}/plots_a/*_${kind}*.png)
   if(NOT pngs)
     message(FATAL_ERROR "no ${kind} figure was written")
