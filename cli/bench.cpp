@@ -43,6 +43,7 @@ struct BenchArgs {
   int query_stride = 1;
   std::vector<std::string> params;
   std::string optimizer = "none", init = "frontend", segment_search;
+  bool mission = false;
   int local_queries = 0;
   double query_length_m = 7.5, query_height_m = 1.0;
   // Suite overrides and the run.
@@ -132,7 +133,8 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
   for (const std::string& p : a.params) {
     const std::string prefix = p.substr(0, p.find('.'));
     if (prefix == "ego") {
-      if (a.optimizer != "ego") throw UsageError("--param " + p, "ego.* parameters need --optimizer ego");
+      if (a.optimizer != "ego" && !a.mission)
+        throw UsageError("--param " + p, "ego.* parameters need --optimizer ego (or --mission)");
       ego_settings.push_back(p);
     }
   }
@@ -141,7 +143,8 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
     c.name = c.label = name;
     for (const std::string& p : a.params)
       if (p.rfind(name + ".", 0) == 0) c.settings.push_back(p);
-    c.optimizer = a.optimizer;
+    c.optimizer = a.mission ? "ego" : a.optimizer;
+    if (a.mission) c.mode = "mission";
     if (c.ego()) {
       c.init = a.init;
       c.ego_settings = ego_settings;
@@ -360,6 +363,11 @@ void register_bench_command(CLI::App& app) {
                   "is then the segment search)")
       ->capture_default_str()
       ->check(CLI::IsMember({"frontend", "polynomial"}))
+      ->group(one);
+  cmd->add_flag("--mission", a->mission,
+                "Fly each query as a closed-loop mission (unknown world, depth camera, replanning; "
+                "docs/missions.md) "
+                "with every planner into EGO")
       ->group(one);
   cmd->add_option("--segment-search", a->segment_search,
                   "EGO segment search with --init frontend (default bidir_astar)")

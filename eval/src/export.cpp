@@ -63,6 +63,16 @@ std::string provenance_line(const nlohmann::json& p) {
   return os.str();
 }
 
+// Whether a measured mission time and speed reproduce the paper's row, both within 15 %.
+std::string reproduced(const PaperRow* paper, double time_s, double speed_mps) {
+  if (!paper) return "-";
+  if (!std::isfinite(time_s) || !std::isfinite(speed_mps)) return "no runs";
+  const double dt = time_s / paper->time_s - 1.0, dv = speed_mps / paper->speed_mps - 1.0;
+  const bool ok = std::abs(dt) <= 0.15 && std::abs(dv) <= 0.15;
+  return std::string(ok ? "yes" : "no") + " (time " + fmt("%+.0f", 100 * dt) + " %, speed " +
+         fmt("%+.0f", 100 * dv) + " %)";
+}
+
 std::string world_title(const std::string& w) {
   return w == "*" ? "all worlds pooled" : "world `" + w + "`";
 }
@@ -161,8 +171,8 @@ std::string table2_markdown(const nlohmann::json& report) {
           "speed = "
        << "distance flown / mission time; planning = modelled compute time over all replans):\n\n"
        << "| configuration | reached | mission (s) | speed (m/s) | hover before moving (s) | planning (s) | "
-          "replans | paper time / speed |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
+          "replans | paper time / speed | paper row reproduced (time and speed within 15 %) |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : report["summary"]) {
       if (s["world"] != w || !is_mission[s["config"].get<std::string>()]) continue;
       const auto ci = s["success_ci95"];
@@ -177,6 +187,11 @@ std::string table2_markdown(const nlohmann::json& report) {
          << with_ci(stat(s, "replans"), 1, "%.3g") << " | "
          << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
                    : std::string("-"))
+         << " | "
+         << (std::abs(stat(s, "straight_distance_m").median - 3.0) <= 0.5
+                 ? reproduced(paper, stat(s, "mission_duration_s").median,
+                              stat(s, "average_speed_mps").median)
+                 : std::string(paper ? "- (not a ~3 m mission)" : "-"))
          << " |\n";
     }
     os << "\n";
