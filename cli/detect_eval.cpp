@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <optional>
 
 #include <iomanip>
 #include <iostream>
@@ -21,6 +22,8 @@ struct DetectEvalArgs {
   double iou = 0.5;
   std::vector<int> max_dets = {1, 10, 100};
   bool fix_zero_id = false, fix_stat0 = false;
+  int bootstrap = 0;
+  std::uint64_t bootstrap_seed = 1;
 };
 
 // The JSON report goes to -o (the readable summary then to stdout), or to stdout (the summary to stderr).
@@ -88,11 +91,15 @@ void run_detect_eval(const DetectEvalArgs& a) {
         a.gt);
   nlohmann::json stats = nlohmann::json::object();
   for (int i = 0; i < 12; ++i) stats[datasets::coco_stat_names()[i]] = r.stats[i];
+  std::optional<datasets::CocoBootstrap> boot;
+  if (a.bootstrap > 0) boot = datasets::bootstrap_coco(gt, dets, o, a.bootstrap, a.bootstrap_seed);
   nlohmann::json per_class = nlohmann::json::array();
-  for (std::size_t k = 0; k < gt.category_ids.size(); ++k)
+  for (std::size_t k = 0; k < gt.category_ids.size(); ++k) {
     per_class.push_back({{"category_id", gt.category_ids[k]},
                          {"name", gt.category_names.at(gt.category_ids[k])},
                          {"AP", r.per_category_ap[k]}});
+    if (boot) per_class.back()["AP_ci95"] = boot->per_category_ap_ci95[k];
+  }
   // Precision-recall curves (pycocotools' interpolated precision at its 101 recall thresholds, maxDets =
   // the last value) per class and area range, at IoU 0.50 and 0.75: what `sarbench plot detection` draws.
   nlohmann::json pr = nlohmann::json::array();
@@ -141,6 +148,13 @@ void run_detect_eval(const DetectEvalArgs& a) {
                              {"fix_stat0_max_dets", a.fix_stat0}}},
                            {"stats", stats},
                            {"per_class", per_class}};
+  if (boot) {
+    nlohmann::json ci = nlohmann::json::object();
+    for (int i = 0; i < 12; ++i)
+      ci[datasets::coco_stat_names()[i]] = boot->stats_ci95[static_cast<std::size_t>(i)];
+    report["bootstrap"] = {
+        {"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
+  }
   // The readable summary goes to stdout; the JSON to -o (or stdout after the summary when -o is absent).
   std::ostringstream os;
   const char* labels[12] = {"Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets=100 ]",
@@ -183,6 +197,12 @@ void register_detect_eval_command(CLI::App& app) {
   cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
                 "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false "
                 "positive)");
+  cmd->add_option(
+         "--bootstrap", a->bootstrap,
+         "COCO: image-level bootstrap resamples for 95 % intervals of the stats and per-class AP (0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "Seed of the bootstrap")->capture_default_str();
   cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0,
                 "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
   cmd->add_option("-o,--output", a->output,

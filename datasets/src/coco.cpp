@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/rng.hpp"
 
 namespace sarbench::datasets {
 namespace {
@@ -28,7 +29,8 @@ json read_json(const std::string& path) {
 }
 
 double number(const json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_number()) throw InputError(where, std::string("missing or non-numeric '") + key + "'");
+  if (!j.contains(key) || !j[key].is_number())
+    throw InputError(where, std::string("missing or non-numeric '") + key + "'");
   const double v = j[key].get<double>();
   if (!std::isfinite(v)) throw InputError(where, std::string("'") + key + "' is not finite");
   return v;
@@ -53,7 +55,8 @@ template <class T, class Key>
 std::vector<std::size_t> stable_order(const std::vector<T>& v, Key key) {
   std::vector<std::size_t> idx(v.size());
   std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key(v[a]) < key(v[b]); });
+  std::stable_sort(idx.begin(), idx.end(),
+                   [&](std::size_t a, std::size_t b) { return key(v[a]) < key(v[b]); });
   return idx;
 }
 
@@ -69,7 +72,7 @@ double iou(const Box& d, const Box& g, bool crowd) {
 
 struct EvalImg {
   bool valid = false;
-  std::vector<double> dt_scores;  // sorted, truncated to maxDet
+  std::vector<double> dt_scores;   // sorted, truncated to maxDet
   std::vector<double> dt_matches;  // [T x D], the matched annotation id (0 = none)
   std::vector<char> dt_ignore;     // [T x D]
   std::vector<char> gt_ignore;     // [G]
@@ -88,7 +91,7 @@ std::vector<double> linspace(double start, double stop, int num) {
 }  // namespace
 
 const std::array<const char*, 12>& coco_stat_names() {
-  static const std::array<const char*, 12> n = {"AP", "AP50", "AP75", "AP_small", "AP_medium", "AP_large",
+  static const std::array<const char*, 12> n = {"AP",  "AP50", "AP75",  "AP_small", "AP_medium", "AP_large",
                                                 "AR1", "AR10", "AR100", "AR_small", "AR_medium", "AR_large"};
   return n;
 }
@@ -105,14 +108,16 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
     const auto id = static_cast<std::int64_t>(number(im, "id", where));
     if (!ids.insert(id).second) throw InputError(where, "duplicate image id " + std::to_string(id));
     gt.image_ids.push_back(id);
-    if (im.contains("file_name") && im["file_name"].is_string()) gt.image_files[id] = im["file_name"].get<std::string>();
+    if (im.contains("file_name") && im["file_name"].is_string())
+      gt.image_files[id] = im["file_name"].get<std::string>();
   }
   for (std::size_t i = 0; i < j["categories"].size(); ++i) {
     const json& c = j["categories"][i];
     const std::string where = path + ": categories[" + std::to_string(i) + "]";
     const auto id = static_cast<std::int64_t>(number(c, "id", where));
     if (gt.category_names.count(id)) throw InputError(where, "duplicate category id " + std::to_string(id));
-    gt.category_names[id] = c.contains("name") && c["name"].is_string() ? c["name"].get<std::string>() : std::to_string(id);
+    gt.category_names[id] =
+        c.contains("name") && c["name"].is_string() ? c["name"].get<std::string>() : std::to_string(id);
     gt.category_ids.push_back(id);
   }
   std::sort(gt.image_ids.begin(), gt.image_ids.end());
@@ -123,10 +128,12 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
     const std::string where = path + ": annotations[" + std::to_string(i) + "]";
     GtAnnotation g;
     g.id = static_cast<std::int64_t>(number(a, "id", where));
-    if (!ann_ids.insert(g.id).second) throw InputError(where, "duplicate annotation id " + std::to_string(g.id));
+    if (!ann_ids.insert(g.id).second)
+      throw InputError(where, "duplicate annotation id " + std::to_string(g.id));
     g.image_id = static_cast<std::int64_t>(number(a, "image_id", where));
     g.category_id = static_cast<std::int64_t>(number(a, "category_id", where));
-    if (!ids.count(g.image_id)) throw InputError(where, "image_id " + std::to_string(g.image_id) + " is not in 'images'");
+    if (!ids.count(g.image_id))
+      throw InputError(where, "image_id " + std::to_string(g.image_id) + " is not in 'images'");
     g.bbox = box(a, where);
     g.area = number(a, "area", where);
     g.iscrowd = a.contains("iscrowd") && a["iscrowd"].is_number() && a["iscrowd"].get<double>() != 0;
@@ -135,9 +142,11 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
   return gt;
 }
 
-std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt, ResultsReport& report) {
+std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
+                                         ResultsReport& report) {
   const json j = read_json(path);
-  if (!j.is_array()) throw InputError(path, "expected a COCO results list [{image_id, category_id, bbox, score}]");
+  if (!j.is_array())
+    throw InputError(path, "expected a COCO results list [{image_id, category_id, bbox, score}]");
   std::map<std::string, std::int64_t> by_name;
   for (const auto& [id, name] : gt.image_files) by_name[name] = id;
   const std::set<std::int64_t> images(gt.image_ids.begin(), gt.image_ids.end());
@@ -172,7 +181,8 @@ std::vector<Detection> load_coco_results(const std::string& path, const CocoGrou
   return out;
 }
 
-CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const CocoEvalOptions& o) {
+CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                             const CocoEvalOptions& o) {
   CocoEvalResult res;
   res.iou_thresholds = o.iou_thresholds.empty() ? linspace(0.5, 0.95, 10) : o.iou_thresholds;
   res.recall_thresholds = linspace(0.0, 1.0, 101);
@@ -214,7 +224,8 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
       // computeIoU: detections in stable score order, truncated to maxDets[-1]; ground truths in file order.
       const auto d_order = stable_order(d_all, [](const Detection* d) { return -d->score; });
       std::vector<const Detection*> d_sorted;
-      for (std::size_t n = 0; n < d_order.size() && static_cast<int>(n) < max_det_last; ++n) d_sorted.push_back(d_all[d_order[n]]);
+      for (std::size_t n = 0; n < d_order.size() && static_cast<int>(n) < max_det_last; ++n)
+        d_sorted.push_back(d_all[d_order[n]]);
       for (int a = 0; a < A; ++a) {
         EvalImg& e = evals[(static_cast<std::size_t>(k) * A + a) * I + i];
         e.valid = true;
@@ -226,13 +237,16 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
         std::vector<const GtAnnotation*> g;
         for (const std::size_t n : g_order) g.push_back(g_all[n]);
         const int G = static_cast<int>(g.size());
-        const int D = static_cast<int>(d_sorted.size());  // evaluateImg truncates to maxDet = maxDets[-1] again
+        const int D =
+            static_cast<int>(d_sorted.size());  // evaluateImg truncates to maxDet = maxDets[-1] again
         e.D = D;
         e.gt_ignore.resize(G);
         for (int n = 0; n < G; ++n) e.gt_ignore[n] = ig[g_order[n]];
         std::vector<double> ious(static_cast<std::size_t>(D) * G);
         for (int dd = 0; dd < D; ++dd)
-          for (int gg = 0; gg < G; ++gg) ious[static_cast<std::size_t>(dd) * G + gg] = iou(d_sorted[dd]->bbox, g[gg]->bbox, g[gg]->iscrowd);
+          for (int gg = 0; gg < G; ++gg)
+            ious[static_cast<std::size_t>(dd) * G + gg] =
+                iou(d_sorted[dd]->bbox, g[gg]->bbox, g[gg]->iscrowd);
         std::vector<double> gtm(static_cast<std::size_t>(T) * G, 0.0);
         e.dt_matches.assign(static_cast<std::size_t>(T) * D, 0.0);
         e.dt_ignore.assign(static_cast<std::size_t>(T) * D, 0);
@@ -313,9 +327,11 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
           for (int n = nd - 1; n > 0; --n)
             if (pr[n] > pr[n - 1]) pr[n - 1] = pr[n];
           for (int r = 0; r < R; ++r) {
-            const auto it = std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[r]);  // searchsorted 'left'
+            const auto it =
+                std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[r]);  // searchsorted 'left'
             if (it == rc.end()) break;  // pycocotools' IndexError: the rest stay 0
-            res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] = pr[it - rc.begin()];
+            res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] =
+                pr[it - rc.begin()];
           }
           for (int r = 0; r < R; ++r) {
             double& v = res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m];
@@ -390,6 +406,74 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
     res.per_category_ap.push_back(n ? sum / static_cast<double>(n) : -1.0);
   }
   return res;
+}
+
+namespace {
+
+std::array<double, 2> percentile_interval(std::vector<double> v) {
+  if (v.empty()) return {-1.0, -1.0};
+  std::sort(v.begin(), v.end());
+  const auto q = [&](double p) {
+    const double pos = p * static_cast<double>(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  };
+  return {q(0.025), q(0.975)};
+}
+
+}  // namespace
+
+CocoBootstrap bootstrap_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                             const CocoEvalOptions& o, int resamples, std::uint64_t seed) {
+  CocoBootstrap out;
+  out.resamples = resamples;
+  out.seed = seed;
+  std::map<std::int64_t, std::vector<const GtAnnotation*>> gt_of;
+  std::map<std::int64_t, std::vector<const Detection*>> det_of;
+  for (const auto& a : gt.annotations) gt_of[a.image_id].push_back(&a);
+  for (const auto& d : dets) det_of[d.image_id].push_back(&d);
+  const std::size_t n = gt.image_ids.size(), K = gt.category_ids.size();
+  std::array<std::vector<double>, 12> stats;
+  std::vector<std::vector<double>> ap(K);
+  Rng rng(seed);
+  for (int b = 0; b < resamples && n > 0; ++b) {
+    CocoGroundTruth g;
+    g.category_ids = gt.category_ids;
+    g.category_names = gt.category_names;
+    std::vector<Detection> d;
+    std::int64_t ann_id = 1;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int64_t src = gt.image_ids[rng.below(n)], img = static_cast<std::int64_t>(k) + 1;
+      g.image_ids.push_back(img);
+      for (const GtAnnotation* a : gt_of[src]) {
+        GtAnnotation c = *a;
+        c.image_id = img;
+        c.id = a->id == 0 ? 0 : ann_id;  // keeps pycocotools' id-0 quirk where the data has it
+        ++ann_id;
+        g.annotations.push_back(c);
+      }
+      for (const Detection* x : det_of[src]) {
+        Detection c = *x;
+        c.image_id = img;
+        d.push_back(c);
+      }
+    }
+    std::sort(d.begin(), d.end(), [](const Detection& a, const Detection& b2) {
+      return a.image_id != b2.image_id ? a.image_id < b2.image_id : a.id < b2.id;
+    });
+    for (std::size_t i = 0; i < d.size(); ++i) d[i].id = static_cast<std::int64_t>(i) + 1;
+    const CocoEvalResult r = evaluate_coco(g, d, o);
+    for (int i = 0; i < 12; ++i)
+      if (r.stats[static_cast<std::size_t>(i)] >= 0)
+        stats[static_cast<std::size_t>(i)].push_back(r.stats[static_cast<std::size_t>(i)]);
+    for (std::size_t k = 0; k < K; ++k)
+      if (r.per_category_ap[k] >= 0) ap[k].push_back(r.per_category_ap[k]);
+  }
+  for (int i = 0; i < 12; ++i)
+    out.stats_ci95[static_cast<std::size_t>(i)] = percentile_interval(stats[static_cast<std::size_t>(i)]);
+  for (std::size_t k = 0; k < K; ++k) out.per_category_ap_ci95.push_back(percentile_interval(ap[k]));
+  return out;
 }
 
 }  // namespace sarbench::datasets

@@ -210,11 +210,16 @@ def detection(plt, d):
         ax.set_ylim(0, 1.02)
         ax.legend(loc="lower left", fontsize=6)
     names = sorted(ap, key=lambda n: -ap[n])[:20]
-    axes[2].barh(range(len(names)), [ap[n] for n in names], color=OKABE_ITO[0])
+    ci = {c["name"]: c["AP_ci95"] for c in d["per_class"] if c.get("AP_ci95")}
+    xerr = None
+    if all(n in ci for n in names) and names:
+        xerr = [[max(0.0, ap[n] - ci[n][0]) for n in names], [max(0.0, ci[n][1] - ap[n]) for n in names]]
+    axes[2].barh(range(len(names)), [ap[n] for n in names], xerr=xerr, color=OKABE_ITO[0], capsize=1.5,
+                 error_kw={"elinewidth": 0.6})
     axes[2].set_yticks(range(len(names)), names, fontsize=6)
     axes[2].invert_yaxis()
     axes[2].set_xlabel("AP@[.50:.95]")
-    axes[2].set_title("AP per class (top %d)" % len(names))
+    axes[2].set_title("AP per class (top %d%s)" % (len(names), ", image bootstrap 95 %" if xerr else ""))
     return fig
 
 

@@ -118,3 +118,5 @@ sarbench_cli_test(plot_wrong_report EXIT 3 STDERR "plan_ego.json: the bidir figu
   ARGS plot bidir ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
 sarbench_cli_test(plot_unknown_kind EXIT 2 STDERR "unknown figure kind 'pie'"
   ARGS plot pie ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
+sarbench_cli_test(detect_eval_bootstrap EXIT 0 FILE ${OUT}/coco_boot.json
+  ARGS detect-eval --gt ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_gt.json --pred ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_pred.json --bootstrap 20 -o ${OUT}/coco_boot.json)

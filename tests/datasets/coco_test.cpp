@@ -19,10 +19,10 @@ TEST(CocoEval, Val2014SubsetMatchesPycocotoolsTo1e12) {
   EXPECT_EQ(rep.read, 734);
   EXPECT_EQ(gt.annotations.size(), 839U);
   const CocoEvalResult r = evaluate_coco(gt, dets, CocoEvalOptions{});
-  const std::array<double, 12> expected = {0.5045806987249628, 0.6969727247299577, 0.5729816669904824,
-                                           0.5856257209410443, 0.5193996948036719, 0.5013978986347466,
+  const std::array<double, 12> expected = {0.5045806987249628,  0.6969727247299577, 0.5729816669904824,
+                                           0.5856257209410443,  0.5193996948036719, 0.5013978986347466,
                                            0.38681277964578054, 0.5936795762842003, 0.595352982877607,
-                                           0.6398109626113442, 0.5664205978994309, 0.5642905982905982};
+                                           0.6398109626113442,  0.5664205978994309, 0.5642905982905982};
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(r.stats[i], expected[i], 1e-12) << coco_stat_names()[i];
 }
 
@@ -35,13 +35,16 @@ CocoGroundTruth tiny(const std::vector<GtAnnotation>& anns) {
   gt.annotations = anns;
   return gt;
 }
-Detection det(std::int64_t id, Box b, double score) { return Detection{id, 1, 1, b, score, b.w * b.h}; }
+Detection det(std::int64_t id, Box b, double score) {
+  return Detection{id, 1, 1, b, score, b.w * b.h};
+}
 
 TEST(CocoEval, IouExactlyHalfMatchesAtHalf) {
   const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
-  // Overlap 10 x (20/3) over a union of 100 + 100*... : use a box giving IoU exactly 0.5: [0,0,10,5] vs [0,0,10,10].
+  // Overlap 10 x (20/3) over a union of 100 + 100*... : use a box giving IoU exactly 0.5: [0,0,10,5] vs
+  // [0,0,10,10].
   const CocoEvalResult r = evaluate_coco(gt, {det(1, {0, 0, 10, 5}, 0.9)}, CocoEvalOptions{});
-  EXPECT_DOUBLE_EQ(r.stats[1], 1.0);  // AP50: matched at IoU 0.5
+  EXPECT_DOUBLE_EQ(r.stats[1], 1.0);    // AP50: matched at IoU 0.5
   EXPECT_NEAR(r.stats[2], 0.0, 1e-15);  // AP75: not matched
 }
 
@@ -55,8 +58,10 @@ TEST(CocoEval, AreaExactly1024IsBothSmallAndMedium) {
 
 TEST(CocoEval, CrowdBoxUsesAMaxDetsSlot) {
   // The detection inside the crowd box scores higher and takes the single maxDets=1 slot.
-  const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}, {2, 1, 1, {50, 50, 40, 40}, 1600, true}});
-  const CocoEvalResult r = evaluate_coco(gt, {det(1, {55, 55, 10, 10}, 0.95), det(2, {0, 0, 10, 10}, 0.9)}, CocoEvalOptions{});
+  const CocoGroundTruth gt =
+      tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}, {2, 1, 1, {50, 50, 40, 40}, 1600, true}});
+  const CocoEvalResult r =
+      evaluate_coco(gt, {det(1, {55, 55, 10, 10}, 0.95), det(2, {0, 0, 10, 10}, 0.9)}, CocoEvalOptions{});
   EXPECT_DOUBLE_EQ(r.stats[6], 0.0);  // AR@1
   EXPECT_DOUBLE_EQ(r.stats[0], 1.0);  // AP: the crowd match is ignored, the real one is a TP
 }
@@ -80,16 +85,41 @@ TEST(CocoEval, EmptyResultsGiveZeroAndMissingCategoriesAreExcluded) {
   EXPECT_DOUBLE_EQ(r.per_category_ap[1], -1.0);
 }
 
+TEST(CocoBootstrap, SeededIntervalsAroundThePointEstimate) {
+  // Four images, one person each; three found well, one missed.
+  CocoGroundTruth gt;
+  gt.category_ids = {1};
+  gt.category_names[1] = "person";
+  std::vector<Detection> dets;
+  for (std::int64_t i = 1; i <= 4; ++i) {
+    gt.image_ids.push_back(i);
+    gt.annotations.push_back(GtAnnotation{i, i, 1, Box{10, 10, 40, 40}, 1600, false});
+    if (i < 4) dets.push_back(Detection{i, i, 1, Box{11, 10, 40, 40}, 0.9 - 0.1 * i, 1600});
+  }
+  const CocoEvalResult r = evaluate_coco(gt, dets, CocoEvalOptions{});
+  const CocoBootstrap a = bootstrap_coco(gt, dets, CocoEvalOptions{}, 200, 5),
+                      b = bootstrap_coco(gt, dets, CocoEvalOptions{}, 200, 5);
+  EXPECT_EQ(a.stats_ci95, b.stats_ci95);
+  EXPECT_LE(a.stats_ci95[1][0], r.stats[1]);  // AP50
+  EXPECT_GE(a.stats_ci95[1][1], r.stats[1]);
+  EXPECT_LT(a.stats_ci95[1][0], a.stats_ci95[1][1]);  // the missed image makes resamples differ
+  ASSERT_EQ(a.per_category_ap_ci95.size(), 1U);
+  EXPECT_EQ(bootstrap_coco(gt, dets, CocoEvalOptions{}, 0, 5).stats_ci95[0][0],
+            -1.0);  // no resamples, no interval
+}
+
 TEST(CocoLoad, BadInputsAreClearErrors) {
   test::TempDir tmp;
   std::ofstream(tmp.file("bad.json")) << "{ not json";
   EXPECT_THROW(load_coco_ground_truth(tmp.file("bad.json")), InputError);
-  std::ofstream(tmp.file("neg.json")) << R"({"images":[{"id":1}],"categories":[{"id":1}],"annotations":[{"id":1,"image_id":1,"category_id":1,"bbox":[0,0,-1,2],"area":2}]})";
+  std::ofstream(tmp.file("neg.json"))
+      << R"({"images":[{"id":1}],"categories":[{"id":1}],"annotations":[{"id":1,"image_id":1,"category_id":1,"bbox":[0,0,-1,2],"area":2}]})";
   EXPECT_THROW(load_coco_ground_truth(tmp.file("neg.json")), InputError);
   std::ofstream(tmp.file("dup.json")) << R"({"images":[{"id":1},{"id":1}],"categories":[],"annotations":[]})";
   EXPECT_THROW(load_coco_ground_truth(tmp.file("dup.json")), InputError);
   const CocoGroundTruth gt = tiny({});
-  std::ofstream(tmp.file("res.json")) << R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":0.5},{"image_id":7,"category_id":1,"bbox":[0,0,1,1],"score":0.5}])";
+  std::ofstream(tmp.file("res.json"))
+      << R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":0.5},{"image_id":7,"category_id":1,"bbox":[0,0,1,1],"score":0.5}])";
   ResultsReport rep;
   EXPECT_EQ(load_coco_results(tmp.file("res.json"), gt, rep).size(), 1U);
   EXPECT_EQ(rep.unknown_image, 1);

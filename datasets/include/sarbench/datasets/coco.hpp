@@ -40,7 +40,8 @@ struct CocoGroundTruth {
 /// Counted, never silently dropped (every mismatch between results and ground truth).
 struct ResultsReport {
   std::int64_t read = 0;
-  std::int64_t unknown_image = 0;     ///< dropped: image id not in the ground truth (pycocotools refuses the file)
+  std::int64_t unknown_image =
+      0;  ///< dropped: image id not in the ground truth (pycocotools refuses the file)
   std::int64_t unknown_category = 0;  ///< kept but not evaluated (pycocotools ignores them too)
   std::int64_t joined_by_file_name = 0;
 };
@@ -50,12 +51,14 @@ struct ResultsReport {
 CocoGroundTruth load_coco_ground_truth(const std::string& path);
 /// Results list [{image_id, category_id, bbox, score}]; an entry with `file_name` whose image_id is not in
 /// the ground truth is joined by file name (PaddleDetection's infer.py output).
-std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt, ResultsReport& report);
+std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
+                                         ResultsReport& report);
 
 struct CocoEvalOptions {
   std::vector<double> iou_thresholds;  ///< empty: np.linspace(0.5, 0.95, 10) as pycocotools computes it
   std::vector<std::string> area_labels = {"all", "small", "medium", "large"};
-  std::vector<std::array<double, 2>> area_ranges = {{0, 1e10}, {0, 32 * 32}, {32 * 32, 96 * 96}, {96 * 96, 1e10}};
+  std::vector<std::array<double, 2>> area_ranges = {
+      {0, 1e10}, {0, 32 * 32}, {32 * 32, 96 * 96}, {96 * 96, 1e10}};
   std::vector<int> max_dets = {1, 10, 100};
   /// Quirk fixes, off by default (pycocotools' behaviour): a match to a ground truth with annotation id 0
   /// counts as a false positive; stat 0 uses maxDets = 100 whatever max_dets holds.
@@ -80,7 +83,21 @@ struct CocoEvalResult {
   bool zero_annotation_id_seen = false;
 };
 
-CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const CocoEvalOptions& o);
+CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                             const CocoEvalOptions& o);
+
+/// Image-level bootstrap of the COCO evaluation: `resamples` resamples of the images with replacement
+/// (xoshiro256** seeded with `seed`, Rng::below per draw; a drawn image keeps its ground truth and its
+/// detections, copies count as distinct images), each evaluated exactly as evaluate_coco does. Percentile
+/// 95 % intervals of the 12 stats and of each category's AP (-1 entries of a resample are left out).
+struct CocoBootstrap {
+  int resamples = 0;
+  std::uint64_t seed = 0;
+  std::array<std::array<double, 2>, 12> stats_ci95{};
+  std::vector<std::array<double, 2>> per_category_ap_ci95;  ///< in gt.category_ids order
+};
+CocoBootstrap bootstrap_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                             const CocoEvalOptions& o, int resamples, std::uint64_t seed);
 
 /// The names of the 12 stats, in order.
 const std::array<const char*, 12>& coco_stat_names();
