@@ -61,7 +61,10 @@ nlohmann::json options_json(const eval::MissionOptions& o) {
           {"stuck_progress_m", o.stuck_progress_m},
           {"max_failed_plans", o.max_failed_plans},
           {"max_emergency_stops", o.max_emergency_stops},
-          {"tracking", "ideal"},
+          {"map_update", o.map_update},
+          {"tracking", o.tracking},
+          {"pd", {{"kp", o.pd_kp}, {"kv", o.pd_kv}, {"lag_s", o.pd_lag_s}}},
+          {"emergency", o.emergency},
           {"seed", o.seed}};
 }
 
@@ -167,6 +170,16 @@ void register_mission_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--radius", a->o.radius_m, "Vehicle radius for collisions with the true world, metres")
       ->capture_default_str();
+  cmd->add_option("--map-update", a->o.map_update,
+                  "Vehicle map update: first_hit, ego (EGO's log-odds) or octomap")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"first_hit", "ego", "octomap"}));
+  cmd->add_option("--tracking", a->o.tracking, "ideal, or pd (point mass, gains 5.8 / 3.5, 1/30 s lag)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ideal", "pd"}));
+  cmd->add_option("--emergency", a->o.emergency, "Emergency stop: instant (EGO) or brake (at a_max)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"instant", "brake"}));
   cmd->add_option("--seed", a->o.seed,
                   "Seed of everything random (noise, dropped frames, randomised planners)")
       ->capture_default_str();

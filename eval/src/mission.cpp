@@ -39,30 +39,59 @@ nlohmann::json v3(const Vec3& v) {
 }
 
 // The vehicle's map: what the sensor saw of the true world. Voxels above the virtual ceiling start (and
-// stay) occupied.
+// stay) occupied. Update models: first_hit (one hit marks a voxel occupied, a ray through it frees it),
+// ego (EGO's log-odds: hit 0.65, miss 0.35, clamp 0.12/0.90, occupied above 0.80) and octomap
+// (OctoMap's defaults: 0.7/0.4, clamp 0.1192/0.971, occupied above 0.5).
 class VehicleMap {
  public:
-  VehicleMap(const maps::GridGeometry& g, double ceiling_m) : grid_(g, maps::VoxelState::kUnknown) {
+  VehicleMap(const maps::GridGeometry& g, double ceiling_m, const std::string& update = "first_hit")
+      : grid_(g, maps::VoxelState::kUnknown) {
     ceiling_z_ = static_cast<int>(std::clamp(std::floor((ceiling_m - g.origin.z()) / g.resolution), 0.0,
                                              static_cast<double>(g.size.z())));
     for (int z = ceiling_z_; z < g.size.z(); ++z)
       for (int y = 0; y < g.size.y(); ++y)
         for (int x = 0; x < g.size.x(); ++x) grid_.set_state(Index3(x, y, z), maps::VoxelState::kOccupied);
+    const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
+    if (update == "ego") {
+      hit_ = logit(0.65), miss_ = logit(0.35), lo_ = logit(0.12), hi_ = logit(0.90), occ_ = logit(0.80);
+    } else if (update == "octomap") {
+      hit_ = logit(0.7), miss_ = logit(0.4), lo_ = logit(0.1192), hi_ = logit(0.971), occ_ = logit(0.5);
+    } else if (update != "first_hit") {
+      throw UsageError("map_update", "expected first_hit, ego or octomap, got '" + update + "'");
+    }
+    log_odds_ = update != "first_hit";
+    if (log_odds_) {
+      l_.assign(static_cast<std::size_t>(g.num_voxels()), 0.0f);
+      stamp_.assign(static_cast<std::size_t>(g.num_voxels()), 0u);
+    }
   }
+  /// Log-odds models update a voxel at most once per frame (as EGO's raycasting does).
+  void begin_frame() { ++frame_; }
+  bool log_odds() const { return log_odds_; }
   void mark(const Index3& i, bool occupied) {
     if (i.z() >= ceiling_z_) return;
-    const maps::VoxelState s = occupied ? maps::VoxelState::kOccupied : maps::VoxelState::kFree;
+    bool occ = occupied;
+    if (log_odds_) {
+      const auto& g = grid_.geometry();
+      const std::size_t k = (static_cast<std::size_t>(i.z()) * g.size.y() + i.y()) * g.size.x() + i.x();
+      if (stamp_[k] == frame_) return;
+      stamp_[k] = frame_;
+      float& l = l_[k];
+      l = static_cast<float>(std::clamp(l + (occupied ? hit_ : miss_), lo_, hi_));
+      occ = l > occ_;
+    }
+    const maps::VoxelState s = occ ? maps::VoxelState::kOccupied : maps::VoxelState::kFree;
     if (grid_.state(i) == s) return;
     if (grid_.state(i) == maps::VoxelState::kUnknown) ++known_;
     grid_.set_state(i, s);
     dirty_ = true;
   }
   bool known_free(const Index3& i) const {
-    return grid_.known_bits().get(i) && !grid_.occupied_bits().get(i);
+    return !log_odds_ && grid_.known_bits().get(i) && !grid_.occupied_bits().get(i);
   }
   /// Fast path of mark(i, false) for the rays: most voxels a ray crosses are known free already.
   void mark_free(const Index3& i) {
-    if (!grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
+    if (log_odds_ || !grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
   }
   const maps::VoxelGrid& grid() const { return grid_; }
   bool dirty() const { return dirty_; }
@@ -73,6 +102,11 @@ class VehicleMap {
   maps::VoxelGrid grid_;
   int ceiling_z_ = 0;
   bool dirty_ = true;
+  bool log_odds_ = false;
+  double hit_ = 0, miss_ = 0, lo_ = 0, hi_ = 0, occ_ = 0;
+  std::vector<float> l_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t frame_ = 1;
   std::int64_t known_ = 0;
 };
 
@@ -160,6 +194,7 @@ std::optional<RayHit> trace_ray(const maps::VoxelGrid& truth, const Clearance& f
 // of the true world (the camera would have seen its surface).
 void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map, const Vec3& p, double yaw,
            const SensorModel& s, Rng& rng) {
+  map.begin_frame();
   const maps::GridGeometry& g = truth.geometry();
   const Vec3 forward(std::cos(yaw), std::sin(yaw), 0.0), left(-std::sin(yaw), std::cos(yaw), 0.0),
       up(0, 0, 1);
@@ -233,8 +268,15 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
       }
 }
 
+struct Brake {  // a straight stop at constant deceleration from (p0, v0) at t0
+  Vec3 p0 = Vec3::Zero(), v0 = Vec3::Zero();
+  std::int64_t t0_us = 0;
+  double decel = 3.0;
+};
+
 struct Active {
   std::optional<Bspline> traj;
+  std::optional<Brake> brake;
   std::int64_t t0_us = 0;     // sim time of the trajectory's t = 0
   Vec3 hover = Vec3::Zero();  // position when there is no trajectory
   Vec3 start_pos = Vec3::Zero();
@@ -246,6 +288,17 @@ struct State {
 
 State state_at(const Active& act, std::int64_t t_us) {
   State s;
+  if (act.brake) {
+    const Brake& b = *act.brake;
+    const double v = b.v0.norm(), stop = v / b.decel, t = std::clamp(seconds(t_us - b.t0_us), 0.0, stop);
+    const Vec3 u = v > 1e-9 ? Vec3(b.v0 / v) : Vec3::Zero();
+    s.p = b.p0 + u * (v * t - 0.5 * b.decel * t * t);
+    if (seconds(t_us - b.t0_us) < stop) {
+      s.v = u * (v - b.decel * t);
+      s.a = -u * b.decel;
+    }
+    return s;
+  }
   if (!act.traj) {
     s.p = act.hover;
     return s;
@@ -291,11 +344,11 @@ SensorModel sensor_preset(const std::string& name) {
 }
 
 maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double yaw, const SensorModel& s,
-                            std::uint64_t seed) {
-  VehicleMap map(truth.geometry(), 1e300);
+                            std::uint64_t seed, const std::string& map_update, int frames) {
+  VehicleMap map(truth.geometry(), 1e300, map_update);
   Rng rng(seed);
   const Clearance field(truth);
-  sense(truth, field, map, p, yaw, s, rng);
+  for (int f = 0; f < frames; ++f) sense(truth, field, map, p, yaw, s, rng);
   return map.grid();
 }
 
@@ -366,10 +419,17 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
                           planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
                           const MissionOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  if (o.tracking != "ideal" && o.tracking != "pd")
+    throw UsageError("tracking", "expected ideal or pd, got '" + o.tracking + "'");
+  if (o.emergency != "instant" && o.emergency != "brake")
+    throw UsageError("emergency", "expected instant or brake, got '" + o.emergency + "'");
   const maps::GridGeometry& g = truth.geometry();
   MissionResult out;
   Rng rng(o.seed);
-  VehicleMap vmap(g, o.ceiling_m);
+  VehicleMap vmap(g, o.ceiling_m, o.map_update);
+  State vehicle;  // the tracked vehicle (tracking pd)
+  vehicle.p = start;
+  double max_tracking_error = 0.0;
   const Clearance clearance(truth);
   const double vmax = ego.options().max_vel;
   const double distance0 = (goal - start).norm();
@@ -565,12 +625,26 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     if (pending && t_us >= std::max(pending->ready_us, pending->t0_us)) {
       const State before = state_at(act, t_us);
       act.traj = pending->traj;
+      act.brake.reset();
       act.t0_us = pending->t0_us;
       act.start_pos = pending->traj.position(0);
       pending.reset();
       max_jump = std::max(max_jump, (state_at(act, t_us).p - before.p).norm());
     }
-    const State s = state_at(act, t_us);
+    const State ref = state_at(act, t_us);
+    State s = ref;
+    if (o.tracking == "pd") {  // a point mass under a PD law with a first-order acceleration lag
+      const Vec3 a_cmd = ref.a + o.pd_kp * (ref.p - vehicle.p) + o.pd_kv * (ref.v - vehicle.v);
+      if (steps > 0) {
+        vehicle.a += (a_cmd - vehicle.a) * std::min(1.0, dt / o.pd_lag_s);
+        vehicle.v += vehicle.a * dt;
+        vehicle.p += vehicle.v * dt;
+      }
+      s.p = vehicle.p;
+      s.v = vehicle.v;
+      s.a = vehicle.a;
+      max_tracking_error = std::max(max_tracking_error, (ref.p - vehicle.p).norm());
+    }
     // Metrics of this step.
     if (steps > 0) {
       distance += (s.p - prev.p).norm();
@@ -642,7 +716,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     if (!pending && t_us % check_us == 0) {
       const char* reason = nullptr;
       if (!act.traj)
-        reason = "start";
+        reason = act.brake || emergencies > 0 ? "after_stop" : "start";
       else if (blocked_ahead)
         reason = "collision_ahead";
       else if ((s.p - act.start_pos).norm() >= o.replan_distance_m && dgoal > o.no_replan_goal_m &&
@@ -656,7 +730,11 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
         const bool ok = replan(t_us, reason);
         if (!ok && blocked_ahead && blocked_in_s < o.emergency_time_s) {  // EGO's emergency stop
           act.traj.reset();
-          act.hover = s.p;
+          act.hover = ref.p;
+          if (o.emergency == "brake")
+            act.brake = Brake{ref.p, ref.v, t_us, ego.options().max_acc};
+          else
+            act.brake.reset();
           ++emergencies;
           if (o.trace)
             events.push_back({{"t_s", seconds(t_us)}, {"reason", "emergency_stop"}, {"status", "stopped"}});
@@ -684,6 +762,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
                  {"integrated_squared_jerk", int_jerk},
                  {"integrated_squared_acc", int_acc},
                  {"max_switch_jump_m", max_jump},
+                 {"max_tracking_error_m", max_tracking_error},
                  {"known_voxels", vmap.known()},
                  {"simulation_wall_seconds",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};

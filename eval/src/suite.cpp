@@ -412,6 +412,15 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     m.radius_m = mf.num("radius_m", m.radius_m);
     m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
     m.unknown_free = mf.boolean("unknown_free", true);
+    m.map_update = mf.str("map_update", "first_hit");
+    if (m.map_update != "first_hit" && m.map_update != "ego" && m.map_update != "octomap")
+      throw InputError(mf.path("map_update"), "expected first_hit, ego or octomap");
+    m.tracking = mf.str("tracking", "ideal");
+    if (m.tracking != "ideal" && m.tracking != "pd")
+      throw InputError(mf.path("tracking"), "expected ideal or pd");
+    m.emergency = mf.str("emergency", "instant");
+    if (m.emergency != "instant" && m.emergency != "brake")
+      throw InputError(mf.path("emergency"), "expected instant or brake");
     if (mf.has("profile")) {
       const auto& pr = mf.raw("profile");
       if (pr.is_string())
@@ -529,7 +538,10 @@ nlohmann::json suite_json(const Suite& s) {
         {"timeout_s", s.mission.timeout_s},
         {"radius_m", s.mission.radius_m},
         {"ceiling_m", s.mission.ceiling_m},
-        {"unknown_free", s.mission.unknown_free}}}};
+        {"unknown_free", s.mission.unknown_free},
+        {"map_update", s.mission.map_update},
+        {"tracking", s.mission.tracking},
+        {"emergency", s.mission.emergency}}}};
 }
 
 std::vector<int> Suite::configs_of(std::size_t w) const {

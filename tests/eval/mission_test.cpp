@@ -5,6 +5,7 @@
 
 #include <set>
 
+#include "sarbench/core/error.hpp"
 #include "sarbench/planners/registry.hpp"
 
 namespace sarbench::eval {
@@ -115,6 +116,38 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
   const MissionResult b = fly(world(), "astar", o);
   EXPECT_NEAR(b.metrics["first_plan_latency_s"].get<double>(), 0.5, 1e-12);
   EXPECT_GE(b.metrics["hover_before_motion_s"].get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace sarbench::eval
+
+namespace sarbench::eval {
+namespace {
+
+TEST(Mission, LogOddsNeedsRepeatedHits) {
+  maps::VoxelGrid w = world(10.0);
+  const Vec3 p(8.0, 5.0, 1.0);
+  const Index3 face(100, 50, 10), before(95, 50, 10);
+  const SensorModel s = sensor_preset("d435i");
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "first_hit", 1).state(face), VoxelState::kOccupied);
+  // EGO's log-odds: one hit (0.62) stays under the occupancy threshold (1.39); three hits pass it.
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 1).state(face), VoxelState::kFree);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(face), VoxelState::kOccupied);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(before), VoxelState::kFree);
+  // OctoMap's: one hit (0.85) is over its threshold (0).
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "octomap", 1).state(face), VoxelState::kOccupied);
+}
+
+TEST(Mission, PdTrackingFollowsTheTrajectoryClosely) {
+  MissionOptions o;
+  o.sensor.ray_step_deg = 2.0;
+  o.tracking = "pd";
+  const MissionResult r = fly(world(7.0), "astar", o);
+  ASSERT_EQ(r.status, "reached") << r.message;
+  EXPECT_GT(r.metrics["max_tracking_error_m"].get<double>(), 0.0);
+  EXPECT_LT(r.metrics["max_tracking_error_m"].get<double>(), 0.3);
+  o.tracking = "bogus";
+  EXPECT_THROW(fly(world(), "astar", o), UsageError);
 }
 
 }  // namespace

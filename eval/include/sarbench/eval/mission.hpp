@@ -37,7 +37,8 @@ SensorModel sensor_preset(const std::string& name);
 /// One sensor frame from p looking along yaw (radians): what the sensor sees of `truth`, as a grid of the
 /// same geometry (unknown where unseen).
 maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const maps::Vec3& p, double yaw,
-                            const SensorModel& s, std::uint64_t seed = 1);
+                            const SensorModel& s, std::uint64_t seed = 1,
+                            const std::string& map_update = "first_hit", int frames = 1);
 
 /// Compute latency: time = counted work x per-unit costs (`work`), measured wall time x factor (`wall`),
 /// zero, or a fixed budget.
@@ -74,7 +75,15 @@ struct MissionOptions {
   double emergency_time_s = 1.0;  ///< a collision this soon ahead and no new plan: emergency stop
   double ceiling_m = 2.5;         ///< virtual ceiling of the vehicle's map (EGO)
   double inflate_m = 0.099;       ///< inflation of the vehicle's map for planning
-  bool unknown_free = true;       ///< unknown voxels are free for planning (EGO)
+  /// first_hit (one hit marks a voxel occupied), ego (EGO's log-odds: hit 0.65, miss 0.35, clamp
+  /// 0.12/0.90, occupied above 0.80) or octomap (0.7/0.4, clamp 0.1192/0.971, above 0.5).
+  std::string map_update = "first_hit";
+  /// ideal (the vehicle is where its trajectory says) or pd (a point mass, position gain 5.8, velocity
+  /// gain 3.5, a 1/30 s acceleration lag: EGO's SO(3) controller simplified).
+  std::string tracking = "ideal";
+  double pd_kp = 5.8, pd_kv = 3.5, pd_lag_s = 1.0 / 30.0;
+  std::string emergency = "instant";  ///< instant (EGO) or brake (at a_max along the velocity)
+  bool unknown_free = true;           ///< unknown voxels are free for planning (EGO)
   double goal_tolerance_m = 0.3;
   double radius_m = 0.15;          ///< collision: within this of a TRUE occupied voxel centre
   double safety_distance_m = 0.3;  ///< reported: share of time closer than this to the true map
