@@ -113,6 +113,18 @@ std::string table2_markdown(const nlohmann::json& report) {
      << suite["seed"].get<std::uint64_t>()
      << "). Medians over the successful runs with seeded bootstrap 95 % "
      << "intervals in brackets; success rate with its Wilson 95 % interval.\n\n";
+  bool has_missions = false;
+  for (const auto& c : suite["planners"]) has_missions = has_missions || c.value("mode", "plan") == "mission";
+  if (has_missions && suite.contains("mission")) {
+    const auto& m = suite["mission"];
+    os << "Missions (docs/missions.md): sensor " << m.value("sensor", "?") << " ("
+       << m.value("ray_step_deg", 0.0) << " degree rays), map update " << m.value("map_update", "first_hit")
+       << ", tracking " << m.value("tracking", "ideal") << ", guide " << m.value("guide", "?")
+       << ", compute latency " << m.value("latency", "?");
+    if (m.value("latency", "") == "work" && m.contains("profile"))
+      os << " with the work profile \"" << m["profile"].value("name", "?") << "\"";
+    os << ".\n\n";
+  }
   os << "## What the columns measure\n\n"
      << "| column | here | in the paper |\n|---|---|---|\n"
      << "| front-end search | wall time of the front end's search from start to goal (ms) | the claim \"up "

@@ -355,7 +355,9 @@ maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double 
 nlohmann::json default_work_profile() {
   // Least-squares fits of front-end search time on expansions and of optimizer time on evaluations and
   // segment-search expansions, over the successful runs of results/table2.json (2026-12-14).
-  return {{"name", "vm-2026-12-14 (sarbench calibrate results/table2.json)"},
+  return {{"name",
+           "vm-2026-12-14 (least squares over the plan runs of the first results/table2.json, as sarbench "
+           "calibrate fits)"},
           {"front_end",
            {{"astar", {{"fixed_s", 5.58e-4}, {"per_expansion_s", 9.23e-7}}},
             {"bidir_astar", {{"fixed_s", 1.04e-3}, {"per_expansion_s", 9.69e-7}}},
