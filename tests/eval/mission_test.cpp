@@ -152,3 +152,31 @@ TEST(Mission, PdTrackingFollowsTheTrajectoryClosely) {
 
 }  // namespace
 }  // namespace sarbench::eval
+
+namespace sarbench::eval {
+namespace {
+
+TEST(Mission, RangeNoiseAndDroppedFramesAreSeeded) {
+  const maps::VoxelGrid w = world(10.0);
+  SensorModel s = sensor_preset("d435i");
+  s.ray_step_deg = 1.0;
+  s.range_noise_m = 0.2;
+  const Vec3 p(8.0, 5.0, 1.0);
+  EXPECT_TRUE(sense_frame(w, p, 0.0, s, 3) == sense_frame(w, p, 0.0, s, 3));
+  EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) == sense_frame(w, p, 0.0, s, 4));
+  s.range_noise_m = 0.0;
+  EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) ==
+               sense_frame(w, p, 0.0, sensor_preset("d435i"), 3));  // ray spacing
+  MissionOptions o;
+  o.sensor.ray_step_deg = 2.0;
+  o.sensor.drop_probability = 0.5;
+  o.seed = 9;
+  const MissionResult a = fly(world(7.0), "astar", o), b = fly(world(7.0), "astar", o);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.metrics["known_voxels"], b.metrics["known_voxels"]);
+  o.sensor.drop_probability = 0.0;
+  EXPECT_NE(fly(world(7.0), "astar", o).metrics["known_voxels"], a.metrics["known_voxels"]);
+}
+
+}  // namespace
+}  // namespace sarbench::eval
