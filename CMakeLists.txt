@@ -26,6 +26,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(pugixml REQUIRED)
 
 # Version and git commit, regenerated at every build (not only at configure time).
 add_custom_target(sarbench_version_info

@@ -39,7 +39,8 @@ void emit(const std::string& output, const nlohmann::json& report, const std::st
 
 // VOC AP over folders of `class left top width height` ground truth and `class confidence ...` predictions.
 void run_voc(const DetectEvalArgs& a) {
-  const auto gt = datasets::load_txt_boxes(a.gt, false);
+  const bool xml = datasets::has_voc_xml(a.gt);
+  const auto gt = xml ? datasets::load_voc_xml(a.gt) : datasets::load_txt_boxes(a.gt, false);
   const auto dets = datasets::load_txt_boxes(a.pred, true);
   const bool eleven = a.metric == "voc07";
   const datasets::VocResult r = datasets::evaluate_voc(gt, dets, a.iou, eleven);
@@ -53,15 +54,16 @@ void run_voc(const DetectEvalArgs& a) {
   }
   os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou
      << ", +1 pixel) = " << std::fixed << std::setprecision(4) << r.map << "\n";
-  const nlohmann::json report = {{"schema_version", 1},
-                                 {"kind", "detect_eval"},
-                                 {"provenance", eval::provenance(process_argv())},
-                                 {"metric", a.metric},
-                                 {"iou_threshold", a.iou},
-                                 {"ground_truth", {{"folder", a.gt}, {"boxes", gt.size()}}},
-                                 {"predictions", {{"folder", a.pred}, {"boxes", dets.size()}}},
-                                 {"mAP", r.map},
-                                 {"per_class", per_class}};
+  const nlohmann::json report = {
+      {"schema_version", 1},
+      {"kind", "detect_eval"},
+      {"provenance", eval::provenance(process_argv())},
+      {"metric", a.metric},
+      {"iou_threshold", a.iou},
+      {"ground_truth", {{"folder", a.gt}, {"format", xml ? "voc-xml" : "txt"}, {"boxes", gt.size()}}},
+      {"predictions", {{"folder", a.pred}, {"boxes", dets.size()}}},
+      {"mAP", r.map},
+      {"per_class", per_class}};
   emit(a.output, report, os.str());
 }
 

@@ -1,7 +1,10 @@
 #include "sarbench/datasets/voc.hpp"
 
+#include <pugixml.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -10,6 +13,57 @@
 #include "sarbench/core/error.hpp"
 
 namespace sarbench::datasets {
+
+bool has_voc_xml(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) return false;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".xml") return true;
+  return false;
+}
+
+std::vector<LabeledBox> load_voc_xml(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of Pascal VOC .xml files");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".xml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::vector<LabeledBox> out;
+  for (const std::string& f : files) {
+    pugi::xml_document doc;
+    const pugi::xml_parse_result ok = doc.load_file(f.c_str());
+    if (!ok)
+      throw InputError(
+          f, std::string("invalid XML (") + ok.description() + " at byte " + std::to_string(ok.offset) + ")");
+    const pugi::xml_node ann = doc.child("annotation");
+    if (!ann) throw InputError(f, "expected an <annotation> root element");
+    int k = 0;
+    for (const pugi::xml_node obj : ann.children("object")) {
+      const std::string where = f + ": object " + std::to_string(++k);
+      LabeledBox b;
+      b.image = fs::path(f).stem().string();
+      b.label = obj.child_value("name");
+      if (b.label.empty()) throw InputError(where, "expected a <name>");
+      b.difficult = std::string(obj.child_value("difficult")) == "1";
+      const pugi::xml_node bb = obj.child("bndbox");
+      if (!bb) throw InputError(where, "expected a <bndbox>");
+      double v[4];
+      const char* names[4] = {"xmin", "ymin", "xmax", "ymax"};
+      for (int i = 0; i < 4; ++i) {
+        const std::string text = bb.child_value(names[i]);
+        char* end = nullptr;
+        v[i] = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v[i]))
+          throw InputError(where, std::string("expected a number in <") + names[i] + ">, got '" + text + "'");
+      }
+      if (v[2] < v[0] || v[3] < v[1]) throw InputError(where, "xmax/ymax below xmin/ymin");
+      b.box = Box{v[0], v[1], v[2] - v[0], v[3] - v[1]};
+      out.push_back(b);
+    }
+  }
+  return out;
+}
 
 std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confidence) {
   namespace fs = std::filesystem;
@@ -32,10 +86,11 @@ std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confide
       ls >> b.label;
       if (with_confidence) ls >> b.confidence;
       ls >> b.box.x >> b.box.y >> b.box.w >> b.box.h;
-      if (!ls) throw InputError(at_line(f, n), with_confidence ? "expected 'class confidence left top width height'"
-                                                               : "expected 'class left top width height'");
-      if (!std::isfinite(b.confidence) || !std::isfinite(b.box.x) || !std::isfinite(b.box.y) || !std::isfinite(b.box.w) ||
-          !std::isfinite(b.box.h))
+      if (!ls)
+        throw InputError(at_line(f, n), with_confidence ? "expected 'class confidence left top width height'"
+                                                        : "expected 'class left top width height'");
+      if (!std::isfinite(b.confidence) || !std::isfinite(b.box.x) || !std::isfinite(b.box.y) ||
+          !std::isfinite(b.box.w) || !std::isfinite(b.box.h))
         throw InputError(at_line(f, n), "non-finite number");
       if (b.box.w < 0 || b.box.h < 0) throw InputError(at_line(f, n), "negative box size");
       out.push_back(b);
@@ -46,7 +101,8 @@ std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confide
 
 double voc_iou(const Box& a, const Box& b) {
   const double ax2 = a.x + a.w, ay2 = a.y + a.h, bx2 = b.x + b.w, by2 = b.y + b.h;
-  const double xa = std::max(a.x, b.x), ya = std::max(a.y, b.y), xb = std::min(ax2, bx2), yb = std::min(ay2, by2);
+  const double xa = std::max(a.x, b.x), ya = std::max(a.y, b.y), xb = std::min(ax2, bx2),
+               yb = std::min(ay2, by2);
   if (xb < xa || yb < ya) return 0.0;
   const double inter = (xb - xa + 1) * (yb - ya + 1);
   const double ua = (ax2 - a.x + 1) * (ay2 - a.y + 1) + (bx2 - b.x + 1) * (by2 - b.y + 1) - inter;
@@ -72,7 +128,8 @@ VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<Labe
     std::vector<const LabeledBox*> d;
     for (const auto& x : dets)
       if (x.label == label) d.push_back(&x);
-    std::stable_sort(d.begin(), d.end(), [](const LabeledBox* a, const LabeledBox* b) { return a->confidence > b->confidence; });
+    std::stable_sort(d.begin(), d.end(),
+                     [](const LabeledBox* a, const LabeledBox* b) { return a->confidence > b->confidence; });
     c.detections = static_cast<int>(d.size());
     std::map<std::string, std::vector<char>> seen;
     for (const auto& [img, v] : by_image) seen[img].assign(v.size(), 0);

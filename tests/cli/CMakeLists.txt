@@ -120,3 +120,7 @@ sarbench_cli_test(plot_unknown_kind EXIT 2 STDERR "unknown figure kind 'pie'"
   ARGS plot pie ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
 sarbench_cli_test(detect_eval_bootstrap EXIT 0 FILE ${OUT}/coco_boot.json
   ARGS detect-eval --gt ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_gt.json --pred ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_pred.json --bootstrap 20 -o ${OUT}/coco_boot.json)
+sarbench_cli_test(detect_eval_voc_xml EXIT 0 STDOUT "person: AP = 1.0000 .1 positives"
+  ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_xml.json)
+sarbench_cli_test(detect_eval_voc_xml_bad EXIT 3 STDERR "img2.xml: object 1: expected a number in <ymin>" NO_FILE ${OUT}/voc_bad.json
+  ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)

@@ -23,9 +23,18 @@ struct LabeledBox {
 /// file and line for malformed lines, negative sizes or non-finite numbers.
 std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confidence);
 
+/// Reads every *.xml in `dir`: Pascal VOC / LabelImg annotations (<object> with <name>, <difficult> and
+/// <bndbox> xmin ymin xmax ymax in pixels; the box is stored as left = xmin, width = xmax - xmin, so the +1
+/// IoU convention covers pixels xmin..xmax). The image is the file stem. Throws InputError naming the file
+/// and the element for malformed XML, missing fields or xmax < xmin.
+std::vector<LabeledBox> load_voc_xml(const std::string& dir);
+
+/// True if `dir` holds .xml files (and so Pascal VOC annotations rather than text boxes).
+bool has_voc_xml(const std::string& dir);
+
 struct VocClassResult {
   std::string label;
-  int positives = 0;   ///< non-difficult ground truths
+  int positives = 0;  ///< non-difficult ground truths
   int detections = 0;
   double ap = 0;
 };
@@ -36,8 +45,8 @@ struct VocResult {
 };
 
 /// eleven_point: VOC2007's 11-point interpolation; otherwise the all-point area (VOC2010+).
-VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<LabeledBox>& dets, double iou_threshold,
-                       bool eleven_point);
+VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<LabeledBox>& dets,
+                       double iou_threshold, bool eleven_point);
 
 /// IoU with the +1 inclusive-pixel convention (x2 = left + width).
 double voc_iou(const Box& a, const Box& b);
