@@ -12,6 +12,7 @@
 #include "sarbench/core/error.hpp"
 #include "sarbench/datasets/coco.hpp"
 #include "sarbench/datasets/voc.hpp"
+#include "sarbench/datasets/yolo.hpp"
 #include "sarbench/eval/provenance.hpp"
 
 namespace sarbench::cli {
@@ -22,6 +23,7 @@ struct DetectEvalArgs {
   double iou = 0.5;
   std::vector<int> max_dets = {1, 10, 100};
   bool fix_zero_id = false, fix_stat0 = false;
+  std::string gt_format = "auto", pred_format = "txt", images, names;
   int bootstrap = 0;
   std::uint64_t bootstrap_seed = 1;
 };
@@ -39,9 +41,18 @@ void emit(const std::string& output, const nlohmann::json& report, const std::st
 
 // VOC AP over folders of `class left top width height` ground truth and `class confidence ...` predictions.
 void run_voc(const DetectEvalArgs& a) {
-  const bool xml = datasets::has_voc_xml(a.gt);
-  const auto gt = xml ? datasets::load_voc_xml(a.gt) : datasets::load_txt_boxes(a.gt, false);
-  const auto dets = datasets::load_txt_boxes(a.pred, true);
+  const bool yolo = a.gt_format == "yolo" || a.pred_format == "yolo";
+  if (yolo && (a.images.empty() || a.names.empty()))
+    throw UsageError("--gt-format/--pred-format yolo",
+                     "YOLO labels need --images DIR (for the image sizes) and --names FILE");
+  const std::vector<std::string> names = yolo ? datasets::load_names(a.names) : std::vector<std::string>{};
+  const std::string gt_format =
+      a.gt_format == "auto" ? (datasets::has_voc_xml(a.gt) ? "voc-xml" : "txt") : a.gt_format;
+  const auto gt = gt_format == "voc-xml" ? datasets::load_voc_xml(a.gt)
+                  : gt_format == "yolo"  ? datasets::load_yolo_boxes(a.gt, a.images, names, false)
+                                         : datasets::load_txt_boxes(a.gt, false);
+  const auto dets = a.pred_format == "yolo" ? datasets::load_yolo_boxes(a.pred, a.images, names, true)
+                                            : datasets::load_txt_boxes(a.pred, true);
   const bool eleven = a.metric == "voc07";
   const datasets::VocResult r = datasets::evaluate_voc(gt, dets, a.iou, eleven);
   nlohmann::json per_class = nlohmann::json::array();
@@ -60,8 +71,8 @@ void run_voc(const DetectEvalArgs& a) {
       {"provenance", eval::provenance(process_argv())},
       {"metric", a.metric},
       {"iou_threshold", a.iou},
-      {"ground_truth", {{"folder", a.gt}, {"format", xml ? "voc-xml" : "txt"}, {"boxes", gt.size()}}},
-      {"predictions", {{"folder", a.pred}, {"boxes", dets.size()}}},
+      {"ground_truth", {{"folder", a.gt}, {"format", gt_format}, {"boxes", gt.size()}}},
+      {"predictions", {{"folder", a.pred}, {"format", a.pred_format}, {"boxes", dets.size()}}},
       {"mAP", r.map},
       {"per_class", per_class}};
   emit(a.output, report, os.str());
@@ -199,6 +210,21 @@ void register_detect_eval_command(CLI::App& app) {
   cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
                 "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false "
                 "positive)");
+  cmd->add_option(
+         "--gt-format", a->gt_format,
+         "VOC metrics: ground truth folder format: auto (voc-xml if it holds .xml files, else txt), txt, "
+         "voc-xml, yolo")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "txt", "voc-xml", "yolo"}));
+  cmd->add_option(
+         "--pred-format", a->pred_format,
+         "VOC metrics: predictions folder format: txt (class confidence left top width height) or yolo "
+         "(class_id confidence cx cy w h, normalised)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"txt", "yolo"}));
+  cmd->add_option("--images", a->images,
+                  "Images folder (YOLO labels: the image sizes come from the JPEG/PNG headers)");
+  cmd->add_option("--names", a->names, "Class names file, one per line (YOLO class ids index it)");
   cmd->add_option(
          "--bootstrap", a->bootstrap,
          "COCO: image-level bootstrap resamples for 95 % intervals of the stats and per-class AP (0: none)")

@@ -55,7 +55,7 @@ target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarben
 add_dependencies(eval_tests sarbench)
 
 sarbench_test(datasets_tests
-  SOURCES datasets/coco_test.cpp datasets/voc_test.cpp
+  SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp
   LIBS sarbench::datasets)
 
 add_subdirectory(cli)
