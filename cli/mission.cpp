@@ -2,6 +2,8 @@
 // shows it), replanning with a front end into the EGO optimizer.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/benchmark.hpp"
@@ -81,19 +83,15 @@ void run_mission_command(MissionArgs& a) {
   planners::trajopt::EgoOptimizer ego;
   eval::apply_ego_settings(ego, c.ego_settings);
   if (a.init == "polynomial") ego.params().set("segment_search", a.planner, "--planner");
-  const std::string mode = a.o.latency.mode;
-  if (mode != "work" && mode != "wall" && mode != "zero" && mode != "budget")
-    throw UsageError("--latency", "expected work, wall, zero or budget, got '" + mode + "'");
-  if (a.o.guide != "line" && a.o.guide != "frontend")
-    throw UsageError("--guide", "expected line or frontend");
-  const double rate = a.o.trace_rate_hz;
-  const bool trace = a.o.trace;
-  const auto lat = a.o.latency;
+  try {
+    eval::validate_mission_options(a.o);
+  } catch (const UsageError& e) {  // the option's name on the command line
+    std::string flag = "--" + e.where();
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    throw UsageError(flag, e.what());
+  }
   a.o.sensor = eval::sensor_preset(a.sensor);
   if (a.ray_step_deg > 0) a.o.sensor.ray_step_deg = a.ray_step_deg;
-  a.o.latency = lat;
-  a.o.trace = trace;
-  a.o.trace_rate_hz = rate;
   a.o.inflate_m = a.world.inflate_m;
   if (!a.profile.empty()) a.o.latency.profile = eval::read_json_file(a.profile);
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());

@@ -10,25 +10,19 @@
 #include <set>
 #include <sstream>
 
+#include "files.hpp"
 #include "sarbench/core/error.hpp"
 
 namespace sarbench::datasets {
 
 bool has_voc_xml(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) return false;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".xml") return true;
-  return false;
+  return std::filesystem::is_directory(dir) && !detail::files_with_extension(dir, ".xml", "").empty();
 }
 
 std::vector<LabeledBox> load_voc_xml(const std::string& dir) {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of Pascal VOC .xml files");
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".xml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files =
+      detail::files_with_extension(dir, ".xml", "expected a folder of Pascal VOC .xml files");
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
     pugi::xml_document doc;
@@ -67,11 +61,8 @@ std::vector<LabeledBox> load_voc_xml(const std::string& dir) {
 
 std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confidence) {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of .txt files");
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files =
+      detail::files_with_extension(dir, ".txt", "expected a folder of .txt files");
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
     std::ifstream in(f);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "files.hpp"
 #include "sarbench/core/error.hpp"
 
 namespace sarbench::datasets {
@@ -67,12 +68,8 @@ std::vector<std::string> load_names(const std::string& path) {
 
 std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std::string& images_dir,
                                         const std::vector<std::string>& names, bool with_confidence) {
-  if (!fs::is_directory(labels_dir))
-    throw InputError(labels_dir, "expected a folder of YOLO .txt label files");
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(labels_dir))
-    if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files =
+      detail::files_with_extension(labels_dir, ".txt", "expected a folder of YOLO .txt label files");
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
     const std::string stem = fs::path(f).stem().string();

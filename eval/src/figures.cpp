@@ -269,7 +269,6 @@ std::vector<nlohmann::json> mission_figure(const nlohmann::json& r, const std::s
   const auto& geo = tr["geometry"];
   const double res = geo["resolution"].get<double>();
   const double ox = geo["origin"][0].get<double>(), oy = geo["origin"][1].get<double>();
-  const int nx = geo["size"][0].get<int>(), ny = geo["size"][1].get<int>();
   // Top-down projection of what the vehicle sensed, and of the true world, over its flight band.
   std::vector<maps::Vec3> pts;
   for (const auto& st : tr["states"])
@@ -287,8 +286,6 @@ std::vector<nlohmann::json> mission_figure(const nlohmann::json& r, const std::s
     if (x >= 0 && y >= 0 && x < w && y < h && z >= zlo && z <= zhi)
       sensed[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = '2';
   }
-  (void)nx;
-  (void)ny;
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : tr["events"])
     events.push_back({{"t_s", e["t_s"]},

@@ -417,14 +417,28 @@ nlohmann::json calibrate_work_profile(const nlohmann::json& report, const std::s
           {"optimizer", optimizer}};
 }
 
+void validate_mission_options(const MissionOptions& o) {
+  const auto one_of = [](const char* field, const std::string& v,
+                         std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return;
+      list += std::string(list.empty() ? "" : ", ") + a;
+    }
+    throw UsageError(field, "expected one of " + list + ", got '" + v + "'");
+  };
+  one_of("latency", o.latency.mode, {"work", "wall", "zero", "budget"});
+  one_of("guide", o.guide, {"line", "frontend"});
+  one_of("map_update", o.map_update, {"first_hit", "ego", "octomap"});
+  one_of("tracking", o.tracking, {"ideal", "pd"});
+  one_of("emergency", o.emergency, {"instant", "brake"});
+}
+
 MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const Vec3& goal,
                           planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
                           const MissionOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  if (o.tracking != "ideal" && o.tracking != "pd")
-    throw UsageError("tracking", "expected ideal or pd, got '" + o.tracking + "'");
-  if (o.emergency != "instant" && o.emergency != "brake")
-    throw UsageError("emergency", "expected instant or brake, got '" + o.emergency + "'");
+  validate_mission_options(o);
   const maps::GridGeometry& g = truth.geometry();
   MissionResult out;
   Rng rng(o.seed);

@@ -398,14 +398,9 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     m.sensor.range_noise_m = mf.num("range_noise_m", 0.0);
     m.sensor.drop_probability = mf.num("drop_probability", 0.0);
     m.latency.mode = mf.str("latency", "work");
-    if (m.latency.mode != "work" && m.latency.mode != "wall" && m.latency.mode != "zero" &&
-        m.latency.mode != "budget")
-      throw InputError(mf.path("latency"), "expected work, wall, zero or budget");
     m.latency.wall_factor = mf.num("wall_factor", 1.0);
     m.latency.budget_s = mf.num("budget_s", 0.1);
     m.guide = mf.str("guide", "line");
-    if (m.guide != "line" && m.guide != "frontend")
-      throw InputError(mf.path("guide"), "expected line or frontend");
     m.horizon_m = mf.num("horizon_m", m.horizon_m);
     m.replan_distance_m = mf.num("replan_distance_m", m.replan_distance_m);
     m.timeout_s = mf.num("timeout_s", m.timeout_s);
@@ -413,14 +408,13 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
     m.unknown_free = mf.boolean("unknown_free", true);
     m.map_update = mf.str("map_update", "first_hit");
-    if (m.map_update != "first_hit" && m.map_update != "ego" && m.map_update != "octomap")
-      throw InputError(mf.path("map_update"), "expected first_hit, ego or octomap");
     m.tracking = mf.str("tracking", "ideal");
-    if (m.tracking != "ideal" && m.tracking != "pd")
-      throw InputError(mf.path("tracking"), "expected ideal or pd");
     m.emergency = mf.str("emergency", "instant");
-    if (m.emergency != "instant" && m.emergency != "brake")
-      throw InputError(mf.path("emergency"), "expected instant or brake");
+    try {
+      validate_mission_options(m);
+    } catch (const UsageError& e) {
+      throw InputError(mf.path(e.where()), e.what());
+    }
     if (mf.has("profile")) {
       const auto& pr = mf.raw("profile");
       if (pr.is_string())

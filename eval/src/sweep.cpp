@@ -190,7 +190,8 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
     const WorldSpec& spec = suite.worlds[wi];
     const std::vector<int> world_configs = suite.configs_of(wi);
     const std::size_t nc = world_configs.size();
-    const std::size_t count = count_queries(spec) * nc * nt;
+    // This world's runs, from the offsets (the query file is read once more only to make the queries).
+    const std::size_t count = (wi + 1 < offsets.size() ? offsets[wi + 1] : out.runs_total) - offsets[wi];
     std::vector<RunKey> keys;
     for (std::size_t local = 0; local < count; ++local) {
       const std::size_t index = offsets[wi] + local;

@@ -96,6 +96,10 @@ struct MissionOptions {
   std::uint64_t seed = 1;
 };
 
+/// Checks the named choices of `o` (latency, guide, map_update, tracking, emergency); throws UsageError
+/// naming the field. run_mission calls it; suites and the command line call it to report their own names.
+void validate_mission_options(const MissionOptions& o);
+
 struct MissionResult {
   std::string status;  ///< reached, collision, timeout, stuck
   std::string message;
