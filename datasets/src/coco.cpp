@@ -1,7 +1,5 @@
 #include "sarbench/datasets/coco.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,46 +7,15 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <unordered_map>
+
+#include <tbb/parallel_for.h>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
 
 namespace sarbench::datasets {
 namespace {
-
-using nlohmann::json;
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open for reading");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
-  }
-}
-
-double number(const json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_number())
-    throw InputError(where, std::string("missing or non-numeric '") + key + "'");
-  const double v = j[key].get<double>();
-  if (!std::isfinite(v)) throw InputError(where, std::string("'") + key + "' is not finite");
-  return v;
-}
-
-Box box(const json& j, const std::string& where) {
-  if (!j.contains("bbox") || !j["bbox"].is_array() || j["bbox"].size() != 4)
-    throw InputError(where, "expected 'bbox': [x, y, w, h]");
-  Box b;
-  double* f[4] = {&b.x, &b.y, &b.w, &b.h};
-  for (int k = 0; k < 4; ++k) {
-    if (!j["bbox"][k].is_number()) throw InputError(where, "bbox values must be numbers");
-    *f[k] = j["bbox"][k].get<double>();
-    if (!std::isfinite(*f[k])) throw InputError(where, "bbox values must be finite");
-  }
-  if (b.w < 0 || b.h < 0) throw InputError(where, "negative box size");
-  return b;
-}
 
 // pycocotools' stable argsort of -score (np.argsort(-s, kind='mergesort')).
 template <class T, class Key>
@@ -70,15 +37,6 @@ double iou(const Box& d, const Box& g, bool crowd) {
   return i / (crowd ? da : da + ga - i);
 }
 
-struct EvalImg {
-  bool valid = false;
-  std::vector<double> dt_scores;   // sorted, truncated to maxDet
-  std::vector<double> dt_matches;  // [T x D], the matched annotation id (0 = none)
-  std::vector<char> dt_ignore;     // [T x D]
-  std::vector<char> gt_ignore;     // [G]
-  int D = 0;
-};
-
 // numpy.linspace(start, stop, num) as numpy computes it: i * step + start, the last value set to stop.
 std::vector<double> linspace(double start, double stop, int num) {
   std::vector<double> y(static_cast<std::size_t>(num));
@@ -96,91 +54,6 @@ const std::array<const char*, 12>& coco_stat_names() {
   return n;
 }
 
-CocoGroundTruth load_coco_ground_truth(const std::string& path) {
-  const json j = read_json(path);
-  if (!j.is_object() || !j.contains("images") || !j.contains("annotations") || !j.contains("categories"))
-    throw InputError(path, "expected a COCO object with 'images', 'annotations' and 'categories'");
-  CocoGroundTruth gt;
-  std::set<std::int64_t> ids;
-  for (std::size_t i = 0; i < j["images"].size(); ++i) {
-    const json& im = j["images"][i];
-    const std::string where = path + ": images[" + std::to_string(i) + "]";
-    const auto id = static_cast<std::int64_t>(number(im, "id", where));
-    if (!ids.insert(id).second) throw InputError(where, "duplicate image id " + std::to_string(id));
-    gt.image_ids.push_back(id);
-    if (im.contains("file_name") && im["file_name"].is_string())
-      gt.image_files[id] = im["file_name"].get<std::string>();
-  }
-  for (std::size_t i = 0; i < j["categories"].size(); ++i) {
-    const json& c = j["categories"][i];
-    const std::string where = path + ": categories[" + std::to_string(i) + "]";
-    const auto id = static_cast<std::int64_t>(number(c, "id", where));
-    if (gt.category_names.count(id)) throw InputError(where, "duplicate category id " + std::to_string(id));
-    gt.category_names[id] =
-        c.contains("name") && c["name"].is_string() ? c["name"].get<std::string>() : std::to_string(id);
-    gt.category_ids.push_back(id);
-  }
-  std::sort(gt.image_ids.begin(), gt.image_ids.end());
-  std::sort(gt.category_ids.begin(), gt.category_ids.end());
-  std::set<std::int64_t> ann_ids;
-  for (std::size_t i = 0; i < j["annotations"].size(); ++i) {
-    const json& a = j["annotations"][i];
-    const std::string where = path + ": annotations[" + std::to_string(i) + "]";
-    GtAnnotation g;
-    g.id = static_cast<std::int64_t>(number(a, "id", where));
-    if (!ann_ids.insert(g.id).second)
-      throw InputError(where, "duplicate annotation id " + std::to_string(g.id));
-    g.image_id = static_cast<std::int64_t>(number(a, "image_id", where));
-    g.category_id = static_cast<std::int64_t>(number(a, "category_id", where));
-    if (!ids.count(g.image_id))
-      throw InputError(where, "image_id " + std::to_string(g.image_id) + " is not in 'images'");
-    g.bbox = box(a, where);
-    g.area = number(a, "area", where);
-    g.iscrowd = a.contains("iscrowd") && a["iscrowd"].is_number() && a["iscrowd"].get<double>() != 0;
-    gt.annotations.push_back(g);
-  }
-  return gt;
-}
-
-std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
-                                         ResultsReport& report) {
-  const json j = read_json(path);
-  if (!j.is_array())
-    throw InputError(path, "expected a COCO results list [{image_id, category_id, bbox, score}]");
-  std::map<std::string, std::int64_t> by_name;
-  for (const auto& [id, name] : gt.image_files) by_name[name] = id;
-  const std::set<std::int64_t> images(gt.image_ids.begin(), gt.image_ids.end());
-  const std::set<std::int64_t> cats(gt.category_ids.begin(), gt.category_ids.end());
-  std::vector<Detection> out;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const json& r = j[i];
-    const std::string where = path + ": [" + std::to_string(i) + "]";
-    if (!r.is_object()) throw InputError(where, "expected an object");
-    Detection d;
-    d.id = static_cast<std::int64_t>(i) + 1;
-    d.image_id = static_cast<std::int64_t>(number(r, "image_id", where));
-    d.category_id = static_cast<std::int64_t>(number(r, "category_id", where));
-    d.bbox = box(r, where);
-    d.score = number(r, "score", where);
-    d.area = d.bbox.w * d.bbox.h;
-    ++report.read;
-    if (!images.count(d.image_id) && r.contains("file_name") && r["file_name"].is_string()) {
-      const auto it = by_name.find(r["file_name"].get<std::string>());
-      if (it != by_name.end()) {
-        d.image_id = it->second;
-        ++report.joined_by_file_name;
-      }
-    }
-    if (!images.count(d.image_id)) {
-      ++report.unknown_image;
-      continue;
-    }
-    if (!cats.count(d.category_id)) ++report.unknown_category;
-    out.push_back(d);
-  }
-  return out;
-}
-
 CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
                              const CocoEvalOptions& o) {
   CocoEvalResult res;
@@ -196,149 +69,183 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
   res.A = A;
   res.M = M;
   const int max_det_last = o.max_dets.back();
-  // Group by (image, category).
-  std::map<std::int64_t, int> img_index, cat_index;
-  for (int i = 0; i < I; ++i) img_index[gt.image_ids[i]] = i;
-  for (int k = 0; k < K; ++k) cat_index[gt.category_ids[k]] = k;
-  std::vector<std::vector<const GtAnnotation*>> gts(static_cast<std::size_t>(I) * K);
-  std::vector<std::vector<const Detection*>> dts(static_cast<std::size_t>(I) * K);
-  for (const GtAnnotation& g : gt.annotations) {
+  res.precision.assign(static_cast<std::size_t>(T) * R * K * A * M, -1.0);
+  res.recall.assign(static_cast<std::size_t>(T) * K * A * M, -1.0);
+  // Cells (category k, image i), k-major, in compressed rows: the ground truths in file order and the
+  // detections in file order (= id order), later sorted by score.
+  std::unordered_map<std::int64_t, int> img_index, cat_index;
+  for (int i = 0; i < I; ++i) img_index.emplace(gt.image_ids[static_cast<std::size_t>(i)], i);
+  for (int k = 0; k < K; ++k) cat_index.emplace(gt.category_ids[static_cast<std::size_t>(k)], k);
+  const std::size_t cells = static_cast<std::size_t>(K) * I;
+  const auto cell_of = [&](std::int64_t image, std::int64_t category) -> std::int64_t {
+    const auto ci = cat_index.find(category);
+    const auto ii = img_index.find(image);
+    if (ci == cat_index.end() || ii == img_index.end()) return -1;
+    return static_cast<std::int64_t>(ci->second) * I + ii->second;
+  };
+  const auto compress = [&](const auto& items, std::vector<std::size_t>& offsets,
+                            std::vector<std::uint32_t>& index) {
+    std::vector<std::int64_t> cell(items.size());
+    offsets.assign(cells + 1, 0);
+    for (std::size_t n = 0; n < items.size(); ++n) {
+      cell[n] = cell_of(items[n].image_id, items[n].category_id);
+      if (cell[n] >= 0) ++offsets[static_cast<std::size_t>(cell[n]) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) offsets[c + 1] += offsets[c];
+    index.resize(offsets[cells]);
+    std::vector<std::size_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t n = 0; n < items.size(); ++n)
+      if (cell[n] >= 0) index[fill[static_cast<std::size_t>(cell[n])]++] = static_cast<std::uint32_t>(n);
+  };
+  for (const GtAnnotation& g : gt.annotations)
     if (g.id == 0) res.zero_annotation_id_seen = true;
-    const auto ci = cat_index.find(g.category_id);
-    if (ci == cat_index.end()) continue;
-    gts[static_cast<std::size_t>(img_index.at(g.image_id)) * K + ci->second].push_back(&g);
-  }
-  for (const Detection& d : dets) {
-    const auto ci = cat_index.find(d.category_id);
-    const auto ii = img_index.find(d.image_id);
-    if (ci == cat_index.end() || ii == img_index.end()) continue;
-    dts[static_cast<std::size_t>(ii->second) * K + ci->second].push_back(&d);
-  }
-  // evaluateImg for every (category, area, image), with maxDet = the last maxDets.
-  std::vector<EvalImg> evals(static_cast<std::size_t>(K) * A * I);
-  for (int k = 0; k < K; ++k)
+  std::vector<std::size_t> g_off, d_off;
+  std::vector<std::uint32_t> g_idx, d_idx;
+  compress(gt.annotations, g_off, g_idx);
+  compress(dets, d_off, d_idx);
+  const double eps = std::numeric_limits<double>::epsilon();  // np.spacing(1)
+
+  // One category: evaluateImg for every (area, image), then accumulate for every (area, maxDets).
+  const auto evaluate_category = [&](int k) {
+    // The category's detections as accumulate concatenates them: images in id order, each image's
+    // detections in stable score order truncated to maxDets[-1]; `rank` is the position in its image.
+    std::vector<double> score;
+    std::vector<int> rank;
+    // Per detection and (area, threshold): bit 0 matched (a non-zero match id), bit 1 ignored. `raw` holds
+    // them image by image as [A][T][D]; `flags` as [A][T][n] for the category's n detections.
+    std::vector<std::uint8_t> raw, flags;
+    std::vector<std::int64_t> npig(static_cast<std::size_t>(A), 0);
+    bool any = false;
+    struct Span {
+      std::size_t begin, count, raw;
+    };
+    std::vector<Span> spans;
+    std::vector<std::uint32_t> d_sorted;
+    std::vector<char> ig, gtm;
+    std::vector<std::size_t> g_order;
+    std::vector<double> ious;
+    std::vector<std::uint8_t> img_flags;
     for (int i = 0; i < I; ++i) {
-      const auto& g_all = gts[static_cast<std::size_t>(i) * K + k];
-      const auto& d_all = dts[static_cast<std::size_t>(i) * K + k];
-      if (g_all.empty() && d_all.empty()) continue;
-      // computeIoU: detections in stable score order, truncated to maxDets[-1]; ground truths in file order.
-      const auto d_order = stable_order(d_all, [](const Detection* d) { return -d->score; });
-      std::vector<const Detection*> d_sorted;
-      for (std::size_t n = 0; n < d_order.size() && static_cast<int>(n) < max_det_last; ++n)
-        d_sorted.push_back(d_all[d_order[n]]);
+      const std::size_t c = static_cast<std::size_t>(k) * I + i;
+      const std::size_t g0 = g_off[c], G = g_off[c + 1] - g0, d0 = d_off[c], D_all = d_off[c + 1] - d0;
+      if (G == 0 && D_all == 0) continue;
+      any = true;
+      d_sorted.assign(d_idx.begin() + static_cast<std::ptrdiff_t>(d0),
+                      d_idx.begin() + static_cast<std::ptrdiff_t>(d0 + D_all));
+      std::stable_sort(d_sorted.begin(), d_sorted.end(),
+                       [&](std::uint32_t x, std::uint32_t y) { return dets[x].score > dets[y].score; });
+      if (static_cast<int>(d_sorted.size()) > max_det_last)
+        d_sorted.resize(static_cast<std::size_t>(max_det_last));
+      const std::size_t D = d_sorted.size();
+      ious.resize(D * G);
+      for (std::size_t dd = 0; dd < D; ++dd)
+        for (std::size_t gg = 0; gg < G; ++gg) {
+          const GtAnnotation& g = gt.annotations[g_idx[g0 + gg]];
+          ious[dd * G + gg] = iou(dets[d_sorted[dd]].bbox, g.bbox, g.iscrowd);
+        }
+      img_flags.assign(static_cast<std::size_t>(A) * T * D, 0);
       for (int a = 0; a < A; ++a) {
-        EvalImg& e = evals[(static_cast<std::size_t>(k) * A + a) * I + i];
-        e.valid = true;
-        const auto& rng = o.area_ranges[a];
-        std::vector<char> ig(g_all.size());
-        for (std::size_t n = 0; n < g_all.size(); ++n)
-          ig[n] = g_all[n]->iscrowd || g_all[n]->area < rng[0] || g_all[n]->area > rng[1];
-        const auto g_order = stable_order(ig, [](char c) { return c; });  // non-ignored first
-        std::vector<const GtAnnotation*> g;
-        for (const std::size_t n : g_order) g.push_back(g_all[n]);
-        const int G = static_cast<int>(g.size());
-        const int D =
-            static_cast<int>(d_sorted.size());  // evaluateImg truncates to maxDet = maxDets[-1] again
-        e.D = D;
-        e.gt_ignore.resize(G);
-        for (int n = 0; n < G; ++n) e.gt_ignore[n] = ig[g_order[n]];
-        std::vector<double> ious(static_cast<std::size_t>(D) * G);
-        for (int dd = 0; dd < D; ++dd)
-          for (int gg = 0; gg < G; ++gg)
-            ious[static_cast<std::size_t>(dd) * G + gg] =
-                iou(d_sorted[dd]->bbox, g[gg]->bbox, g[gg]->iscrowd);
-        std::vector<double> gtm(static_cast<std::size_t>(T) * G, 0.0);
-        e.dt_matches.assign(static_cast<std::size_t>(T) * D, 0.0);
-        e.dt_ignore.assign(static_cast<std::size_t>(T) * D, 0);
-        if (D > 0 && G > 0) {
+        const auto& rng = o.area_ranges[static_cast<std::size_t>(a)];
+        ig.resize(G);
+        for (std::size_t n = 0; n < G; ++n) {
+          const GtAnnotation& g = gt.annotations[g_idx[g0 + n]];
+          ig[n] = g.iscrowd || g.difficult || g.area < rng[0] || g.area > rng[1];
+          npig[static_cast<std::size_t>(a)] += ig[n] == 0;
+        }
+        g_order.resize(G);
+        std::iota(g_order.begin(), g_order.end(), 0);
+        std::stable_sort(g_order.begin(), g_order.end(),
+                         [&](std::size_t x, std::size_t y) { return ig[x] < ig[y]; });
+        gtm.assign(static_cast<std::size_t>(T) * G, 0);
+        std::uint8_t* f = img_flags.data() + static_cast<std::size_t>(a) * T * D;
+        if (D > 0 && G > 0)
           for (int t = 0; t < T; ++t)
-            for (int dd = 0; dd < D; ++dd) {
-              double best = std::min(thr[t], 1 - 1e-10);
-              int m = -1;
-              for (int gg = 0; gg < G; ++gg) {
-                if (gtm[static_cast<std::size_t>(t) * G + gg] > 0 && !g[gg]->iscrowd) continue;
-                if (m > -1 && e.gt_ignore[m] == 0 && e.gt_ignore[gg] == 1) break;
-                const double v = ious[static_cast<std::size_t>(dd) * G + gg];
+            for (std::size_t dd = 0; dd < D; ++dd) {
+              double best = std::min(thr[static_cast<std::size_t>(t)], 1 - 1e-10);
+              std::ptrdiff_t m = -1;
+              for (std::size_t gg = 0; gg < G; ++gg) {
+                const std::size_t go = g_order[gg];
+                const GtAnnotation& g = gt.annotations[g_idx[g0 + go]];
+                if (gtm[static_cast<std::size_t>(t) * G + gg] && !g.iscrowd) continue;
+                if (m > -1 && ig[g_order[static_cast<std::size_t>(m)]] == 0 && ig[go] == 1) break;
+                const double v = ious[dd * G + go];
                 if (v < best) continue;
                 best = v;
-                m = gg;
+                m = static_cast<std::ptrdiff_t>(gg);
               }
               if (m == -1) continue;
-              e.dt_ignore[static_cast<std::size_t>(t) * D + dd] = e.gt_ignore[m];
+              const std::size_t mo = g_order[static_cast<std::size_t>(m)];
               // Quirk: the match is stored as the annotation id, and 0 means "unmatched".
-              double mid = static_cast<double>(g[m]->id);
-              if (o.fix_zero_annotation_id && g[m]->id == 0) mid = -1;  // any non-zero marker
-              e.dt_matches[static_cast<std::size_t>(t) * D + dd] = mid;
-              gtm[static_cast<std::size_t>(t) * G + m] = static_cast<double>(d_sorted[dd]->id);
+              const bool matched = gt.annotations[g_idx[g0 + mo]].id != 0 || o.fix_zero_annotation_id;
+              f[static_cast<std::size_t>(t) * D + dd] =
+                  static_cast<std::uint8_t>((matched ? 1 : 0) | (ig[mo] ? 2 : 0));
+              gtm[static_cast<std::size_t>(t) * G + static_cast<std::size_t>(m)] = 1;
             }
-        }
-        for (int dd = 0; dd < D; ++dd) {
-          e.dt_scores.push_back(d_sorted[dd]->score);
-          const bool out_of_range = d_sorted[dd]->area < rng[0] || d_sorted[dd]->area > rng[1];
+        for (std::size_t dd = 0; dd < D; ++dd) {
+          const Detection& d = dets[d_sorted[dd]];
+          if (d.area >= rng[0] && d.area <= rng[1]) continue;
           for (int t = 0; t < T; ++t) {
-            char& di = e.dt_ignore[static_cast<std::size_t>(t) * D + dd];
-            di = di || (e.dt_matches[static_cast<std::size_t>(t) * D + dd] == 0 && out_of_range);
+            std::uint8_t& x = f[static_cast<std::size_t>(t) * D + dd];
+            if (!(x & 1)) x |= 2;  // unmatched and outside the area range: ignored
+          }
+        }
+      }
+      spans.push_back({score.size(), D, raw.size()});
+      raw.insert(raw.end(), img_flags.begin(), img_flags.end());
+      for (std::size_t dd = 0; dd < D; ++dd) {
+        score.push_back(dets[d_sorted[dd]].score);
+        rank.push_back(static_cast<int>(dd));
+      }
+    }
+    if (!any) return;
+    const std::size_t n = score.size();
+    flags.assign(static_cast<std::size_t>(A) * T * n, 0);
+    for (std::size_t s = 0; s < spans.size(); ++s) {
+      const std::size_t D = spans[s].count;
+      for (int at = 0; at < A * T; ++at)
+        std::copy_n(raw.data() + spans[s].raw + static_cast<std::size_t>(at) * D, D,
+                    flags.data() + static_cast<std::size_t>(at) * n + spans[s].begin);
+    }
+    // accumulate: one stable sort by score; smaller maxDets take the subsequence of lower ranks, which
+    // a stable sort of their own concatenation orders the same way.
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t x, std::uint32_t y) { return score[x] > score[y]; });
+    std::vector<double> rc, pr;
+    for (int a = 0; a < A; ++a) {
+      if (npig[static_cast<std::size_t>(a)] == 0) continue;
+      for (int m = 0; m < M; ++m) {
+        const int max_det = o.max_dets[static_cast<std::size_t>(m)];
+        for (int t = 0; t < T; ++t) {
+          const std::uint8_t* f = flags.data() + (static_cast<std::size_t>(a) * T + t) * n;
+          rc.clear();
+          pr.clear();
+          double tp = 0, fp = 0;
+          for (const std::uint32_t j : order) {
+            if (rank[j] >= max_det) continue;
+            const bool ignored = f[j] & 2, matched = f[j] & 1;
+            tp += matched && !ignored;
+            fp += !matched && !ignored;
+            rc.push_back(tp / static_cast<double>(npig[static_cast<std::size_t>(a)]));
+            pr.push_back(tp / (fp + tp + eps));
+          }
+          const std::size_t nd = rc.size();
+          res.recall[((static_cast<std::size_t>(t) * K + k) * A + a) * M + m] = nd ? rc[nd - 1] : 0.0;
+          for (std::size_t q = nd; q-- > 1;)
+            if (pr[q] > pr[q - 1]) pr[q - 1] = pr[q];
+          for (int r = 0; r < R; ++r) {
+            // searchsorted 'left'; thresholds beyond the last recall stay 0 (pycocotools' IndexError)
+            const auto it =
+                std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[static_cast<std::size_t>(r)]);
+            res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] =
+                it == rc.end() ? 0.0 : pr[static_cast<std::size_t>(it - rc.begin())];
           }
         }
       }
     }
-  // accumulate
-  res.precision.assign(static_cast<std::size_t>(T) * R * K * A * M, -1.0);
-  res.recall.assign(static_cast<std::size_t>(T) * K * A * M, -1.0);
-  const double eps = std::numeric_limits<double>::epsilon();  // np.spacing(1)
-  for (int k = 0; k < K; ++k)
-    for (int a = 0; a < A; ++a)
-      for (int m = 0; m < M; ++m) {
-        const int max_det = o.max_dets[m];
-        std::vector<double> scores;
-        std::vector<std::vector<double>> matches(T);
-        std::vector<std::vector<char>> ignores(T);
-        std::int64_t npig = 0;
-        bool any = false;
-        for (int i = 0; i < I; ++i) {
-          const EvalImg& e = evals[(static_cast<std::size_t>(k) * A + a) * I + i];
-          if (!e.valid) continue;
-          any = true;
-          const int nd = std::min(max_det, e.D);
-          for (int dd = 0; dd < nd; ++dd) scores.push_back(e.dt_scores[dd]);
-          for (int t = 0; t < T; ++t)
-            for (int dd = 0; dd < nd; ++dd) {
-              matches[t].push_back(e.dt_matches[static_cast<std::size_t>(t) * e.D + dd]);
-              ignores[t].push_back(e.dt_ignore[static_cast<std::size_t>(t) * e.D + dd]);
-            }
-          for (const char c : e.gt_ignore) npig += c == 0;
-        }
-        if (!any || npig == 0) continue;
-        const auto order = stable_order(scores, [](double s) { return -s; });
-        const int nd = static_cast<int>(scores.size());
-        for (int t = 0; t < T; ++t) {
-          std::vector<double> rc(nd), pr(nd);
-          double tp = 0, fp = 0;
-          for (int n = 0; n < nd; ++n) {
-            const std::size_t j = order[n];
-            const bool ig = ignores[t][j];
-            const bool matched = matches[t][j] != 0;
-            tp += matched && !ig;
-            fp += !matched && !ig;
-            rc[n] = tp / static_cast<double>(npig);
-            pr[n] = tp / (fp + tp + eps);
-          }
-          res.recall[((static_cast<std::size_t>(t) * K + k) * A + a) * M + m] = nd ? rc[nd - 1] : 0.0;
-          for (int n = nd - 1; n > 0; --n)
-            if (pr[n] > pr[n - 1]) pr[n - 1] = pr[n];
-          for (int r = 0; r < R; ++r) {
-            const auto it =
-                std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[r]);  // searchsorted 'left'
-            if (it == rc.end()) break;  // pycocotools' IndexError: the rest stay 0
-            res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] =
-                pr[it - rc.begin()];
-          }
-          for (int r = 0; r < R; ++r) {
-            double& v = res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m];
-            if (v < 0) v = 0;  // q starts as zeros
-          }
-        }
-      }
+  };
+  tbb::parallel_for(0, K, evaluate_category);
   // summarize
   auto find_area = [&](const std::string& l) {
     for (int a = 0; a < A; ++a)

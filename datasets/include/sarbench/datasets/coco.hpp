@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sarbench::datasets {
@@ -19,6 +20,9 @@ struct GtAnnotation {
   Box bbox;
   double area = 0;  ///< the file's `area` field (used for area ranges, not the box area)
   bool iscrowd = false;
+  /// VOC's `difficult`: an ignored ground truth (a detection matching it is neither TP nor FP). COCO files
+  /// have no such field (sarbench reads and writes a `difficult` key), so pycocotools' results are unchanged.
+  bool difficult = false;
 };
 
 struct Detection {
@@ -34,6 +38,9 @@ struct CocoGroundTruth {
   std::vector<std::int64_t> category_ids;  ///< sorted
   std::map<std::int64_t, std::string> category_names;
   std::map<std::int64_t, std::string> image_files;
+  /// Width and height in pixels, where the source gives them (COCO `width`/`height`, VOC <size>, image
+  /// files).
+  std::map<std::int64_t, std::pair<int, int>> image_sizes;
   std::vector<GtAnnotation> annotations;
 };
 
@@ -44,13 +51,16 @@ struct ResultsReport {
       0;  ///< dropped: image id not in the ground truth (pycocotools refuses the file)
   std::int64_t unknown_category = 0;  ///< kept but not evaluated (pycocotools ignores them too)
   std::int64_t joined_by_file_name = 0;
+  std::int64_t mapped_by_category_name = 0;  ///< `category_name` given and found among the categories
 };
 
 /// Throws InputError naming the file and the entry for malformed JSON, missing fields, negative box sizes,
 /// non-finite values or duplicate ids.
 CocoGroundTruth load_coco_ground_truth(const std::string& path);
-/// Results list [{image_id, category_id, bbox, score}]; an entry with `file_name` whose image_id is not in
-/// the ground truth is joined by file name (PaddleDetection's infer.py output).
+/// Results list [{image_id, category_id, bbox, score}] (parsed with simdjson). An entry with a `file_name`
+/// that names a ground-truth image (by file name, else by file stem) is joined to it whatever its image_id
+/// (PaddleDetection's infer.py numbers images by list position); an entry with a `category_name` found among
+/// the categories takes that category's id (class mapping by name).
 std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
                                          ResultsReport& report);
 

@@ -1,0 +1,228 @@
+// COCO ground truth and results files, parsed with simdjson (a 48 MB results file in a fraction of a second);
+// a malformed file is parsed again with nlohmann::json only to say at which line and column it breaks.
+#include <simdjson.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/datasets/coco.hpp"
+
+namespace sarbench::datasets {
+namespace {
+
+namespace dom = simdjson::dom;
+
+dom::element parse_file(dom::parser& parser, const std::string& path) {
+  dom::element doc;
+  const simdjson::error_code err = parser.load(path).get(doc);
+  if (!err) return doc;
+  if (err == simdjson::IO_ERROR) throw InputError(path, "cannot open for reading");
+  std::ifstream in(path);
+  try {
+    [[maybe_unused]] const nlohmann::json j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, std::string("malformed JSON: ") + e.what());
+  }
+  throw InputError(path, std::string("malformed JSON: ") + simdjson::error_message(err));
+}
+
+bool has(dom::object o, const char* key) {
+  return !o.at_key(key).error();
+}
+
+double number(dom::object o, const char* key, const std::string& where) {
+  double v = 0;
+  if (o.at_key(key).get_double().get(v))
+    throw InputError(where, std::string("missing or non-numeric '") + key + "'");
+  if (!std::isfinite(v)) throw InputError(where, std::string("'") + key + "' is not finite");
+  return v;
+}
+
+std::int64_t integer_id(dom::object o, const char* key, const std::string& where) {
+  return static_cast<std::int64_t>(number(o, key, where));
+}
+
+std::string_view text(dom::object o, const char* key) {
+  std::string_view s;
+  if (o.at_key(key).get_string().get(s)) return {};
+  return s;
+}
+
+Box box(dom::object o, const std::string& where) {
+  dom::array a;
+  if (o.at_key("bbox").get_array().get(a) || a.size() != 4)
+    throw InputError(where, "expected 'bbox': [x, y, w, h]");
+  Box b;
+  double* f[4] = {&b.x, &b.y, &b.w, &b.h};
+  int k = 0;
+  for (dom::element v : a) {
+    if (v.get_double().get(*f[k])) throw InputError(where, "bbox values must be numbers");
+    if (!std::isfinite(*f[k])) throw InputError(where, "bbox values must be finite");
+    ++k;
+  }
+  if (b.w < 0 || b.h < 0) throw InputError(where, "negative box size");
+  return b;
+}
+
+dom::array array_at(dom::object o, const char* key, const std::string& path) {
+  dom::array a;
+  if (o.at_key(key).get_array().get(a)) throw InputError(path, std::string("'") + key + "' must be a list");
+  return a;
+}
+
+dom::object object_of(dom::element e, const std::string& where) {
+  dom::object o;
+  if (e.get_object().get(o)) throw InputError(where, "expected an object");
+  return o;
+}
+
+std::string stem_of(const std::string& file_name) {
+  return std::filesystem::path(file_name).stem().string();
+}
+
+}  // namespace
+
+CocoGroundTruth load_coco_ground_truth(const std::string& path) {
+  dom::parser parser;
+  const dom::element doc = parse_file(parser, path);
+  dom::object root;
+  if (doc.get_object().get(root) || !has(root, "images") || !has(root, "annotations") ||
+      !has(root, "categories"))
+    throw InputError(path, "expected a COCO object with 'images', 'annotations' and 'categories'");
+  CocoGroundTruth gt;
+  std::unordered_set<std::int64_t> ids;
+  std::size_t i = 0;
+  for (dom::element e : array_at(root, "images", path)) {
+    const std::string where = path + ": images[" + std::to_string(i++) + "]";
+    const dom::object im = object_of(e, where);
+    const std::int64_t id = integer_id(im, "id", where);
+    if (!ids.insert(id).second) throw InputError(where, "duplicate image id " + std::to_string(id));
+    gt.image_ids.push_back(id);
+    if (const auto f = text(im, "file_name"); !f.empty()) gt.image_files[id] = std::string(f);
+    if (has(im, "width") && has(im, "height"))
+      gt.image_sizes[id] = {static_cast<int>(number(im, "width", where)),
+                            static_cast<int>(number(im, "height", where))};
+  }
+  i = 0;
+  for (dom::element e : array_at(root, "categories", path)) {
+    const std::string where = path + ": categories[" + std::to_string(i++) + "]";
+    const dom::object c = object_of(e, where);
+    const std::int64_t id = integer_id(c, "id", where);
+    if (gt.category_names.count(id)) throw InputError(where, "duplicate category id " + std::to_string(id));
+    const auto name = text(c, "name");
+    gt.category_names[id] = name.empty() ? std::to_string(id) : std::string(name);
+    gt.category_ids.push_back(id);
+  }
+  std::sort(gt.image_ids.begin(), gt.image_ids.end());
+  std::sort(gt.category_ids.begin(), gt.category_ids.end());
+  std::unordered_set<std::int64_t> ann_ids;
+  i = 0;
+  for (dom::element e : array_at(root, "annotations", path)) {
+    const std::string where = path + ": annotations[" + std::to_string(i++) + "]";
+    const dom::object a = object_of(e, where);
+    GtAnnotation g;
+    g.id = integer_id(a, "id", where);
+    if (!ann_ids.insert(g.id).second)
+      throw InputError(where, "duplicate annotation id " + std::to_string(g.id));
+    g.image_id = integer_id(a, "image_id", where);
+    g.category_id = integer_id(a, "category_id", where);
+    if (!ids.count(g.image_id))
+      throw InputError(where, "image_id " + std::to_string(g.image_id) + " is not in 'images'");
+    g.bbox = box(a, where);
+    g.area = number(a, "area", where);
+    double flag = 0;
+    g.iscrowd = !a.at_key("iscrowd").get_double().get(flag) && flag != 0;
+    g.difficult = !a.at_key("difficult").get_double().get(flag) && flag != 0;
+    gt.annotations.push_back(g);
+  }
+  return gt;
+}
+
+std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
+                                         ResultsReport& report) {
+  dom::parser parser;
+  const dom::element doc = parse_file(parser, path);
+  dom::array list;
+  if (doc.get_array().get(list))
+    throw InputError(path, "expected a COCO results list [{image_id, category_id, bbox, score}]");
+  std::unordered_map<std::string, std::int64_t> by_name, by_stem, category_by_name;
+  for (const auto& [id, name] : gt.image_files) {
+    by_name.emplace(name, id);
+    by_stem.emplace(stem_of(name), id);
+  }
+  for (const auto& [id, name] : gt.category_names) category_by_name.emplace(name, id);
+  const std::unordered_set<std::int64_t> images(gt.image_ids.begin(), gt.image_ids.end());
+  const std::unordered_set<std::int64_t> cats(gt.category_ids.begin(), gt.category_ids.end());
+  std::vector<Detection> out;
+  out.reserve(list.size());
+  std::int64_t index = 0;
+  std::string name;
+  for (dom::element e : list) {
+    ++index;
+    // The entry's position is only spelled out when something is wrong with it.
+    const auto where = [&] { return path + ": [" + std::to_string(index - 1) + "]"; };
+    dom::object r;
+    if (e.get_object().get(r)) throw InputError(where(), "expected an object");
+    Detection d;
+    d.id = index;
+    double v = 0;
+    const auto num = [&](const char* key) {
+      if (r.at_key(key).get_double().get(v)) return number(r, key, where());  // throws the message
+      if (!std::isfinite(v)) throw InputError(where(), std::string("'") + key + "' is not finite");
+      return v;
+    };
+    d.image_id = static_cast<std::int64_t>(num("image_id"));
+    d.score = num("score");
+    dom::array a;
+    if (r.at_key("bbox").get_array().get(a) || a.size() != 4) (void)box(r, where());
+    double* f[4] = {&d.bbox.x, &d.bbox.y, &d.bbox.w, &d.bbox.h};
+    int k = 0;
+    for (dom::element x : a)
+      if (x.get_double().get(*f[k++]) || !std::isfinite(*f[k - 1])) (void)box(r, where());
+    if (d.bbox.w < 0 || d.bbox.h < 0) throw InputError(where(), "negative box size");
+    d.area = d.bbox.w * d.bbox.h;
+    ++report.read;
+    if (const auto cn = text(r, "category_name"); !cn.empty()) {
+      name.assign(cn);
+      const auto it = category_by_name.find(name);
+      if (it != category_by_name.end()) {
+        d.category_id = it->second;
+        ++report.mapped_by_category_name;
+      } else {
+        d.category_id = has(r, "category_id") ? static_cast<std::int64_t>(num("category_id")) : -1;
+      }
+    } else {
+      d.category_id = static_cast<std::int64_t>(num("category_id"));
+    }
+    if (const auto fn = text(r, "file_name"); !fn.empty()) {
+      name.assign(fn);
+      std::int64_t joined = d.image_id;
+      if (const auto it = by_name.find(name); it != by_name.end())
+        joined = it->second;
+      else if (const auto st = by_stem.find(stem_of(name)); st != by_stem.end())
+        joined = st->second;
+      if (joined != d.image_id) {
+        d.image_id = joined;
+        ++report.joined_by_file_name;
+      }
+    }
+    if (!images.count(d.image_id)) {
+      ++report.unknown_image;
+      continue;
+    }
+    if (!cats.count(d.category_id)) ++report.unknown_category;
+    out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace sarbench::datasets
