@@ -66,6 +66,8 @@ void register_planners_command(CLI::App& app);
 void register_plan_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 void register_detect_eval_command(CLI::App& app);
+void register_detect_command(CLI::App& app);
+void register_dataset_command(CLI::App& app);
 void register_report_command(CLI::App& app);
 void register_gate_command(CLI::App& app);
 void register_plot_command(CLI::App& app);

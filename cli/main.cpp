@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   register_plan_command(app);
   register_bench_command(app);
   register_detect_eval_command(app);
+  register_detect_command(app);
+  register_dataset_command(app);
   register_report_command(app);
   register_gate_command(app);
   register_plot_command(app);

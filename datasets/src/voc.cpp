@@ -19,7 +19,7 @@ bool has_voc_xml(const std::string& dir) {
   return std::filesystem::is_directory(dir) && !detail::files_with_extension(dir, ".xml", "").empty();
 }
 
-std::vector<LabeledBox> load_voc_xml(const std::string& dir) {
+std::vector<LabeledBox> load_voc_xml(const std::string& dir, std::vector<VocImageInfo>* images) {
   namespace fs = std::filesystem;
   const std::vector<std::string> files =
       detail::files_with_extension(dir, ".xml", "expected a folder of Pascal VOC .xml files");
@@ -32,6 +32,14 @@ std::vector<LabeledBox> load_voc_xml(const std::string& dir) {
           f, std::string("invalid XML (") + ok.description() + " at byte " + std::to_string(ok.offset) + ")");
     const pugi::xml_node ann = doc.child("annotation");
     if (!ann) throw InputError(f, "expected an <annotation> root element");
+    if (images) {
+      VocImageInfo info;
+      info.stem = fs::path(f).stem().string();
+      info.file_name = ann.child_value("filename");
+      info.width = std::atoi(ann.child("size").child_value("width"));
+      info.height = std::atoi(ann.child("size").child_value("height"));
+      images->push_back(info);
+    }
     int k = 0;
     for (const pugi::xml_node obj : ann.children("object")) {
       const std::string where = f + ": object " + std::to_string(++k);

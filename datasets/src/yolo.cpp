@@ -7,6 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+
 #include "files.hpp"
 #include "sarbench/core/error.hpp"
 
@@ -66,22 +70,69 @@ std::vector<std::string> load_names(const std::string& path) {
   return out;
 }
 
+std::string find_image(const std::string& dir, const std::string& stem) {
+  if (dir.empty()) return {};
+  for (const char* ext : {".jpg", ".jpeg", ".png", ".bmp", ".JPG", ".JPEG", ".PNG", ".BMP"}) {
+    const fs::path p = fs::path(dir) / (stem + ext);
+    if (fs::exists(p)) return p.string();
+  }
+  return {};
+}
+
+std::vector<std::string> load_data_yaml_names(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, "cannot open the data.yaml file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, std::string("invalid YAML: ") + e.what());
+  }
+  const YAML::Node names = root["names"];
+  std::vector<std::string> out;
+  try {
+    if (names && names.IsSequence()) {
+      for (const auto& n : names) out.push_back(n.as<std::string>());
+    } else if (names && names.IsMap()) {
+      std::map<long, std::string> by_id;
+      for (const auto& kv : names) by_id[kv.first.as<long>()] = kv.second.as<std::string>();
+      long expect = 0;
+      for (const auto& [id, name] : by_id) {
+        if (id != expect++) throw InputError(path, "names: class ids must run 0, 1, 2, ... without gaps");
+        out.push_back(name);
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, std::string("names: ") + e.what());
+  }
+  if (out.empty()) throw InputError(path, "expected 'names:' as a list or an {id: name} map");
+  return out;
+}
+
 std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std::string& images_dir,
                                         const std::vector<std::string>& names, bool with_confidence) {
+  YoloReadOptions o;
+  o.columns = with_confidence ? YoloColumns::confidence_second : YoloColumns::label;
+  return load_yolo_boxes(labels_dir, images_dir, names, o);
+}
+
+std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std::string& images_dir,
+                                        const std::vector<std::string>& names, const YoloReadOptions& o) {
   const std::vector<std::string> files =
       detail::files_with_extension(labels_dir, ".txt", "expected a folder of YOLO .txt label files");
+  const bool with_confidence = o.columns != YoloColumns::label;
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
     const std::string stem = fs::path(f).stem().string();
-    std::string image;
-    for (const char* ext : {".jpg", ".jpeg", ".png", ".JPG", ".PNG"})
-      if (fs::exists(fs::path(images_dir) / (stem + ext))) {
-        image = (fs::path(images_dir) / (stem + ext)).string();
-        break;
-      }
-    if (image.empty())
-      throw InputError(f, "no image " + stem + ".jpg/.jpeg/.png in " + images_dir + " to give its size");
-    const auto [W, H] = image_size(image);
+    if (stem == "classes") continue;  // LabelImg's class list beside the labels
+    std::optional<std::pair<int, int>> size = o.size_of ? o.size_of(stem) : std::nullopt;
+    if (!size) {
+      const std::string image = find_image(images_dir, stem);
+      if (image.empty())
+        throw InputError(f, "no image " + stem + ".jpg/.jpeg/.png in '" + images_dir + "' to give its size");
+      size = image_size(image);
+    }
+    const auto [W, H] = *size;
     std::ifstream in(f);
     std::string line;
     long n = 0;
@@ -92,15 +143,20 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
       long id = -1;
       double conf = 1.0, cx = 0, cy = 0, w = 0, h = 0;
       bool ok = static_cast<bool>(ss >> id);
-      if (with_confidence) ok = ok && static_cast<bool>(ss >> conf);
+      if (o.columns == YoloColumns::confidence_second) ok = ok && static_cast<bool>(ss >> conf);
       ok = ok && static_cast<bool>(ss >> cx >> cy >> w >> h);
+      if (o.columns == YoloColumns::confidence_last) ok = ok && static_cast<bool>(ss >> conf);
       std::string rest;
       if (!ok || (ss >> rest))
-        throw InputError(at_line(f, n), std::string("expected 'class_id ") +
-                                            (with_confidence ? "confidence " : "") + "cx cy w h'");
-      if (id < 0 || id >= static_cast<long>(names.size()))
+        throw InputError(at_line(f, n), std::string("expected '") +
+                                            (o.columns == YoloColumns::label               ? "class_id cx cy w h"
+                                             : o.columns == YoloColumns::confidence_second ? "class_id confidence cx cy w h"
+                                                                                           : "class_id cx cy w h confidence") +
+                                            "'");
+      if (id < 0 || (!names.empty() && id >= static_cast<long>(names.size())))
         throw InputError(at_line(f, n), "class id " + std::to_string(id) + " is not in the names file (" +
                                             std::to_string(names.size()) + " names)");
+      if (!std::isfinite(conf)) throw InputError(at_line(f, n), "the confidence is not a finite number");
       // Labels lie in the image; predictions may reach past its border, but their size is not negative.
       const double tol = 1e-6;
       for (const double v : {cx, cy, w, h})
@@ -109,13 +165,17 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
       if (w < 0 || h < 0) throw InputError(at_line(f, n), "negative box size");
       LabeledBox b;
       b.image = stem;
-      b.label = names[static_cast<std::size_t>(id)];
+      b.label = names.empty() ? std::to_string(id) : names[static_cast<std::size_t>(id)];
       b.confidence = conf;
-      // Integer pixel corners, as VOC boxes are and as review_object_detection_metrics converts YOLO boxes
-      // (round x1, y1, x2 = x1 + w, y2 = y1 + h): the +1 pixel IoU convention assumes them.
       const double x1 = cx * W - w * W / 2, y1 = cy * H - h * H / 2;
-      const double rx1 = std::round(x1), ry1 = std::round(y1);
-      b.box = Box{rx1, ry1, std::round(x1 + w * W) - rx1, std::round(y1 + h * H) - ry1};
+      if (o.integer_pixels) {
+        // Integer pixel corners, as VOC boxes are and as review_object_detection_metrics converts YOLO
+        // boxes (round x1, y1, x2 = x1 + w, y2 = y1 + h): the +1 pixel IoU convention assumes them.
+        const double rx1 = std::round(x1), ry1 = std::round(y1);
+        b.box = Box{rx1, ry1, std::round(x1 + w * W) - rx1, std::round(y1 + h * H) - ry1};
+      } else {
+        b.box = Box{x1, y1, w * W, h * H};
+      }
       out.push_back(b);
     }
   }

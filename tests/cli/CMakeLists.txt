@@ -67,8 +67,8 @@ sarbench_cli_test(detect_eval_coco EXIT 0 FILE ${OUT}/de.json STDOUT "maxDets=10
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json -o ${OUT}/de.json)
 sarbench_cli_test(detect_eval_bad_box EXIT 3 NO_FILE ${OUT}/de_bad.json STDERR "tiny_coco_pred_bad\\.json: \\[0\\]: expected 'bbox'"
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred_bad.json -o ${OUT}/de_bad.json)
-sarbench_cli_test(detect_eval_unknown_metric EXIT 2 STDERR "--metric: 'ultralytics' is not implemented yet"
-  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric ultralytics)
+sarbench_cli_test(detect_eval_unknown_metric EXIT 2 STDERR "--metric: foo not in .coco,voc07,voc,ultralytics"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric foo)
 sarbench_cli_test(detect_eval_voc EXIT 0 STDOUT "mAP \\(VOC all-point, IoU >= 0\\.5.* = 0\\.5000"
   ARGS detect-eval --metric voc --gt ${DATA}/voc_gt --pred ${DATA}/voc_pred -o ${OUT}/voc.json)
 

@@ -27,7 +27,11 @@ std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confide
 /// <bndbox> xmin ymin xmax ymax in pixels; the box is stored as left = xmin, width = xmax - xmin, so the +1
 /// IoU convention covers pixels xmin..xmax). The image is the file stem. Throws InputError naming the file
 /// and the element for malformed XML, missing fields or xmax < xmin.
-std::vector<LabeledBox> load_voc_xml(const std::string& dir);
+struct VocImageInfo {
+  std::string stem, file_name;  ///< the XML's stem and its <filename> (may be empty)
+  int width = 0, height = 0;    ///< <size>, 0 where absent
+};
+std::vector<LabeledBox> load_voc_xml(const std::string& dir, std::vector<VocImageInfo>* images = nullptr);
 
 /// True if `dir` holds .xml files (and so Pascal VOC annotations rather than text boxes).
 bool has_voc_xml(const std::string& dir);
