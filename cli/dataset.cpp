@@ -20,24 +20,30 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 struct SourceArgs {
-  std::string path, format = "auto", images, names;
-  datasets::LabelSource source() const { return {path, format, images, names, false}; }
+  std::string path, format = "auto", images, names, sizes;
+  datasets::LabelSource source() const { return {path, format, images, names, false, sizes}; }
 };
 
 void add_source_options(CLI::App* cmd, SourceArgs& s) {
-  cmd->add_option("--labels,--gt", s.path, "Labels: a COCO json, or a folder of VOC XML, YOLO txt or 'class left top width height' txt")
+  cmd->add_option(
+         "--labels,--gt", s.path,
+         "Labels: a COCO json, or a folder of VOC XML, YOLO txt or 'class left top width height' txt")
       ->required();
   cmd->add_option("--format", s.format, "auto, coco, voc-xml, yolo, txt (auto: as detect-eval --gt-format)")
       ->capture_default_str()
       ->check(CLI::IsMember(datasets::label_formats()));
   cmd->add_option("--images", s.images, "Images folder (YOLO sizes; images without labels join the set)");
   cmd->add_option("--names", s.names, "Class names: one per line, or a YOLO data.yaml");
+  cmd->add_option("--sizes", s.sizes,
+                  "YOLO: image size list ('stem width height' lines) instead of the images");
 }
 
 void log_load(const SourceArgs& s, const datasets::LabelSet& l) {
   if (l.images_without_labels)
-    spdlog::info("{}: {} images have no label file (images without objects)", s.path, l.images_without_labels);
-  if (l.labels_without_image) spdlog::warn("{}: {} label files have no image in {}", s.path, l.labels_without_image, s.images);
+    spdlog::info("{}: {} images have no label file (images without objects)", s.path,
+                 l.images_without_labels);
+  if (l.labels_without_image)
+    spdlog::warn("{}: {} label files have no image in {}", s.path, l.labels_without_image, s.images);
 }
 
 struct SplitArgs {
@@ -61,7 +67,9 @@ void run_split(const SplitArgs& a) {
     std::string lines;
     for (const std::int64_t id : s.images) {
       const std::string f = l.gt.image_files.count(id) ? l.gt.image_files.at(id) : std::to_string(id);
-      lines += (a.src.images.empty() ? fs::path(f) : fs::path(a.src.images) / fs::path(f).filename()).string() + "\n";
+      lines +=
+          (a.src.images.empty() ? fs::path(f) : fs::path(a.src.images) / fs::path(f).filename()).string() +
+          "\n";
     }
     const std::string file = (fs::path(a.out) / (s.name + ".txt")).string();
     write_file_atomic(file, lines);
@@ -73,14 +81,15 @@ void run_split(const SplitArgs& a) {
     os << " " << s.name << ": " << s.images.size() << " images (" << s.with_objects << " with objects, "
        << s.without_objects << " without) -> " << file << "\n";
   }
-  const json report = {{"schema_version", 1},
-                       {"kind", "dataset_split"},
-                       {"provenance", eval::provenance(process_argv())},
-                       {"labels", {{"source", a.src.path}, {"format", l.format}, {"images", l.gt.image_ids.size()}}},
-                       {"ratios", a.ratios},
-                       {"seed", a.seed},
-                       {"stratified_by", "whether an image has objects"},
-                       {"splits", summary}};
+  const json report = {
+      {"schema_version", 1},
+      {"kind", "dataset_split"},
+      {"provenance", eval::provenance(process_argv())},
+      {"labels", {{"source", a.src.path}, {"format", l.format}, {"images", l.gt.image_ids.size()}}},
+      {"ratios", a.ratios},
+      {"seed", a.seed},
+      {"stratified_by", "whether an image has objects"},
+      {"splits", summary}};
   write_json((fs::path(a.out) / "split.json").string(), report);
   std::cout << os.str();
 }
@@ -96,14 +105,20 @@ void run_stats(const StatsArgs& a) {
   const datasets::DatasetStats s = datasets::dataset_stats(l.gt);
   json classes = json::array();
   for (const auto& c : s.classes)
-    classes.push_back({{"category_id", c.category_id}, {"name", c.name}, {"boxes", c.boxes}, {"images", c.images}, {"small", c.small}});
+    classes.push_back({{"category_id", c.category_id},
+                       {"name", c.name},
+                       {"boxes", c.boxes},
+                       {"images", c.images},
+                       {"small", c.small}});
   json hist = json::array();
   for (std::size_t b = 0; b < s.size_counts.size(); ++b)
-    hist.push_back({{"min_side_px", s.size_edges[b]},
-                    {"max_side_px", std::isinf(s.size_edges[b + 1]) ? json(nullptr) : json(s.size_edges[b + 1])},
-                    {"boxes", s.size_counts[b]}});
+    hist.push_back(
+        {{"min_side_px", s.size_edges[b]},
+         {"max_side_px", std::isinf(s.size_edges[b + 1]) ? json(nullptr) : json(s.size_edges[b + 1])},
+         {"boxes", s.size_counts[b]}});
   json sizes = json::array();
-  for (const auto& [wh, n] : s.image_sizes) sizes.push_back({{"width", wh[0]}, {"height", wh[1]}, {"images", n}});
+  for (const auto& [wh, n] : s.image_sizes)
+    sizes.push_back({{"width", wh[0]}, {"height", wh[1]}, {"images", n}});
   const double n = static_cast<double>(std::max<std::int64_t>(1, s.annotations));
   const json report = {{"schema_version", 1},
                        {"kind", "dataset_stats"},
@@ -126,21 +141,25 @@ void run_stats(const StatsArgs& a) {
                        {"image_sizes", sizes},
                        {"classes", classes}};
   std::ostringstream os;
-  os << " " << s.images << " images (" << s.images_without_objects << " without objects), " << s.annotations << " boxes";
+  os << " " << s.images << " images (" << s.images_without_objects << " without objects), " << s.annotations
+     << " boxes";
   if (s.crowd) os << " (" << s.crowd << " crowd)";
   if (s.difficult) os << " (" << s.difficult << " difficult)";
-  os << "\n small / medium / large (COCO areas): " << s.small << " / " << s.medium << " / " << s.large << "  ("
-     << std::fixed << std::setprecision(1) << 100.0 * static_cast<double>(s.small) / n << " % small); median box side "
-     << s.median_box_side << " px\n box side histogram (px):";
+  os << "\n small / medium / large (COCO areas): " << s.small << " / " << s.medium << " / " << s.large
+     << "  (" << std::fixed << std::setprecision(1) << 100.0 * static_cast<double>(s.small) / n
+     << " % small); median box side " << s.median_box_side << " px\n box side histogram (px):";
   for (std::size_t b = 0; b < s.size_counts.size(); ++b)
-    os << " [" << s.size_edges[b] << (std::isinf(s.size_edges[b + 1]) ? "+" : "-" + std::to_string(static_cast<int>(s.size_edges[b + 1])))
+    os << " [" << s.size_edges[b]
+       << (std::isinf(s.size_edges[b + 1]) ? "+"
+                                           : "-" + std::to_string(static_cast<int>(s.size_edges[b + 1])))
        << "): " << s.size_counts[b];
   os << "\n";
   std::vector<datasets::ClassStats> top = s.classes;
   std::stable_sort(top.begin(), top.end(), [](const auto& x, const auto& y) { return x.boxes > y.boxes; });
   os << " classes by boxes:";
   for (std::size_t i = 0; i < std::min<std::size_t>(10, top.size()); ++i)
-    os << " " << top[i].name << " " << top[i].boxes << " (" << top[i].images << " images)" << (i + 1 < std::min<std::size_t>(10, top.size()) ? "," : "");
+    os << " " << top[i].name << " " << top[i].boxes << " (" << top[i].images << " images)"
+       << (i + 1 < std::min<std::size_t>(10, top.size()) ? "," : "");
   os << "\n";
   if (a.output.empty() || a.output == "-") {
     std::cerr << os.str();
@@ -162,6 +181,9 @@ void run_convert(const ConvertArgs& a) {
   const datasets::WriteReport r = datasets::write_label_set(l.gt, a.to, a.out);
   if (r.dropped_crowd)
     spdlog::warn("{}: {} crowd annotations left out ({} has no crowd regions)", a.out, r.dropped_crowd, a.to);
+  if (r.lost_difficult_flags)
+    spdlog::warn("{}: {} difficult boxes written as ordinary boxes (YOLO has no difficult flag)", a.out,
+                 r.lost_difficult_flags);
   std::cout << " " << l.format << " -> " << a.to << ": " << r.images << " images, " << r.boxes << " boxes, "
             << l.gt.category_ids.size() << " classes -> " << a.out << "\n";
 }
@@ -174,30 +196,38 @@ void register_dataset_command(CLI::App& app) {
 
   auto sp = std::make_shared<SplitArgs>();
   CLI::App* split = cmd->add_subcommand(
-      "split", "Deterministic split stratified by whether an image has objects; writes one image list per split");
+      "split",
+      "Deterministic split stratified by whether an image has objects; writes one image list per split");
   add_source_options(split, sp->src);
   split->add_option("--ratios", sp->ratios, "Split ratios, summing to 1 (the paper: 700/200/100 of 1000)")
       ->delimiter(',')
       ->capture_default_str();
-  split->add_option("--split-names", sp->names, "Names of the splits (default train,val,test)")->delimiter(',');
+  split->add_option("--split-names", sp->names, "Names of the splits (default train,val,test)")
+      ->delimiter(',');
   split->add_option("--seed", sp->seed, "Seed of the shuffle")->capture_default_str();
-  split->add_option("-o,--output", sp->out, "Output folder: <name>.txt image lists and split.json")->required();
+  split->add_option("-o,--output", sp->out, "Output folder: <name>.txt image lists and split.json")
+      ->required();
   split->callback([sp] { run_split(*sp); });
 
   auto st = std::make_shared<StatsArgs>();
   CLI::App* stats = cmd->add_subcommand(
       "stats", "Per-class counts, box-size histogram and share of small boxes, images without objects");
   add_source_options(stats, st->src);
-  stats->add_option("-o,--output", st->output, "Write the JSON here (atomically); the summary then goes to stdout");
+  stats->add_option("-o,--output", st->output,
+                    "Write the JSON here (atomically); the summary then goes to stdout");
   stats->callback([st] { run_stats(*st); });
 
   auto cv = std::make_shared<ConvertArgs>();
-  CLI::App* convert = cmd->add_subcommand("convert", "Convert labels between COCO json, Pascal VOC XML and YOLO txt");
+  CLI::App* convert =
+      cmd->add_subcommand("convert", "Convert labels between COCO json, Pascal VOC XML and YOLO txt");
   add_source_options(convert, cv->src);
   convert->add_option("--to", cv->to, "coco (a json file), voc-xml or yolo (a folder, with classes.txt)")
       ->required()
       ->check(CLI::IsMember({"coco", "voc-xml", "yolo"}));
-  convert->add_option("-o,--output", cv->out, "Output file (coco) or new folder (voc-xml, yolo); written atomically")->required();
+  convert
+      ->add_option("-o,--output", cv->out,
+                   "Output file (coco) or new folder (voc-xml, yolo); written atomically")
+      ->required();
   convert->callback([cv] { run_convert(*cv); });
 }
 

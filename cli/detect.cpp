@@ -43,7 +43,8 @@ void run_detect(DetectArgs a) {
   a.o.haar_cascade = a.cascade;
   if (!a.names.empty()) {
     const std::string ext = fs::path(a.names).extension().string();
-    a.o.class_names = ext == ".yaml" || ext == ".yml" ? datasets::load_data_yaml_names(a.names) : datasets::load_names(a.names);
+    a.o.class_names = ext == ".yaml" || ext == ".yml" ? datasets::load_data_yaml_names(a.names)
+                                                      : datasets::load_names(a.names);
   }
   cv::setNumThreads(a.threads);  // OpenCV's own parallelism; results do not depend on it
   const auto detector = datasets::make_detector(a.detector, a.o);
@@ -51,14 +52,16 @@ void run_detect(DetectArgs a) {
   // else every image of the folder, numbered 1..N in file order.
   datasets::CocoGroundTruth set;
   if (!a.gt.empty()) {
-    set = datasets::load_label_set({a.gt, a.gt_format, a.images, a.names, false}).gt;
+    set = datasets::load_label_set({a.gt, a.gt_format, a.images, a.names, false, ""}).gt;
   } else {
     if (!fs::is_directory(a.images)) throw InputError(a.images, "expected a folder of images");
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(a.images)) {
       std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp")) files.push_back(e.path());
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp"))
+        files.push_back(e.path());
     }
     std::sort(files.begin(), files.end());
     std::int64_t id = 0;
@@ -68,7 +71,8 @@ void run_detect(DetectArgs a) {
     }
   }
   if (set.image_ids.empty()) throw InputError(a.images, "no images (.jpg, .jpeg, .png, .bmp)");
-  if (a.limit >= 0 && set.image_ids.size() > static_cast<std::size_t>(a.limit)) set.image_ids.resize(static_cast<std::size_t>(a.limit));
+  if (a.limit >= 0 && set.image_ids.size() > static_cast<std::size_t>(a.limit))
+    set.image_ids.resize(static_cast<std::size_t>(a.limit));
   std::vector<datasets::Detection> dets;
   std::vector<double> latency, total;
   std::map<std::string, std::int64_t> category_of;
@@ -81,7 +85,9 @@ void run_detect(DetectArgs a) {
     if (!fs::exists(file)) file = datasets::find_image(a.images, datasets::image_stem(set, id));
     const auto t0 = std::chrono::steady_clock::now();
     const cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
-    if (img.empty()) throw InputError(file.string().empty() ? a.images + "/" + name : file.string(), "cannot read the image");
+    if (img.empty())
+      throw InputError(file.string().empty() ? a.images + "/" + name : file.string(),
+                       "cannot read the image");
     set.image_sizes[id] = {img.cols, img.rows};
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<datasets::LabeledBox> boxes = detector->detect(img);
@@ -98,7 +104,8 @@ void run_detect(DetectArgs a) {
         // A new class: its index in --names, a class index without names, COCO's person id 1 for the
         // person baselines.
         std::int64_t cid = b.label == "person" ? 1 : static_cast<std::int64_t>(category_of.size()) + 1;
-        if (!b.label.empty() && b.label.find_first_not_of("0123456789") == std::string::npos) cid = std::stoll(b.label);
+        if (!b.label.empty() && b.label.find_first_not_of("0123456789") == std::string::npos)
+          cid = std::stoll(b.label);
         for (std::size_t k = 0; k < a.o.class_names.size(); ++k)
           if (a.o.class_names[k] == b.label) cid = static_cast<std::int64_t>(k);
         while (set.category_names.count(cid)) ++cid;
@@ -114,7 +121,8 @@ void run_detect(DetectArgs a) {
     }
   }
   std::sort(set.category_ids.begin(), set.category_ids.end());
-  set.category_ids.erase(std::unique(set.category_ids.begin(), set.category_ids.end()), set.category_ids.end());
+  set.category_ids.erase(std::unique(set.category_ids.begin(), set.category_ids.end()),
+                         set.category_ids.end());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
   // The first --warmup images are left out of the medians, unless nothing would be left.
   const int warm = latency.size() > static_cast<std::size_t>(a.warmup) ? a.warmup : 0;
@@ -123,10 +131,11 @@ void run_detect(DetectArgs a) {
   datasets::write_coco_results(set, dets, a.output);
   const double med = median(latency);
   std::ostringstream os;
-  os << " " << detector->name() << ": " << dets.size() << " detections on " << n << " images -> " << a.output << "\n"
-     << " latency per image (detector only, median after " << warm << " warm-up): " << std::fixed << std::setprecision(1)
-     << med * 1e3 << " ms; " << std::setprecision(2) << (med > 0 ? 1.0 / med : 0.0) << " images/s (with decoding: "
-     << (median(total) > 0 ? 1.0 / median(total) : 0.0) << ")\n";
+  os << " " << detector->name() << ": " << dets.size() << " detections on " << n << " images -> " << a.output
+     << "\n"
+     << " latency per image (detector only, median after " << warm << " warm-up): " << std::fixed
+     << std::setprecision(1) << med * 1e3 << " ms; " << std::setprecision(2) << (med > 0 ? 1.0 / med : 0.0)
+     << " images/s (with decoding: " << (median(total) > 0 ? 1.0 / median(total) : 0.0) << ")\n";
   if (!a.report.empty()) {
     const json r = {{"schema_version", 1},
                     {"kind", "detect"},
@@ -162,16 +171,24 @@ void run_detect(DetectArgs a) {
 
 void register_detect_command(CLI::App& app) {
   auto a = std::make_shared<DetectArgs>();
-  CLI::App* cmd = app.add_subcommand("detect", "Run a built-in detector over images; write COCO results for detect-eval");
+  CLI::App* cmd =
+      app.add_subcommand("detect", "Run a built-in detector over images; write COCO results for detect-eval");
   cmd->add_option("--detector", a->detector, datasets::detector_help())->required();
   cmd->add_option("--images", a->images, "Folder of images (.jpg, .jpeg, .png, .bmp)")->required();
-  cmd->add_option("-o,--output", a->output,
-                  "COCO results json (with file_name and category_name, so detect-eval joins them to any labels)")
+  cmd->add_option(
+         "-o,--output", a->output,
+         "COCO results json (with file_name and category_name, so detect-eval joins them to any labels)")
       ->required();
-  cmd->add_option("--report", a->report, "Also write a JSON report: detector, counts, per-image latency, images/s");
-  cmd->add_option("--gt", a->gt, "Labels of these images (any detect-eval format): their image ids are used, and --draw shows them");
-  cmd->add_option("--gt-format", a->gt_format, "Format of --gt")->capture_default_str()->check(CLI::IsMember(datasets::label_formats()));
-  cmd->add_option("--names", a->names, "Class names of an ONNX model (one per line, or data.yaml); also the YOLO --gt names");
+  cmd->add_option("--report", a->report,
+                  "Also write a JSON report: detector, counts, per-image latency, images/s");
+  cmd->add_option(
+      "--gt", a->gt,
+      "Labels of these images (any detect-eval format): their image ids are used, and --draw shows them");
+  cmd->add_option("--gt-format", a->gt_format, "Format of --gt")
+      ->capture_default_str()
+      ->check(CLI::IsMember(datasets::label_formats()));
+  cmd->add_option("--names", a->names,
+                  "Class names of an ONNX model (one per line, or data.yaml); also the YOLO --gt names");
   cmd->add_option("--conf", a->o.confidence, "ONNX: minimum confidence kept")->capture_default_str();
   cmd->add_option("--nms-iou", a->o.nms_iou, "ONNX YOLO decoders: class-wise NMS IoU")->capture_default_str();
   cmd->add_option("--input-size", a->input_size, "ONNX: network input size (square)")->capture_default_str();
@@ -179,18 +196,26 @@ void register_detect_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "yolov5", "yolov8", "detr"}));
   cmd->add_option("--detr-scores", a->o.detr_scores,
-                  "DETR class scores: auto (softmax with a no-object column for two outputs, else sigmoid), softmax, sigmoid")
+                  "DETR class scores: auto (softmax with a no-object column for two outputs, else sigmoid), "
+                  "softmax, sigmoid")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "softmax", "sigmoid"}));
-  cmd->add_flag("--imagenet-normalise", a->o.imagenet_normalise, "ONNX: ImageNet mean/std normalisation after scaling to [0, 1]");
+  cmd->add_flag("--imagenet-normalise", a->o.imagenet_normalise,
+                "ONNX: ImageNet mean/std normalisation after scaling to [0, 1]");
   cmd->add_option("--max-dets", a->o.max_detections, "Most detections kept per image")->capture_default_str();
-  cmd->add_option("--hog-hit-threshold", a->o.hog_hit_threshold, "HOG: SVM margin threshold")->capture_default_str();
+  cmd->add_option("--hog-hit-threshold", a->o.hog_hit_threshold, "HOG: SVM margin threshold")
+      ->capture_default_str();
   cmd->add_option("--hog-scale", a->o.hog_scale, "HOG: pyramid scale step")->capture_default_str();
-  cmd->add_option("--cascade", a->cascade, "Haar: cascade file (default haarcascade_fullbody.xml of opencv-data)");
-  cmd->add_option("--warmup", a->warmup, "Images left out of the latency median")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", a->threads, "OpenCV threads (the detections do not depend on it)")->capture_default_str();
+  cmd->add_option("--cascade", a->cascade,
+                  "Haar: cascade file (default haarcascade_fullbody.xml of opencv-data)");
+  cmd->add_option("--warmup", a->warmup, "Images left out of the latency median")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads, "OpenCV threads (the detections do not depend on it)")
+      ->capture_default_str();
   cmd->add_option("--limit", a->limit, "Only the first N images (-1: all)")->capture_default_str();
-  cmd->add_option("--draw", a->draw, "Write every image with its detections (and --gt labels) drawn into this folder");
+  cmd->add_option("--draw", a->draw,
+                  "Write every image with its detections (and --gt labels) drawn into this folder");
   cmd->callback([a] { run_detect(*a); });
 }
 

@@ -31,7 +31,7 @@ struct DetectEvalArgs {
   std::vector<double> iou_thresholds;
   std::vector<std::string> area_ranges, classes;
   bool fix_zero_id = false, fix_stat0 = false;
-  std::string gt_format = "auto", pred_format = "auto", images, names, pred_names, draw;
+  std::string gt_format = "auto", pred_format = "auto", images, names, pred_names, draw, sizes;
   int bootstrap = 0, error_images = 100, errors_per_image = 5;
   std::uint64_t bootstrap_seed = 1;
 };
@@ -56,15 +56,13 @@ std::string name_of(const datasets::CocoGroundTruth& gt, std::int64_t c) {
   return n == gt.category_names.end() ? std::to_string(c) : n->second;
 }
 
-json box_json(const datasets::Box& b) { return json::array({b.x, b.y, b.w, b.h}); }
+json box_json(const datasets::Box& b) {
+  return json::array({b.x, b.y, b.w, b.h});
+}
 
 json counts_json(const datasets::Counts& c) {
-  return {{"tp", c.tp},
-          {"fp", c.fp},
-          {"fn", c.fn},
-          {"precision", c.precision()},
-          {"recall", c.recall()},
-          {"f1", c.f1()}};
+  return {{"tp", c.tp},           {"fp", c.fp},  {"fn", c.fn}, {"precision", c.precision()},
+          {"recall", c.recall()}, {"f1", c.f1()}};
 }
 
 // `name:min:max` in square pixels, e.g. tiny:0:256 (a 16 x 16 box).
@@ -105,7 +103,10 @@ json threshold_json(const datasets::CocoGroundTruth& gt, const datasets::Thresho
   for (const auto* e : worst) {
     json missed = json::array(), fps = json::array();
     for (const auto& g : e->missed)
-      missed.push_back({{"annotation_id", g.id}, {"category", name_of(gt, g.category_id)}, {"bbox", box_json(g.bbox)}, {"area", g.area}});
+      missed.push_back({{"annotation_id", g.id},
+                        {"category", name_of(gt, g.category_id)},
+                        {"bbox", box_json(g.bbox)},
+                        {"area", g.area}});
     for (const auto& f : e->false_positives) {
       json j = {{"category", name_of(gt, f.detection.category_id)},
                 {"score", f.detection.score},
@@ -127,24 +128,26 @@ json threshold_json(const datasets::CocoGroundTruth& gt, const datasets::Thresho
      << " images with errors\n";
   for (std::size_t i = 0; i < std::min<std::size_t>(3, worst.size()); ++i) {
     const auto* e = worst[i];
-    os << "   " << (gt.image_files.count(e->image_id) ? gt.image_files.at(e->image_id) : std::to_string(e->image_id))
+    os << "   "
+       << (gt.image_files.count(e->image_id) ? gt.image_files.at(e->image_id) : std::to_string(e->image_id))
        << ": " << e->missed.size() << " missed, " << e->false_positives_total << " false positives\n";
   }
-  return {{"confidence", t.confidence},
-          {"iou", t.iou},
-          {"all", counts_json(t.all)},
-          {"per_class", per},
-          {"images_with_errors", t.images.size()},
-          {"error_listing",
-           {{"order", "most errors (missed + false positives) first"},
-            {"images", listing},
-            {"false_positive_kinds",
-             "duplicate: a same-class ground truth was already matched; wrong_class: IoU >= the threshold with "
-             "another class; poor_localisation: best IoU in [0.1, threshold); background: below 0.1"}}}};
+  return {
+      {"confidence", t.confidence},
+      {"iou", t.iou},
+      {"all", counts_json(t.all)},
+      {"per_class", per},
+      {"images_with_errors", t.images.size()},
+      {"error_listing",
+       {{"order", "most errors (missed + false positives) first"},
+        {"images", listing},
+        {"false_positive_kinds",
+         "duplicate: a same-class ground truth was already matched; wrong_class: IoU >= the threshold with "
+         "another class; poor_localisation: best IoU in [0.1, threshold); background: below 0.1"}}}};
 }
 
-json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, const std::vector<datasets::Detection>& dets,
-                std::ostream& os) {
+json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
+                const std::vector<datasets::Detection>& dets, std::ostream& os) {
   datasets::CocoEvalOptions o;
   o.max_dets = a.max_dets;
   o.fix_zero_annotation_id = a.fix_zero_id;
@@ -167,12 +170,15 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, co
         "(--fix-zero-annotation-id changes that)",
         a.gt);
   json stats = json::object();
-  for (int i = 0; i < 12; ++i) stats[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] = r.stats[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 12; ++i)
+    stats[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] = r.stats[static_cast<std::size_t>(i)];
   std::optional<datasets::CocoBootstrap> boot;
   if (a.bootstrap > 0) boot = datasets::bootstrap_coco(gt, dets, o, a.bootstrap, a.bootstrap_seed);
   json per_class = json::array();
   for (std::size_t k = 0; k < gt.category_ids.size(); ++k) {
-    per_class.push_back({{"category_id", gt.category_ids[k]}, {"name", name_of(gt, gt.category_ids[k])}, {"AP", r.per_category_ap[k]}});
+    per_class.push_back({{"category_id", gt.category_ids[k]},
+                         {"name", name_of(gt, gt.category_ids[k])},
+                         {"AP", r.per_category_ap[k]}});
     if (boot) per_class.back()["AP_ci95"] = boot->per_category_ap_ci95[k];
   }
   // AP and AR per area range (the custom ones included), maxDets = the last value.
@@ -234,8 +240,10 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, co
   if (boot) {
     json ci = json::object();
     for (int i = 0; i < 12; ++i)
-      ci[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] = boot->stats_ci95[static_cast<std::size_t>(i)];
-    block["bootstrap"] = {{"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
+      ci[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] =
+          boot->stats_ci95[static_cast<std::size_t>(i)];
+    block["bootstrap"] = {
+        {"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
   }
   const char* labels[12] = {"Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets=100 ]",
                             "Average Precision  (AP) @[ IoU=0.50      | area=   all ]",
@@ -250,7 +258,8 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, co
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium ]",
                             "Average Recall     (AR) @[ IoU=0.50:0.95 | area= large ]"};
   for (int i = 0; i < 12; ++i) {
-    os << " " << labels[i] << " = " << std::fixed << std::setprecision(3) << r.stats[static_cast<std::size_t>(i)];
+    os << " " << labels[i] << " = " << std::fixed << std::setprecision(3)
+       << r.stats[static_cast<std::size_t>(i)];
     if (boot) {
       const auto& c = boot->stats_ci95[static_cast<std::size_t>(i)];
       os << "  [" << c[0] << ", " << c[1] << "]";
@@ -258,37 +267,40 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, co
     os << "\n";
   }
   for (std::size_t ar = 4; ar < o.area_labels.size(); ++ar)
-    os << " AP / AR @[ IoU=0.50:0.95 | area=" << o.area_labels[ar] << " ] = " << per_area[ar]["AP"].get<double>() << " / "
-       << per_area[ar]["AR"].get<double>() << "\n";
+    os << " AP / AR @[ IoU=0.50:0.95 | area=" << o.area_labels[ar]
+       << " ] = " << per_area[ar]["AP"].get<double>() << " / " << per_area[ar]["AR"].get<double>() << "\n";
   return block;
 }
 
-json voc_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt, const std::vector<datasets::Detection>& dets,
-               std::ostream& os) {
+json voc_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
+               const std::vector<datasets::Detection>& dets, std::ostream& os) {
   const bool eleven = a.metric == "voc07";
-  const datasets::VocResult r =
-      datasets::evaluate_voc(datasets::to_labeled_boxes(gt), datasets::to_labeled_boxes(gt, dets), a.iou, eleven);
+  const datasets::VocResult r = datasets::evaluate_voc(datasets::to_labeled_boxes(gt),
+                                                       datasets::to_labeled_boxes(gt, dets), a.iou, eleven);
   json per_class = json::array();
   for (const auto& c : r.classes) {
-    per_class.push_back({{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
+    per_class.push_back(
+        {{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
     os << " " << c.label << ": AP = " << std::fixed << std::setprecision(4) << c.ap << " (" << c.positives
        << " positives, " << c.detections << " detections)\n";
   }
-  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou << ", +1 pixel) = " << std::fixed
-     << std::setprecision(4) << r.map << "\n";
+  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou
+     << ", +1 pixel) = " << std::fixed << std::setprecision(4) << r.map << "\n";
   return {{"iou_threshold", a.iou}, {"mAP", r.map}, {"per_class", per_class}};
 }
 
-json ultralytics_block(const datasets::CocoGroundTruth& gt, const std::vector<datasets::Detection>& dets, std::ostream& os) {
+json ultralytics_block(const datasets::CocoGroundTruth& gt, const std::vector<datasets::Detection>& dets,
+                       std::ostream& os) {
   const datasets::UltralyticsResult r = datasets::evaluate_ultralytics(gt, dets);
   json per_class = json::array();
   os << " Ultralytics-style metrics (its validator's matching and 101-point AP; not COCO's numbers)\n";
-  os << std::fixed << std::setprecision(3) << "  class            labels   preds       P       R   mAP50  mAP50-95\n";
+  os << std::fixed << std::setprecision(3)
+     << "  class            labels   preds       P       R   mAP50  mAP50-95\n";
   std::int64_t labels = 0;
   for (const auto& c : r.classes) labels += c.labels;
   os << "  " << std::left << std::setw(15) << "all" << std::right << std::setw(8) << labels << std::setw(8)
-     << dets.size() << std::setw(8) << r.precision << std::setw(8) << r.recall << std::setw(8) << r.map50 << std::setw(10)
-     << r.map50_95 << "\n";
+     << dets.size() << std::setw(8) << r.precision << std::setw(8) << r.recall << std::setw(8) << r.map50
+     << std::setw(10) << r.map50_95 << "\n";
   for (const auto& c : r.classes) {
     per_class.push_back({{"category_id", c.category_id},
                          {"name", c.name},
@@ -302,13 +314,14 @@ json ultralytics_block(const datasets::CocoGroundTruth& gt, const std::vector<da
                          {"mAP50", c.ap50},
                          {"mAP50-95", c.ap50_95}});
     if (r.classes.size() <= 20)
-      os << "  " << std::left << std::setw(15) << c.name.substr(0, 15) << std::right << std::setw(8) << c.labels << std::setw(8)
-         << c.predictions << std::setw(8) << c.precision << std::setw(8) << c.recall << std::setw(8) << c.ap50 << std::setw(10)
-         << c.ap50_95 << "\n";
+      os << "  " << std::left << std::setw(15) << c.name.substr(0, 15) << std::right << std::setw(8)
+         << c.labels << std::setw(8) << c.predictions << std::setw(8) << c.precision << std::setw(8)
+         << c.recall << std::setw(8) << c.ap50 << std::setw(10) << c.ap50_95 << "\n";
   }
   os << "  P, R and F1 (" << r.f1 << ") at confidence " << std::setprecision(3) << r.best_confidence
      << ", the maximum of the smoothed mean F1\n";
-  return {{"labelled", "Ultralytics-style (ultralytics.utils.metrics ap_per_class with its validator's matching)"},
+  return {{"labelled",
+           "Ultralytics-style (ultralytics.utils.metrics ap_per_class with its validator's matching)"},
           {"iou_thresholds", r.iou_thresholds},
           {"mAP50", r.map50},
           {"mAP50-95", r.map50_95},
@@ -323,23 +336,27 @@ void run_detect_eval(const DetectEvalArgs& a) {
   if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
   const bool voc = a.metric == "voc07" || a.metric == "voc";
   const auto t0 = std::chrono::steady_clock::now();
-  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc};
+  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes};
   datasets::LabelSet labels = datasets::load_label_set(gs);
   datasets::CocoGroundTruth& gt = labels.gt;
-  datasets::LabelSource ps{a.pred, a.pred_format, a.images, a.pred_names.empty() ? a.names : a.pred_names, voc};
+  datasets::LabelSource ps{
+      a.pred, a.pred_format, a.images, a.pred_names.empty() ? a.names : a.pred_names, voc, ""};
   datasets::ResultsReport rep;
   std::vector<datasets::Detection> dets = datasets::load_predictions(ps, gt, rep);
   std::int64_t other_classes = 0;
   if (!a.classes.empty()) other_classes = datasets::restrict_classes(gt, dets, a.classes);
   const double load_s = seconds_since(t0);
   if (labels.images_without_labels)
-    spdlog::info("{}: {} images have no label file (counted as images without objects)", a.gt, labels.images_without_labels);
+    spdlog::info("{}: {} images have no label file (counted as images without objects)", a.gt,
+                 labels.images_without_labels);
   if (labels.labels_without_image)
     spdlog::warn("{}: {} label files have no image in {}", a.gt, labels.labels_without_image, a.images);
   if (rep.unknown_image)
-    spdlog::warn("{}: {} predictions on images not in the ground truth were dropped", a.pred, rep.unknown_image);
+    spdlog::warn("{}: {} predictions on images not in the ground truth were dropped", a.pred,
+                 rep.unknown_image);
   if (rep.unknown_category)
-    spdlog::warn("{}: {} predictions of classes not in the ground truth are not evaluated", a.pred, rep.unknown_category);
+    spdlog::warn("{}: {} predictions of classes not in the ground truth are not evaluated", a.pred,
+                 rep.unknown_category);
   std::ostringstream os;
   const auto t1 = std::chrono::steady_clock::now();
   json block;
@@ -351,7 +368,8 @@ void run_detect_eval(const DetectEvalArgs& a) {
     block = ultralytics_block(gt, dets, os);
   const double eval_s = seconds_since(t1);
   const auto t2 = std::chrono::steady_clock::now();
-  const datasets::ThresholdResult thr = datasets::evaluate_at_threshold(gt, dets, a.conf, a.iou, a.errors_per_image);
+  const datasets::ThresholdResult thr =
+      datasets::evaluate_at_threshold(gt, dets, a.conf, a.iou, a.errors_per_image);
   json at = threshold_json(gt, thr, a.error_images, os);
   const double thr_s = seconds_since(t2);
   std::int64_t without_objects = 0;
@@ -360,36 +378,40 @@ void run_detect_eval(const DetectEvalArgs& a) {
     for (const auto& g : gt.annotations) with.insert(g.image_id);
     without_objects = static_cast<std::int64_t>(gt.image_ids.size() - with.size());
   }
-  json report = {{"schema_version", 2},
-                 {"kind", "detect_eval"},
-                 {"provenance", eval::provenance(process_argv())},
-                 {"metric", a.metric},
-                 {"ground_truth",
-                  {{"source", a.gt},
-                   {"format", labels.format},
-                   {"images", gt.image_ids.size()},
-                   {"images_without_objects", without_objects},
-                   {"images_without_label_file", labels.images_without_labels},
-                   {"label_files_without_image", labels.labels_without_image},
-                   {"annotations", gt.annotations.size()},
-                   {"categories", gt.category_ids.size()},
-                   {"classes_evaluated", a.classes.empty() ? json("all") : json(a.classes)}}},
-                 {"predictions",
-                  {{"source", a.pred},
-                   {"format", a.pred_format},
-                   {"read", rep.read},
-                   {"evaluated", dets.size() - static_cast<std::size_t>(rep.unknown_category)},
-                   {"other_classes_left_out", other_classes},
-                   {"unknown_image", rep.unknown_image},
-                   {"unknown_category", rep.unknown_category},
-                   {"joined_by_file_name", rep.joined_by_file_name},
-                   {"mapped_by_category_name", rep.mapped_by_category_name}}},
-                 {a.metric == "coco" ? "coco" : voc ? "voc" : "ultralytics", block},
-                 {"at_threshold", at},
-                 {"timing", {{"load_seconds", load_s}, {"evaluate_seconds", eval_s}, {"threshold_seconds", thr_s}}}};
+  json report = {
+      {"schema_version", 2},
+      {"kind", "detect_eval"},
+      {"provenance", eval::provenance(process_argv())},
+      {"metric", a.metric},
+      {"ground_truth",
+       {{"source", a.gt},
+        {"format", labels.format},
+        {"images", gt.image_ids.size()},
+        {"images_without_objects", without_objects},
+        {"images_without_label_file", labels.images_without_labels},
+        {"label_files_without_image", labels.labels_without_image},
+        {"annotations", gt.annotations.size()},
+        {"categories", gt.category_ids.size()},
+        {"classes_evaluated", a.classes.empty() ? json("all") : json(a.classes)}}},
+      {"predictions",
+       {{"source", a.pred},
+        {"format", a.pred_format},
+        {"read", rep.read},
+        {"evaluated", dets.size() - static_cast<std::size_t>(rep.unknown_category)},
+        {"other_classes_left_out", other_classes},
+        {"unknown_image", rep.unknown_image},
+        {"unknown_category", rep.unknown_category},
+        {"joined_by_file_name", rep.joined_by_file_name},
+        {"mapped_by_category_name", rep.mapped_by_category_name}}},
+      {a.metric == "coco" ? "coco"
+       : voc              ? "voc"
+                          : "ultralytics",
+       block},
+      {"at_threshold", at},
+      {"timing", {{"load_seconds", load_s}, {"evaluate_seconds", eval_s}, {"threshold_seconds", thr_s}}}};
   if (!a.draw.empty()) {
     datasets::DrawOptions d;
-    d.images = a.images;
+    d.images = a.images.empty() ? labels.images_dir : a.images;
     d.confidence = a.conf;
     const std::int64_t n = datasets::draw_images(gt, dets, a.draw, d);
     report["drawn"] = {{"folder", a.draw}, {"images", n}};
@@ -407,61 +429,81 @@ void register_detect_eval_command(CLI::App& app) {
       "Evaluate detections against labels: COCO (equal to pycocotools), VOC, Ultralytics-style; counts at a "
       "confidence threshold; the images with the most errors");
   cmd->add_option("--gt", a->gt,
-                  "Ground truth: a COCO json, or a folder of Pascal VOC XML, YOLO txt or 'class left top width height' txt")
+                  "Ground truth: a COCO json, or a folder of Pascal VOC XML, YOLO txt or 'class left top "
+                  "width height' txt")
       ->required();
-  cmd->add_option("--pred", a->pred,
-                  "Predictions: a COCO results json (PaddleDetection's bbox.json too), or a folder of txt files (see "
-                  "--pred-format)")
+  cmd->add_option(
+         "--pred", a->pred,
+         "Predictions: a COCO results json (PaddleDetection's bbox.json too), or a folder of txt files (see "
+         "--pred-format)")
       ->required();
-  cmd->add_option("--gt-format", a->gt_format,
-                  "auto (a .json is coco; a folder with .xml voc-xml; with a names file, classes.txt or data.yaml "
-                  "yolo; else txt), coco, voc-xml, yolo, txt")
+  cmd->add_option(
+         "--gt-format", a->gt_format,
+         "auto (a .json is coco; a folder with .xml voc-xml; with a names file, classes.txt or data.yaml "
+         "yolo; else txt), coco, voc-xml, yolo, txt")
       ->capture_default_str()
       ->check(CLI::IsMember(datasets::label_formats()));
-  cmd->add_option("--pred-format", a->pred_format,
-                  "auto (a .json is coco, a folder txt), coco, txt (class confidence left top width height, pixels), "
-                  "yolo (class_id confidence cx cy w h, normalised), ultralytics (class_id cx cy w h confidence)")
+  cmd->add_option(
+         "--pred-format", a->pred_format,
+         "auto (a .json is coco, a folder txt), coco, txt (class confidence left top width height, pixels), "
+         "yolo (class_id confidence cx cy w h, normalised), ultralytics (class_id cx cy w h confidence)")
       ->capture_default_str()
       ->check(CLI::IsMember(datasets::prediction_formats()));
-  cmd->add_option("--images", a->images,
-                  "Images folder: YOLO sizes (default: the labels path with 'labels' replaced by 'images'), images "
-                  "without labels, --draw");
-  cmd->add_option("--names", a->names, "Class names: one per line, or a YOLO data.yaml (YOLO class ids index it)");
+  cmd->add_option(
+      "--images", a->images,
+      "Images folder: YOLO sizes (default: the labels path with 'labels' replaced by 'images'), images "
+      "without labels, --draw");
+  cmd->add_option("--names", a->names,
+                  "Class names: one per line, or a YOLO data.yaml (YOLO class ids index it)");
+  cmd->add_option("--sizes", a->sizes,
+                  "YOLO: image size list ('stem width height' lines) instead of the images");
   cmd->add_option("--pred-names", a->pred_names, "Class names of YOLO predictions, if not those of --names");
-  cmd->add_option("--metric", a->metric,
-                  "coco (pycocotools-exact), voc07 (11-point AP), voc (all-point AP, VOC2010+; both +1 pixel IoU), "
-                  "ultralytics (Ultralytics' validator: mAP50, mAP50-95, P/R/F1 at the best-F1 confidence)")
+  cmd->add_option(
+         "--metric", a->metric,
+         "coco (pycocotools-exact), voc07 (11-point AP), voc (all-point AP, VOC2010+; both +1 pixel IoU), "
+         "ultralytics (Ultralytics' validator: mAP50, mAP50-95, P/R/F1 at the best-F1 confidence)")
       ->capture_default_str()
       ->check(CLI::IsMember({"coco", "voc07", "voc", "ultralytics"}));
   cmd->add_option("--classes", a->classes,
                   "Evaluate only these classes (names or ids, comma-separated), e.g. --classes person")
       ->delimiter(',');
-  cmd->add_option("--iou", a->iou, "IoU threshold of the VOC metrics and of the counts at --conf")->capture_default_str();
-  cmd->add_option("--conf", a->conf, "Confidence threshold of the precision/recall/F1 counts and the error listing")
+  cmd->add_option("--iou", a->iou, "IoU threshold of the VOC metrics and of the counts at --conf")
+      ->capture_default_str();
+  cmd->add_option("--conf", a->conf,
+                  "Confidence threshold of the precision/recall/F1 counts and the error listing")
       ->capture_default_str();
   cmd->add_option("--error-images", a->error_images,
                   "How many images the error listing gives, most errors first (-1: all)")
       ->capture_default_str();
-  cmd->add_option("--errors-per-image", a->errors_per_image, "Highest-scoring false positives listed per image")
+  cmd->add_option("--errors-per-image", a->errors_per_image,
+                  "Highest-scoring false positives listed per image")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-dets", a->max_dets, "COCO maxDets values (pycocotools: 1 10 100)")->capture_default_str();
-  cmd->add_option("--iou-thresholds", a->iou_thresholds, "COCO IoU thresholds (default 0.50:0.05:0.95)")->delimiter(',');
-  cmd->add_option("--area-range", a->area_ranges,
-                  "COCO area range name:min:max in square pixels (repeatable; e.g. tiny:0:256 for boxes up to 16 x 16; "
-                  "all/small/medium/large redefine COCO's)");
+  cmd->add_option("--max-dets", a->max_dets, "COCO maxDets values (pycocotools: 1 10 100)")
+      ->capture_default_str();
+  cmd->add_option("--iou-thresholds", a->iou_thresholds, "COCO IoU thresholds (default 0.50:0.05:0.95)")
+      ->delimiter(',');
+  cmd->add_option(
+      "--area-range", a->area_ranges,
+      "COCO area range name:min:max in square pixels (repeatable; e.g. tiny:0:256 for boxes up to 16 x 16; "
+      "all/small/medium/large redefine COCO's)");
   cmd->add_flag("--fix-zero-annotation-id", a->fix_zero_id,
-                "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false positive)");
-  cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0, "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
-  cmd->add_option("--bootstrap", a->bootstrap,
-                  "COCO: image-level bootstrap resamples for 95 % intervals of the stats and per-class AP (0: none)")
+                "Count a match to a ground truth with annotation id 0 as a true positive (pycocotools: false "
+                "positive)");
+  cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0,
+                "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
+  cmd->add_option(
+         "--bootstrap", a->bootstrap,
+         "COCO: image-level bootstrap resamples for 95 % intervals of the stats and per-class AP (0: none)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "Seed of the bootstrap")->capture_default_str();
-  cmd->add_option("--draw", a->draw,
-                  "Write every image with its ground truth (green) and predictions >= --conf (coloured by class, with "
-                  "scores) into this folder; needs --images");
-  cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically); the summary then goes to stdout");
+  cmd->add_option(
+      "--draw", a->draw,
+      "Write every image with its ground truth (green) and predictions >= --conf (coloured by class, with "
+      "scores) into this folder; needs --images");
+  cmd->add_option("-o,--output", a->output,
+                  "Write the JSON report here (atomically); the summary then goes to stdout");
   cmd->callback([a] { run_detect_eval(*a); });
 }
 

@@ -55,7 +55,8 @@ target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarben
 add_dependencies(eval_tests sarbench)
 
 sarbench_test(datasets_tests
-  SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp
-  LIBS sarbench::datasets)
+  SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp datasets/labels_test.cpp
+          datasets/metrics_test.cpp datasets/tools_test.cpp datasets/detector_test.cpp
+  LIBS sarbench::datasets opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)

@@ -82,8 +82,8 @@ class HaarDetector final : public Detector {
     std::vector<cv::Rect> found;
     std::vector<int> levels;
     std::vector<double> weights;
-    cascade_.detectMultiScale(gray, found, levels, weights, o_.haar_scale, o_.haar_min_neighbors, 0, cv::Size(),
-                              cv::Size(), true);
+    cascade_.detectMultiScale(gray, found, levels, weights, o_.haar_scale, o_.haar_min_neighbors, 0,
+                              cv::Size(), cv::Size(), true);
     std::vector<LabeledBox> out;
     for (std::size_t i = 0; i < found.size(); ++i) {
       LabeledBox b;
@@ -126,10 +126,11 @@ class OnnxDetector final : public Detector {
       cv::utils::logging::setLogLevel(level);
       const std::string op = operator_in(e.what());
       if (!op.empty())
-        throw InputError(model, "OpenCV " CV_VERSION " dnn cannot import operator '" + op +
-                                    "' (RT-DETR exports need GridSample, TopK, GatherElements and others it lacks): "
-                                    "export predictions with PaddleDetection (tools/infer.py or eval.py, bbox.json) "
-                                    "and evaluate them with `sarbench detect-eval --pred bbox.json`");
+        throw InputError(model,
+                         "OpenCV " CV_VERSION " dnn cannot import operator '" + op +
+                             "' (RT-DETR exports need GridSample, TopK, GatherElements and others it lacks): "
+                             "export predictions with PaddleDetection (tools/infer.py or eval.py, bbox.json) "
+                             "and evaluate them with `sarbench detect-eval --pred bbox.json`");
       throw InputError(model, std::string("OpenCV dnn cannot import this ONNX model: ") + e.err);
     }
     cv::utils::logging::setLogLevel(level);
@@ -150,12 +151,14 @@ class OnnxDetector final : public Detector {
     } else {
       const double s = std::min(scale_x, scale_y);
       scale_x = scale_y = s;
-      const int w = static_cast<int>(std::round(bgr.cols * s)), h = static_cast<int>(std::round(bgr.rows * s));
+      const int w = static_cast<int>(std::round(bgr.cols * s)),
+                h = static_cast<int>(std::round(bgr.rows * s));
       cv::Mat resized;
       cv::resize(bgr, resized, cv::Size(w, h));
       pad_x = (W - w) / 2.0;
       pad_y = (H - h) / 2.0;
-      const int top = static_cast<int>(std::round(pad_y - 0.1)), left = static_cast<int>(std::round(pad_x - 0.1));
+      const int top = static_cast<int>(std::round(pad_y - 0.1)),
+                left = static_cast<int>(std::round(pad_x - 0.1));
       cv::copyMakeBorder(resized, input, top, H - h - top, left, W - w - left, cv::BORDER_CONSTANT,
                          cv::Scalar(114, 114, 114));
       pad_x = left;
@@ -171,7 +174,8 @@ class OnnxDetector final : public Detector {
     }
     net_.setInput(blob);
     net_.forward(outs, outputs_);
-    const bool v8 = o_.decoder == "yolov8" || (o_.decoder == "auto" && outs[0].dims == 3 && outs[0].size[1] < outs[0].size[2]);
+    const bool v8 = o_.decoder == "yolov8" ||
+                    (o_.decoder == "auto" && outs[0].dims == 3 && outs[0].size[1] < outs[0].size[2]);
     std::vector<LabeledBox> out = detr ? decode_detr(outs, W, H) : decode_yolo(outs[0], v8);
     // Back to the image's pixels.
     for (LabeledBox& b : out) {
@@ -184,7 +188,8 @@ class OnnxDetector final : public Detector {
       b.box = Box{x1, y1, x2 - x1, y2 - y1};
     }
     sort_by_confidence(out);
-    if (static_cast<int>(out.size()) > o_.max_detections) out.resize(static_cast<std::size_t>(o_.max_detections));
+    if (static_cast<int>(out.size()) > o_.max_detections)
+      out.resize(static_cast<std::size_t>(o_.max_detections));
     return out;
   }
   std::string name() const override { return "onnx:" + model_; }
@@ -194,13 +199,15 @@ class OnnxDetector final : public Detector {
 
  private:
   std::string label_of(int c) const {
-    return c >= 0 && static_cast<std::size_t>(c) < o_.class_names.size() ? o_.class_names[static_cast<std::size_t>(c)]
-                                                                          : std::to_string(c);
+    return c >= 0 && static_cast<std::size_t>(c) < o_.class_names.size()
+               ? o_.class_names[static_cast<std::size_t>(c)]
+               : std::to_string(c);
   }
 
   // Rows [cx, cy, w, h, (objectness,) class scores...] in input pixels; class-wise NMS.
   std::vector<LabeledBox> decode_yolo(const cv::Mat& raw, bool v8) const {
-    if (raw.dims != 3) throw InputError(model_, "expected a [1, N, 5 + C] (YOLOv5) or [1, 4 + C, N] (YOLOv8) output");
+    if (raw.dims != 3)
+      throw InputError(model_, "expected a [1, N, 5 + C] (YOLOv5) or [1, 4 + C, N] (YOLOv8) output");
     cv::Mat m(raw.size[1], raw.size[2], CV_32F, const_cast<float*>(raw.ptr<float>()));
     if (v8) m = m.t();
     const int cols = m.cols, first_class = v8 ? 4 : 5;
@@ -221,7 +228,8 @@ class OnnxDetector final : public Detector {
     std::vector<LabeledBox> out;
     for (auto& [c, bs] : boxes) {
       std::vector<int> keep;
-      cv::dnn::NMSBoxes(bs, scores[c], static_cast<float>(o_.confidence), static_cast<float>(o_.nms_iou), keep);
+      cv::dnn::NMSBoxes(bs, scores[c], static_cast<float>(o_.confidence), static_cast<float>(o_.nms_iou),
+                        keep);
       for (const int k : keep) {
         LabeledBox b;
         b.label = label_of(c);

@@ -23,7 +23,8 @@ cv::Scalar class_colour(std::size_t k) {
                                  0x3DDB86, 0x1A9334, 0x00D4BB, 0x2C99A8, 0x00C2FF, 0x344593, 0x6473FF,
                                  0x0018EC, 0x8438FF, 0x520085, 0xCB38FF, 0xFF95C8, 0xFF37C7};
   const unsigned c = hex[k % 20];
-  return {static_cast<double>(c & 0xFF), static_cast<double>((c >> 8) & 0xFF), static_cast<double>((c >> 16) & 0xFF)};
+  return {static_cast<double>(c & 0xFF), static_cast<double>((c >> 8) & 0xFF),
+          static_cast<double>((c >> 16) & 0xFF)};
 }
 
 void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& colour) {
@@ -42,8 +43,8 @@ cv::Rect rect(const Box& b) {
 
 }  // namespace
 
-std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const std::string& out_dir,
-                         const DrawOptions& o) {
+std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                         const std::string& out_dir, const DrawOptions& o) {
   if (o.images.empty()) throw UsageError("--draw", "drawing needs the images: give --images DIR");
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -73,7 +74,8 @@ std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>
     if (img.empty()) throw InputError(file, "cannot read the image");
     for (const GtAnnotation* a : gts[id]) {
       cv::rectangle(img, rect(a->bbox), {0, 200, 0}, o.line_width);
-      label(img, name_of(a->category_id), {rect(a->bbox).x, rect(a->bbox).y + rect(a->bbox).height}, {0, 140, 0});
+      label(img, name_of(a->category_id), {rect(a->bbox).x, rect(a->bbox).y + rect(a->bbox).height},
+            {0, 140, 0});
     }
     for (const Detection* d : ds[id]) {
       const auto c = colour_of.find(d->category_id);

@@ -1,8 +1,8 @@
 #include "sarbench/datasets/labels.hpp"
 
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +28,8 @@ namespace fs = std::filesystem;
 
 bool is_image_file(const fs::path& p) {
   std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e == ".jpg" || e == ".jpeg" || e == ".png" || e == ".bmp";
 }
 
@@ -38,7 +39,8 @@ std::map<std::string, std::string> images_in(const std::string& dir) {
   if (dir.empty()) return out;
   if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of images");
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && is_image_file(e.path())) out.emplace(e.path().stem().string(), e.path().string());
+    if (e.is_regular_file() && is_image_file(e.path()))
+      out.emplace(e.path().stem().string(), e.path().string());
   return out;
 }
 
@@ -80,9 +82,10 @@ std::string default_images(const LabelSource& src) {
 
 std::vector<std::string> label_stems(const std::string& dir, const std::string& ext) {
   std::vector<std::string> out;
-  for (const std::string& f : detail::files_with_extension(dir, ext, "expected a folder of " + ext + " label files")) {
+  for (const std::string& f :
+       detail::files_with_extension(dir, ext, "expected a folder of " + ext + " label files")) {
     const std::string stem = fs::path(f).stem().string();
-    if (!(ext == ".txt" && stem == "classes")) out.push_back(stem);
+    if (!(ext == ".txt" && (stem == "classes" || stem == "image_sizes"))) out.push_back(stem);
   }
   return out;
 }
@@ -133,6 +136,26 @@ std::string format_g(double v, const char* fmt) {
 
 }  // namespace
 
+std::map<std::string, std::pair<int, int>> load_size_list(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open the size list");
+  std::map<std::string, std::pair<int, int>> out;
+  std::string line;
+  long n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;
+    std::istringstream ss(line);
+    std::string stem, rest;
+    int w = 0, h = 0;
+    if (!(ss >> stem >> w >> h) || (ss >> rest) || w <= 0 || h <= 0)
+      throw InputError(at_line(path, n), "expected 'stem width height' with positive sizes");
+    out[stem] = {w, h};
+  }
+  return out;
+}
+
 const std::vector<std::string>& label_formats() {
   static const std::vector<std::string> f = {"auto", "coco", "voc-xml", "yolo", "txt"};
   return f;
@@ -151,7 +174,8 @@ std::string resolve_label_format(const LabelSource& src) {
   }
   if (fs::is_regular_file(src.path)) {
     if (fs::path(src.path).extension() == ".json") return "coco";
-    throw InputError(src.path, "cannot tell the label format of this file: expected a COCO .json or a folder");
+    throw InputError(src.path,
+                     "cannot tell the label format of this file: expected a COCO .json or a folder");
   }
   if (!fs::is_directory(src.path)) throw InputError(src.path, "no such file or folder");
   if (has_voc_xml(src.path)) return "voc-xml";
@@ -172,6 +196,7 @@ LabelSet load_label_set(const LabelSource& src) {
     return out;
   }
   const std::string images_dir = out.format == "yolo" ? default_images(src) : src.images;
+  out.images_dir = images_dir;
   const std::map<std::string, std::string> images = images_in(images_dir);
   const std::string names_file = out.format == "txt" && src.names.empty() ? "" : find_names_file(src);
   if (out.format == "yolo" && names_file.empty())
@@ -180,12 +205,24 @@ LabelSet load_label_set(const LabelSource& src) {
   std::vector<LabeledBox> boxes;
   std::vector<VocImageInfo> infos;
   std::vector<std::string> stems;
+  std::map<std::string, std::pair<int, int>> listed_sizes;
   if (out.format == "voc-xml") {
     boxes = load_voc_xml(src.path, &infos);
     for (const auto& i : infos) stems.push_back(i.stem);
   } else if (out.format == "yolo") {
     YoloReadOptions o;
     o.integer_pixels = src.integer_pixels;
+    std::string sizes_file = src.sizes;
+    if (sizes_file.empty() && fs::exists(fs::path(src.path) / "image_sizes.txt"))
+      sizes_file = (fs::path(src.path) / "image_sizes.txt").string();
+    if (!sizes_file.empty()) {
+      listed_sizes = load_size_list(sizes_file);
+      o.size_of = [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
+        const auto it = listed_sizes.find(stem);
+        if (it == listed_sizes.end()) return std::nullopt;
+        return it->second;
+      };
+    }
     boxes = load_yolo_boxes(src.path, images_dir, out.names, o);
     stems = label_stems(src.path, ".txt");
   } else {
@@ -218,6 +255,8 @@ LabelSet load_label_set(const LabelSource& src) {
       gt.image_files[id] = stem;
     if (info != info_of.end() && info->second->width > 0 && info->second->height > 0)
       gt.image_sizes[id] = {info->second->width, info->second->height};
+    else if (const auto ls = listed_sizes.find(stem); ls != listed_sizes.end())
+      gt.image_sizes[id] = ls->second;
     else if (im != images.end())
       gt.image_sizes[id] = image_size(im->second);
   }
@@ -243,7 +282,8 @@ LabelSet load_label_set(const LabelSource& src) {
   for (const LabeledBox& b : boxes) {
     const auto c = cat_of.find(b.label);
     if (c == cat_of.end())
-      throw InputError(src.path + "/" + b.image, "class '" + b.label + "' is not in the names file " + names_file);
+      throw InputError(src.path + "/" + b.image,
+                       "class '" + b.label + "' is not in the names file " + names_file);
     GtAnnotation g;
     g.id = ann++;
     g.image_id = id_of.at(b.image);
@@ -256,10 +296,14 @@ LabelSet load_label_set(const LabelSource& src) {
   return out;
 }
 
-std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt, ResultsReport& report) {
+std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt,
+                                        ResultsReport& report) {
   std::string format = src.format;
-  if (format == "auto") format = fs::is_regular_file(src.path) && fs::path(src.path).extension() == ".json" ? "coco" : "txt";
-  if (std::find(prediction_formats().begin(), prediction_formats().end(), format) == prediction_formats().end())
+  if (!fs::exists(src.path)) throw InputError(src.path, "cannot open: no such file or folder");
+  if (format == "auto")
+    format = fs::is_regular_file(src.path) && fs::path(src.path).extension() == ".json" ? "coco" : "txt";
+  if (std::find(prediction_formats().begin(), prediction_formats().end(), format) ==
+      prediction_formats().end())
     throw InputError(format, "unknown prediction format; expected one of coco, txt, yolo, ultralytics");
   if (format == "coco") return load_coco_results(src.path, gt, report);
   std::unordered_map<std::string, std::int64_t> image_of, cat_of;
@@ -270,7 +314,8 @@ std::vector<Detection> load_predictions(const LabelSource& src, const CocoGround
     boxes = load_txt_boxes(src.path, true);
   } else {
     const std::string names_file = find_names_file(src);
-    const std::vector<std::string> names = names_file.empty() ? std::vector<std::string>{} : names_from(names_file);
+    const std::vector<std::string> names =
+        names_file.empty() ? std::vector<std::string>{} : names_from(names_file);
     YoloReadOptions o;
     o.columns = format == "yolo" ? YoloColumns::confidence_second : YoloColumns::confidence_last;
     o.integer_pixels = src.integer_pixels;
@@ -316,7 +361,8 @@ std::vector<Detection> load_predictions(const LabelSource& src, const CocoGround
   return out;
 }
 
-std::int64_t restrict_classes(CocoGroundTruth& gt, std::vector<Detection>& dets, const std::vector<std::string>& classes) {
+std::int64_t restrict_classes(CocoGroundTruth& gt, std::vector<Detection>& dets,
+                              const std::vector<std::string>& classes) {
   std::set<std::int64_t> keep;
   for (const std::string& c : classes) {
     bool found = false;
@@ -391,9 +437,11 @@ WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format
     return n == gt.category_names.end() ? std::to_string(c) : n->second;
   };
   if (format == "coco") {
-    nlohmann::json images = nlohmann::json::array(), anns = nlohmann::json::array(), cats = nlohmann::json::array();
+    nlohmann::json images = nlohmann::json::array(), anns = nlohmann::json::array(),
+                   cats = nlohmann::json::array();
     for (const std::int64_t id : gt.image_ids) {
-      nlohmann::json im = {{"id", id}, {"file_name", gt.image_files.count(id) ? gt.image_files.at(id) : std::to_string(id)}};
+      nlohmann::json im = {
+          {"id", id}, {"file_name", gt.image_files.count(id) ? gt.image_files.at(id) : std::to_string(id)}};
       if (const auto s = gt.image_sizes.find(id); s != gt.image_sizes.end()) {
         im["width"] = s->second.first;
         im["height"] = s->second.second;
@@ -423,9 +471,14 @@ WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format
   for (const std::int64_t c : gt.category_ids) yolo_class.emplace(c, static_cast<int>(yolo_class.size()));
   write_folder_atomic(out, [&](const fs::path& dir) {
     if (format == "yolo") {
-      std::string names;
+      std::string names, sizes = "# stem width height (what sarbench reads back instead of the images)\n";
       for (const std::int64_t c : gt.category_ids) names += name_of(c) + "\n";
       write_text(dir / "classes.txt", names);
+      for (const std::int64_t id : gt.image_ids)
+        if (const auto z = gt.image_sizes.find(id); z != gt.image_sizes.end())
+          sizes += image_stem(gt, id) + " " + std::to_string(z->second.first) + " " +
+                   std::to_string(z->second.second) + "\n";
+      write_text(dir / "image_sizes.txt", sizes);
     }
     for (const std::int64_t id : gt.image_ids) {
       const std::string stem = image_stem(gt, id);
@@ -440,18 +493,20 @@ WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format
             ++rep.dropped_crowd;
             continue;
           }
+          rep.lost_difficult_flags += a->difficult;
           const double W = size->second.first, H = size->second.second;
           text += std::to_string(yolo_class.at(a->category_id)) + " " +
                   format_g((a->bbox.x + a->bbox.w / 2) / W, "%.6f") + " " +
-                  format_g((a->bbox.y + a->bbox.h / 2) / H, "%.6f") + " " + format_g(a->bbox.w / W, "%.6f") + " " +
-                  format_g(a->bbox.h / H, "%.6f") + "\n";
+                  format_g((a->bbox.y + a->bbox.h / 2) / H, "%.6f") + " " + format_g(a->bbox.w / W, "%.6f") +
+                  " " + format_g(a->bbox.h / H, "%.6f") + "\n";
           ++rep.boxes;
         }
         write_text(dir / (stem + ".txt"), text);
       } else {
         pugi::xml_document doc;
         pugi::xml_node root = doc.append_child("annotation");
-        root.append_child("filename").text() = (gt.image_files.count(id) ? gt.image_files.at(id) : stem).c_str();
+        root.append_child("filename").text() =
+            (gt.image_files.count(id) ? gt.image_files.at(id) : stem).c_str();
         if (size != gt.image_sizes.end()) {
           pugi::xml_node s = root.append_child("size");
           s.append_child("width").text() = size->second.first;
@@ -484,7 +539,8 @@ WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format
   return rep;
 }
 
-void write_coco_results(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const std::string& path) {
+void write_coco_results(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                        const std::string& path) {
   nlohmann::json list = nlohmann::json::array();
   for (const Detection& d : dets) {
     nlohmann::json j = {{"image_id", d.image_id},
@@ -492,7 +548,8 @@ void write_coco_results(const CocoGroundTruth& gt, const std::vector<Detection>&
                         {"bbox", {d.bbox.x, d.bbox.y, d.bbox.w, d.bbox.h}},
                         {"score", d.score}};
     if (const auto f = gt.image_files.find(d.image_id); f != gt.image_files.end()) j["file_name"] = f->second;
-    if (const auto n = gt.category_names.find(d.category_id); n != gt.category_names.end()) j["category_name"] = n->second;
+    if (const auto n = gt.category_names.find(d.category_id); n != gt.category_names.end())
+      j["category_name"] = n->second;
     list.push_back(j);
   }
   write_file_atomic(path, list.dump() + "\n");

@@ -19,12 +19,14 @@ ByImage group(const CocoGroundTruth& gt, const std::vector<Detection>& dets) {
   for (const auto& a : gt.annotations) g.gt[a.image_id].push_back(&a);
   for (const auto& d : dets) g.dets[d.image_id].push_back(&d);
   for (auto& [id, v] : g.dets)
-    std::stable_sort(v.begin(), v.end(), [](const Detection* a, const Detection* b) { return a->score > b->score; });
+    std::stable_sort(v.begin(), v.end(),
+                     [](const Detection* a, const Detection* b) { return a->score > b->score; });
   return g;
 }
 
 // numpy.interp(x, xp, fp, left, right) for increasing xp (ties allowed).
-double interp(double x, const std::vector<double>& xp, const std::vector<double>& fp, double left, double right) {
+double interp(double x, const std::vector<double>& xp, const std::vector<double>& fp, double left,
+              double right) {
   const std::size_t n = xp.size();
   if (n == 0) return left;
   if (x < xp[0]) return left;
@@ -131,9 +133,11 @@ UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vec
       pairs.clear();
       for (std::size_t i = 0; i < g.size(); ++i)  // np.nonzero: row-major (ground truth, detection)
         for (std::size_t j = 0; j < ds.size(); ++j)
-          if (iou[i * ds.size() + j] >= res.iou_thresholds[t]) pairs.push_back({i, j, iou[i * ds.size() + j]});
+          if (iou[i * ds.size() + j] >= res.iou_thresholds[t])
+            pairs.push_back({i, j, iou[i * ds.size() + j]});
       if (pairs.size() > 1) {
-        std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
+        std::stable_sort(pairs.begin(), pairs.end(),
+                         [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
         // unique per detection (the first = highest IoU), then ordered by detection index ...
         std::vector<Pair> by_det;
         std::vector<char> seen(ds.size(), 0);
@@ -158,7 +162,8 @@ UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vec
   // ap_per_class: predictions by confidence, descending (stable).
   std::vector<std::size_t> order(conf.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return conf[a] > conf[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return conf[a] > conf[b]; });
   const std::vector<double> x = linspace(0, 1, 1000);
   std::vector<std::vector<double>> p_curve, r_curve;
   for (const std::int64_t c : gt.category_ids) {
@@ -285,7 +290,7 @@ ThresholdResult evaluate_at_threshold(const CocoGroundTruth& gt, const std::vect
           fp.best_category_id = a->category_id;
         }
       }
-      fp.kind = same_class_overlap                                                     ? "duplicate"
+      fp.kind = same_class_overlap                                                      ? "duplicate"
                 : fp.best_iou >= iou_threshold && fp.best_category_id != x->category_id ? "wrong_class"
                 : fp.best_iou >= 0.1                                                    ? "poor_localisation"
                                                                                         : "background";

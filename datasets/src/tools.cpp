@@ -11,8 +11,8 @@
 
 namespace sarbench::datasets {
 
-std::vector<Split> split_images(const CocoGroundTruth& gt, const std::vector<double>& ratios, std::uint64_t seed,
-                                std::vector<std::string> names) {
+std::vector<Split> split_images(const CocoGroundTruth& gt, const std::vector<double>& ratios,
+                                std::uint64_t seed, std::vector<std::string> names) {
   if (ratios.empty()) throw UsageError("--ratios", "give at least one ratio");
   double sum = 0;
   for (const double r : ratios) {
@@ -52,7 +52,8 @@ std::vector<Split> split_images(const CocoGroundTruth& gt, const std::vector<dou
       given += count[i];
       rest.emplace_back(exact - static_cast<double>(count[i]), i);
     }
-    std::stable_sort(rest.begin(), rest.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::stable_sort(rest.begin(), rest.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
     for (std::size_t k = 0; given < v.size(); ++k, ++given) ++count[rest[k % rest.size()].second];
     std::size_t at = 0;
     for (std::size_t i = 0; i < ratios.size(); ++i)

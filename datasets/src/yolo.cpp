@@ -124,7 +124,7 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
     const std::string stem = fs::path(f).stem().string();
-    if (stem == "classes") continue;  // LabelImg's class list beside the labels
+    if (stem == "classes" || stem == "image_sizes") continue;  // class and size lists beside the labels
     std::optional<std::pair<int, int>> size = o.size_of ? o.size_of(stem) : std::nullopt;
     if (!size) {
       const std::string image = find_image(images_dir, stem);
@@ -149,9 +149,10 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
       std::string rest;
       if (!ok || (ss >> rest))
         throw InputError(at_line(f, n), std::string("expected '") +
-                                            (o.columns == YoloColumns::label               ? "class_id cx cy w h"
-                                             : o.columns == YoloColumns::confidence_second ? "class_id confidence cx cy w h"
-                                                                                           : "class_id cx cy w h confidence") +
+                                            (o.columns == YoloColumns::label ? "class_id cx cy w h"
+                                             : o.columns == YoloColumns::confidence_second
+                                                 ? "class_id confidence cx cy w h"
+                                                 : "class_id cx cy w h confidence") +
                                             "'");
       if (id < 0 || (!names.empty() && id >= static_cast<long>(names.size())))
         throw InputError(at_line(f, n), "class id " + std::to_string(id) + " is not in the names file (" +

@@ -124,3 +124,58 @@ sarbench_cli_test(detect_eval_voc_xml EXIT 0 STDOUT "person: AP = 1.0000 .1 posi
   ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_xml.json)
 sarbench_cli_test(detect_eval_voc_xml_bad EXIT 3 STDERR "img2.xml: object 1: expected a number in <ymin>" NO_FILE ${OUT}/voc_bad.json
   ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)
+
+# Detection: every metric, dataset tools, detectors.
+sarbench_cli_test(detect_eval_ultralytics EXIT 0 STDOUT "Ultralytics-style metrics.*all +2 +2" FILE ${OUT}/ul.json
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric ultralytics -o ${OUT}/ul.json)
+sarbench_cli_test(detect_eval_threshold_and_errors EXIT 0 STDOUT "At confidence >= 0\\.3.*TP 1, FP 1, FN 1.*1 missed, 1 false positives"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --conf 0.3 -o ${OUT}/thr.json)
+sarbench_cli_test(detect_eval_area_range EXIT 0 STDOUT "area=tiny . = "
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --area-range tiny:0:256 -o ${OUT}/area.json)
+sarbench_cli_test(detect_eval_bad_area_range EXIT 2 STDERR "--area-range: 'tiny:9': expected name:min:max"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --area-range tiny:9)
+sarbench_cli_test(detect_eval_unknown_class EXIT 2 STDERR "--classes: 'unicorn' is not a class of the ground truth" NO_FILE ${OUT}/cls.json
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --classes unicorn -o ${OUT}/cls.json)
+sarbench_cli_test(detect_eval_missing_pred EXIT 3 STDERR "nope\\.json: cannot open" NO_FILE ${OUT}/np.json
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${OUT}/nope.json -o ${OUT}/np.json)
+sarbench_cli_test(detect_eval_draw_needs_images EXIT 2 STDERR "--draw: drawing needs the images" NO_FILE ${OUT}/dr.json
+  ARGS detect-eval --gt ${DATA}/voc_xml --pred ${DATA}/voc_xml_pred --draw ${OUT}/drawn -o ${OUT}/dr.json)
+sarbench_cli_test(dataset_stats EXIT 0 STDOUT "1 images .0 without objects., 2 boxes .1 difficult." FILE ${OUT}/stats.json
+  ARGS dataset stats --labels ${DATA}/voc_xml -o ${OUT}/stats.json)
+sarbench_cli_test(dataset_split EXIT 0 STDOUT "train: 1 images" FILE ${OUT}/split/split.json
+  ARGS dataset split --labels ${DATA}/voc_xml --ratios 0.5,0.5 --seed 3 -o ${OUT}/split)
+sarbench_cli_test(dataset_split_bad_ratios EXIT 2 STDERR "--ratios: the ratios sum to 1\\.1" NO_FILE ${OUT}/split_bad/train.txt
+  ARGS dataset split --labels ${DATA}/voc_xml --ratios 0.7,0.2,0.2 -o ${OUT}/split_bad)
+sarbench_cli_test(dataset_convert_coco EXIT 0 STDOUT "voc-xml -> coco: 1 images, 2 boxes" FILE ${OUT}/voc_xml.coco.json
+  ARGS dataset convert --labels ${DATA}/voc_xml --to coco -o ${OUT}/voc_xml.coco.json)
+sarbench_cli_test(dataset_convert_yolo_needs_sizes EXIT 3 STDERR "YOLO output needs the image size" NO_FILE ${OUT}/txt_yolo
+  ARGS dataset convert --labels ${DATA}/voc_gt --to yolo -o ${OUT}/txt_yolo)
+sarbench_cli_test(detect_onnx_yolov5 EXIT 0 STDOUT "2 detections on 1 images" FILE ${OUT}/onnx_preds.json
+  ARGS detect --detector onnx:${DATA}/onnx/yolov5_tiny.onnx --input-size 64 --images ${DATA}/onnx_images
+       -o ${OUT}/onnx_preds.json --report ${OUT}/onnx_report.json --draw ${OUT}/onnx_drawn)
+sarbench_cli_test(detect_onnx_rtdetr_operator EXIT 3 STDERR "cannot import operator 'GridSample'.*PaddleDetection.*detect-eval" NO_FILE ${OUT}/grid.json
+  ARGS detect --detector onnx:${DATA}/onnx/gridsample.onnx --images ${DATA}/onnx_images -o ${OUT}/grid.json)
+sarbench_cli_test(detect_unknown_detector EXIT 2 STDERR "--detector: 'yolo9000' is not a detector" ARGS detect --detector yolo9000 --images ${DATA}/onnx_images -o ${OUT}/x.json)
+
+# End to end on the shared detection fixtures (skipped, visibly, without them).
+if(SARBENCH_DATA_DIR AND IS_DIRECTORY ${SARBENCH_DATA_DIR}/detection)
+  set(DET ${SARBENCH_DATA_DIR}/detection)
+  sarbench_cli_test(coco128_detect_hog EXIT 0 STDOUT "hog: [0-9]+ detections on 16 images" FILE ${OUT}/c128_hog.json
+    ARGS detect --detector hog --images ${DET}/coco128/images/train2017 --gt ${DET}/coco128/labels/train2017 --limit 16
+         -o ${OUT}/c128_hog.json --report ${OUT}/c128_hog_report.json)
+  set_tests_properties(cli.coco128_detect_hog PROPERTIES FIXTURES_SETUP c128_hog)
+  sarbench_cli_test(coco128_detect_eval_person EXIT 0 STDOUT "Average Precision.*At confidence" FILE ${OUT}/c128_eval.json
+    ARGS detect-eval --gt ${DET}/coco128/labels/train2017 --pred ${OUT}/c128_hog.json --classes person --conf 0
+         --draw ${OUT}/c128_drawn -o ${OUT}/c128_eval.json)
+  set_tests_properties(cli.coco128_detect_eval_person PROPERTIES FIXTURES_REQUIRED c128_hog)
+  sarbench_cli_test(coco128_stats EXIT 0 STDOUT "128 images .2 without objects., 929 boxes" ARGS dataset stats --labels ${DET}/coco128/labels/train2017 -o ${OUT}/c128_stats.json)
+  sarbench_cli_test(voc_toy_voc07_from_yolo EXIT 0 STDOUT "cat: AP = 0\\.8864"
+    ARGS detect-eval --metric voc07 --gt ${DET}/voc-toy/gts_vocpascal_format --pred ${DET}/voc-toy/dets_classid_rel_xcycwh
+         --pred-format yolo --names ${DET}/voc-toy/voc.names --images ${DET}/voc-toy/images -o ${OUT}/vt.json)
+  sarbench_cli_test(coco_val2014_ultralytics EXIT 0 STDOUT "Ultralytics-style" FILE ${OUT}/val_ul.json
+    ARGS detect-eval --gt ${DET}/coco-val2014-100/instances_val2014_100.json --pred ${DET}/coco-val2014-100/fakebbox100_results.json
+         --metric ultralytics -o ${OUT}/val_ul.json)
+else()
+  add_test(NAME cli.detection_fixtures_skipped COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: SARBENCH_DATA_DIR/detection is absent")
+  set_tests_properties(cli.detection_fixtures_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+endif()

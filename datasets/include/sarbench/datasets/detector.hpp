@@ -17,9 +17,11 @@ struct DetectorOptions {
   double confidence = 0.25;  ///< detections below it are dropped (ONNX; HOG and Haar keep all they find)
   double nms_iou = 0.45;     ///< YOLO decoders: class-wise NMS (DETR heads have none)
   int input_width = 640, input_height = 640;  ///< ONNX network input
-  std::string decoder = "auto";     ///< yolov5, yolov8, detr; auto: two outputs detr, [1, 4+C, N] yolov8, else yolov5
-  std::string detr_scores = "auto";  ///< softmax (DETR: last column = no object), sigmoid (RT-DETR); auto by column count
-  bool imagenet_normalise = false;   ///< subtract ImageNet mean / divide by std after scaling to [0, 1]
+  std::string decoder =
+      "auto";  ///< yolov5, yolov8, detr; auto: two outputs detr, [1, 4+C, N] yolov8, else yolov5
+  std::string detr_scores =
+      "auto";  ///< softmax (DETR: last column = no object), sigmoid (RT-DETR); auto by column count
+  bool imagenet_normalise = false;  ///< subtract ImageNet mean / divide by std after scaling to [0, 1]
   int max_detections = 300;
   std::vector<std::string> class_names;  ///< ONNX class names by index; else the index is the label
   // HOG (cv::HOGDescriptor::detectMultiScale) and Haar (cv::CascadeClassifier::detectMultiScale).

@@ -19,7 +19,7 @@ struct DrawOptions {
 /// temporary name and renamed): ground truth in green with its class name, predictions in a colour per
 /// class with "name score", a legend in the corner. Returns the number of images written; throws
 /// InputError naming the image that cannot be read.
-std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const std::string& out_dir,
-                         const DrawOptions& o);
+std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                         const std::string& out_dir, const DrawOptions& o);
 
 }  // namespace sarbench::datasets

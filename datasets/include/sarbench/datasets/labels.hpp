@@ -11,7 +11,9 @@
 // VOC -> YOLO -> VOC and VOC -> COCO -> VOC give the same files.
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sarbench/datasets/coco.hpp"
@@ -30,7 +32,13 @@ struct LabelSource {
   /// folder, else data.yaml one or two folders up (Ultralytics' layout).
   std::string names;
   bool integer_pixels = false;  ///< YOLO: round boxes to integer pixel corners (the VOC metrics)
+  /// YOLO: a size list, lines `stem width height`, for images that are not at hand; default
+  /// image_sizes.txt in the labels folder (what write_label_set writes) if it is there.
+  std::string sizes;
 };
+
+/// Reads a size list (`stem width height` per line; '#' comments). Throws InputError naming the line.
+std::map<std::string, std::pair<int, int>> load_size_list(const std::string& path);
 
 /// Ground-truth formats: coco, voc-xml, yolo, txt ("auto" picks by extension and folder contents).
 const std::vector<std::string>& label_formats();
@@ -50,6 +58,7 @@ struct LabelSet {
   /// Folder formats with an images folder: label files whose image is not there (kept; counted).
   std::int64_t labels_without_image = 0;
   std::vector<std::string> names;  ///< the names file used (YOLO), else empty
+  std::string images_dir;          ///< the images folder used (given, or YOLO's default), may be empty
 };
 
 /// Images are numbered 1..N in file-stem order for folder formats; categories take their index in the
@@ -60,12 +69,14 @@ LabelSet load_label_set(const LabelSource& src);
 /// Predictions joined to `gt`: folder formats by file stem and class name (YOLO class ids through the
 /// names, else as category ids); every prediction for an unknown image or class is counted in `report`.
 /// Detection ids run 1.. in reading order (files in stem order).
-std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt, ResultsReport& report);
+std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt,
+                                        ResultsReport& report);
 
 /// Keeps only the categories named in `classes` (names, or ids as decimal numbers): the other categories,
 /// their annotations and the detections of them are removed. Returns the number of detections removed.
 /// Throws UsageError naming a class that is not a category.
-std::int64_t restrict_classes(CocoGroundTruth& gt, std::vector<Detection>& dets, const std::vector<std::string>& classes);
+std::int64_t restrict_classes(CocoGroundTruth& gt, std::vector<Detection>& dets,
+                              const std::vector<std::string>& classes);
 
 /// The file stem of an image (its file_name's stem, else its id).
 std::string image_stem(const CocoGroundTruth& gt, std::int64_t image_id);
@@ -77,15 +88,18 @@ std::vector<LabeledBox> to_labeled_boxes(const CocoGroundTruth& gt, const std::v
 struct WriteReport {
   std::int64_t images = 0, boxes = 0;
   std::int64_t dropped_crowd = 0;  ///< VOC and YOLO have no crowd regions: such annotations are left out
+  std::int64_t lost_difficult_flags = 0;  ///< YOLO has no difficult flag: the boxes are kept without it
 };
 
 /// Writes `gt` as `format` (coco: a json file; voc-xml and yolo: a folder, one file per image, empty
 /// images included, YOLO with classes.txt in category id order). Atomic: a folder is written beside and
-/// renamed; an existing non-empty folder is refused. YOLO needs every image size.
+/// renamed; an existing non-empty folder is refused. YOLO needs every image size, and writes them to
+/// image_sizes.txt beside classes.txt so that the folder converts back without the images.
 WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format, const std::string& out);
 
 /// Detections as a COCO results list, with `file_name` and `category_name` keys so that detect-eval can
 /// join them to any ground truth by name.
-void write_coco_results(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const std::string& path);
+void write_coco_results(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                        const std::string& path);
 
 }  // namespace sarbench::datasets

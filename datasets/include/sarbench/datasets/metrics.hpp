@@ -23,10 +23,10 @@ struct UltralyticsResult {
   std::vector<double> iou_thresholds;  ///< 0.50, 0.55, ..., 0.95
   /// Classes with at least one label (Ultralytics' unique target classes), in category id order.
   std::vector<UltralyticsClass> classes;
-  double map50 = 0, map50_95 = 0;          ///< means over `classes`
+  double map50 = 0, map50_95 = 0;            ///< means over `classes`
   double precision = 0, recall = 0, f1 = 0;  ///< class means at the best-F1 confidence
-  double best_confidence = 0;              ///< the confidence on the 1000-point grid that maximises the
-                                           ///< smoothed mean F1
+  double best_confidence = 0;                ///< the confidence on the 1000-point grid that maximises the
+                                             ///< smoothed mean F1
 };
 
 /// As Ultralytics' validator: per image, the class-masked IoU matrix (no +1, eps 1e-7); for each

@@ -21,8 +21,8 @@ struct Split {
 /// each stratum is shuffled with the seeded xoshiro256** (Fisher-Yates, Rng::below) and cut by the
 /// largest-remainder rule, so every split gets its share of empty images and the sizes add up. Names:
 /// train/val/test for up to three ratios, else split0, split1, ... unless given.
-std::vector<Split> split_images(const CocoGroundTruth& gt, const std::vector<double>& ratios, std::uint64_t seed,
-                                std::vector<std::string> names = {});
+std::vector<Split> split_images(const CocoGroundTruth& gt, const std::vector<double>& ratios,
+                                std::uint64_t seed, std::vector<std::string> names = {});
 
 struct ClassStats {
   std::int64_t category_id = 0;
@@ -36,10 +36,12 @@ struct DatasetStats {
   /// Box size histogram by sqrt(area) in pixels: edges 0, 8, 16, 32, 64, 96, 128, 256, infinity.
   std::vector<double> size_edges;
   std::vector<std::int64_t> size_counts;
-  std::int64_t small = 0, medium = 0, large = 0;  ///< COCO's ranges on the box area (w * h): < 32^2, < 96^2, >=
-  double median_box_side = 0;                     ///< median sqrt(w * h)
-  double median_relative_side = 0;                ///< median sqrt(w * h / (W * H)), where sizes are known
-  std::vector<std::pair<std::array<int, 2>, std::int64_t>> image_sizes;  ///< (W, H) -> count, most common first
+  std::int64_t small = 0, medium = 0,
+               large = 0;           ///< COCO's ranges on the box area (w * h): < 32^2, < 96^2, >=
+  double median_box_side = 0;       ///< median sqrt(w * h)
+  double median_relative_side = 0;  ///< median sqrt(w * h / (W * H)), where sizes are known
+  std::vector<std::pair<std::array<int, 2>, std::int64_t>>
+      image_sizes;  ///< (W, H) -> count, most common first
 };
 
 DatasetStats dataset_stats(const CocoGroundTruth& gt);

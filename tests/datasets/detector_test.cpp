@@ -1,0 +1,72 @@
+#include "sarbench/datasets/detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::datasets {
+namespace {
+
+const std::string kOnnx = std::string(SARBENCH_SOURCE_DIR) + "/tests/data/onnx/";
+
+// tests/data/onnx/*.onnx are made by scripts/make_test_onnx.py: constant heads, so the decoded boxes are
+// known exactly. The image is 128 x 96: YOLO letterboxes it into 64 x 64 at scale 0.5 with 8 pixels of
+// padding at the top; DETR resizes it.
+TEST(OnnxDetector, YoloV5HeadLetterboxAndNms) {
+  DetectorOptions o;
+  o.input_width = o.input_height = 64;
+  o.class_names = {"person", "dog"};
+  const auto d = make_detector("onnx:" + kOnnx + "yolov5_tiny.onnx", o);
+  const auto boxes = d->detect(cv::Mat(96, 128, CV_8UC3, cv::Scalar(10, 20, 30)));
+  ASSERT_EQ(boxes.size(), 2U);  // the duplicate is removed by NMS, the weak rows by the threshold
+  EXPECT_EQ(boxes[0].label, "person");
+  EXPECT_NEAR(boxes[0].confidence, 0.9 * 0.95, 1e-6);
+  EXPECT_NEAR(boxes[0].box.x, 48, 1e-4);
+  EXPECT_NEAR(boxes[0].box.y, 12, 1e-4);
+  EXPECT_NEAR(boxes[0].box.w, 32, 1e-4);
+  EXPECT_NEAR(boxes[0].box.h, 40, 1e-4);
+  EXPECT_EQ(boxes[1].label, "dog");
+  EXPECT_NEAR(boxes[1].box.x, 12, 1e-4);
+  EXPECT_NEAR(boxes[1].box.y, 56, 1e-4);
+}
+
+TEST(OnnxDetector, DetrHeadSoftmaxWithNoObjectColumn) {
+  DetectorOptions o;
+  o.input_width = o.input_height = 64;
+  const auto d = make_detector("onnx:" + kOnnx + "detr_tiny.onnx", o);
+  const auto boxes = d->detect(cv::Mat(96, 128, CV_8UC3, cv::Scalar(10, 20, 30)));
+  ASSERT_EQ(boxes.size(), 1U);  // the second query is "no object"
+  EXPECT_EQ(boxes[0].label, "0");
+  EXPECT_NEAR(boxes[0].confidence, std::exp(4.0) / (std::exp(4.0) + 2), 1e-6);
+  EXPECT_NEAR(boxes[0].box.x, 48, 1e-4);
+  EXPECT_NEAR(boxes[0].box.y, 24, 1e-4);
+  EXPECT_NEAR(boxes[0].box.w, 32, 1e-4);
+  EXPECT_NEAR(boxes[0].box.h, 48, 1e-4);
+}
+
+TEST(OnnxDetector, UnsupportedOperatorIsNamedWithTheWayOut) {
+  try {
+    make_detector("onnx:" + kOnnx + "gridsample.onnx", {});
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("operator 'GridSample'"), std::string::npos) << m;
+    EXPECT_NE(m.find("PaddleDetection"), std::string::npos) << m;
+    EXPECT_NE(m.find("detect-eval"), std::string::npos) << m;
+  }
+  EXPECT_THROW(make_detector("onnx:/no/such.onnx", {}), InputError);
+  EXPECT_THROW(make_detector("yolo9000", {}), UsageError);
+}
+
+TEST(BuiltinDetectors, HogAndHaarRunOnAnImage) {
+  const cv::Mat img(240, 160, CV_8UC3, cv::Scalar(128, 128, 128));
+  for (const char* name : {"hog", "haar-fullbody"}) {
+    const auto d = make_detector(name, {});
+    const auto boxes = d->detect(img);
+    for (const auto& b : boxes) EXPECT_EQ(b.label, "person");
+    EXPECT_FALSE(d->score_meaning().empty());
+  }
+}
+
+}  // namespace
+}  // namespace sarbench::datasets
