@@ -35,6 +35,16 @@ void write_json(const std::string& path, const nlohmann::json& report) {
   write_output(path, eval::dump_report(report));
 }
 
+void emit_report(const std::string& path, const nlohmann::json& report, const std::string& summary) {
+  if (path.empty() || path == "-") {
+    std::cerr << summary;
+    write_json("-", report);
+  } else {
+    write_json(path, report);
+    std::cout << summary;
+  }
+}
+
 eval::WorldSpec WorldOptions::spec() const {
   eval::WorldSpec w;
   w.source = world;

@@ -31,6 +31,9 @@ void set_process_argv(int argc, char** argv);
 /// Writes a report to `path` atomically, or to stdout when `path` is empty or "-".
 void write_output(const std::string& path, const std::string& text);
 void write_json(const std::string& path, const nlohmann::json& report);
+/// The JSON report to `path` and the readable summary to stdout, or, when `path` is empty or "-", the
+/// report to stdout and the summary to stderr.
+void emit_report(const std::string& path, const nlohmann::json& report, const std::string& summary);
 
 /// Options every command that loads a world shares (the command-line form of eval::WorldSpec).
 struct WorldOptions {

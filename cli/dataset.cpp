@@ -161,13 +161,7 @@ void run_stats(const StatsArgs& a) {
     os << " " << top[i].name << " " << top[i].boxes << " (" << top[i].images << " images)"
        << (i + 1 < std::min<std::size_t>(10, top.size()) ? "," : "");
   os << "\n";
-  if (a.output.empty() || a.output == "-") {
-    std::cerr << os.str();
-    write_json("-", report);
-  } else {
-    write_json(a.output, report);
-    std::cout << os.str();
-  }
+  emit_report(a.output, report, os.str());
 }
 
 struct ConvertArgs {

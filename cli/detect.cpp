@@ -206,6 +206,10 @@ void register_detect_command(CLI::App& app) {
   cmd->add_option("--hog-hit-threshold", a->o.hog_hit_threshold, "HOG: SVM margin threshold")
       ->capture_default_str();
   cmd->add_option("--hog-scale", a->o.hog_scale, "HOG: pyramid scale step")->capture_default_str();
+  cmd->add_option("--hog-upscale", a->o.hog_upscale,
+                  "HOG: enlarge each image by this factor first (people under 128 px tall need 2)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--cascade", a->cascade,
                   "Haar: cascade file (default haarcascade_fullbody.xml of opencv-data)");
   cmd->add_option("--warmup", a->warmup, "Images left out of the latency median")

@@ -32,20 +32,11 @@ struct DetectEvalArgs {
   std::vector<std::string> area_ranges, classes;
   bool fix_zero_id = false, fix_stat0 = false;
   std::string gt_format = "auto", pred_format = "auto", images, names, pred_names, draw, sizes;
+  std::string txt_boxes = "xywh";
+  bool relative = false;
   int bootstrap = 0, error_images = 100, errors_per_image = 5;
   std::uint64_t bootstrap_seed = 1;
 };
-
-// The JSON report goes to -o (the readable summary then to stdout), or to stdout (the summary to stderr).
-void emit(const std::string& output, const json& report, const std::string& summary) {
-  if (output.empty() || output == "-") {
-    std::cerr << summary;
-    write_json("-", report);
-  } else {
-    write_json(output, report);
-    std::cout << summary;
-  }
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -336,11 +327,12 @@ void run_detect_eval(const DetectEvalArgs& a) {
   if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
   const bool voc = a.metric == "voc07" || a.metric == "voc";
   const auto t0 = std::chrono::steady_clock::now();
-  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes};
+  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes, a.txt_boxes, a.relative};
   datasets::LabelSet labels = datasets::load_label_set(gs);
   datasets::CocoGroundTruth& gt = labels.gt;
   datasets::LabelSource ps{
-      a.pred, a.pred_format, a.images, a.pred_names.empty() ? a.names : a.pred_names, voc, ""};
+      a.pred, a.pred_format, a.images,  a.pred_names.empty() ? a.names : a.pred_names, voc,
+      "",     a.txt_boxes,   a.relative};
   datasets::ResultsReport rep;
   std::vector<datasets::Detection> dets = datasets::load_predictions(ps, gt, rep);
   std::int64_t other_classes = 0;
@@ -417,7 +409,7 @@ void run_detect_eval(const DetectEvalArgs& a) {
     report["drawn"] = {{"folder", a.draw}, {"images", n}};
     os << " Drew " << n << " images into " << a.draw << "\n";
   }
-  emit(a.output, report, os.str());
+  emit_report(a.output, report, os.str());
 }
 
 }  // namespace
@@ -455,6 +447,13 @@ void register_detect_eval_command(CLI::App& app) {
       "without labels, --draw");
   cmd->add_option("--names", a->names,
                   "Class names: one per line, or a YOLO data.yaml (YOLO class ids index it)");
+  cmd->add_option("--txt-boxes", a->txt_boxes,
+                  "txt formats: the four numbers are xywh (left top width height), xyxy (left top right "
+                  "bottom) or cxcywh")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"xywh", "xyxy", "cxcywh"}));
+  cmd->add_flag("--relative", a->relative,
+                "txt formats: the numbers are relative to the image size (needs the sizes)");
   cmd->add_option("--sizes", a->sizes,
                   "YOLO: image size list ('stem width height' lines) instead of the images");
   cmd->add_option("--pred-names", a->pred_names, "Class names of YOLO predictions, if not those of --names");

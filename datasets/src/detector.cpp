@@ -25,6 +25,22 @@ void sort_by_confidence(std::vector<LabeledBox>& v) {
   });
 }
 
+// OpenCV's rectangles and scores as person boxes in the original image (`scale`: the image was enlarged).
+std::vector<LabeledBox> person_boxes(const std::vector<cv::Rect>& found, const std::vector<double>& scores,
+                                     cv::Size image, double scale) {
+  std::vector<LabeledBox> out;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const cv::Rect r = found[i] & cv::Rect(0, 0, image.width, image.height);
+    LabeledBox b;
+    b.label = "person";
+    b.box = Box{r.x / scale, r.y / scale, r.width / scale, r.height / scale};
+    b.confidence = i < scores.size() ? scores[i] : 0.0;
+    out.push_back(b);
+  }
+  sort_by_confidence(out);
+  return out;
+}
+
 class HogDetector final : public Detector {
  public:
   explicit HogDetector(const DetectorOptions& o) : o_(o) {
@@ -33,20 +49,12 @@ class HogDetector final : public Detector {
   std::vector<LabeledBox> detect(const cv::Mat& bgr) override {
     std::vector<cv::Rect> found;
     std::vector<double> weights;
-    hog_.detectMultiScale(bgr, found, weights, o_.hog_hit_threshold, cv::Size(8, 8), cv::Size(), o_.hog_scale,
+    cv::Mat img = bgr;
+    const double up = o_.hog_upscale;
+    if (up != 1.0) cv::resize(bgr, img, cv::Size(), up, up, cv::INTER_LINEAR);
+    hog_.detectMultiScale(img, found, weights, o_.hog_hit_threshold, cv::Size(8, 8), cv::Size(), o_.hog_scale,
                           o_.hog_group_threshold);
-    std::vector<LabeledBox> out;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      const cv::Rect r = found[i] & cv::Rect(0, 0, bgr.cols, bgr.rows);
-      LabeledBox b;
-      b.label = "person";
-      b.box = Box{static_cast<double>(r.x), static_cast<double>(r.y), static_cast<double>(r.width),
-                  static_cast<double>(r.height)};
-      b.confidence = i < weights.size() ? weights[i] : 0.0;
-      out.push_back(b);
-    }
-    sort_by_confidence(out);
-    return out;
+    return person_boxes(found, weights, img.size(), up);
   }
   std::string name() const override { return "hog"; }
   std::string score_meaning() const override {
@@ -84,17 +92,7 @@ class HaarDetector final : public Detector {
     std::vector<double> weights;
     cascade_.detectMultiScale(gray, found, levels, weights, o_.haar_scale, o_.haar_min_neighbors, 0,
                               cv::Size(), cv::Size(), true);
-    std::vector<LabeledBox> out;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      LabeledBox b;
-      b.label = "person";
-      b.box = Box{static_cast<double>(found[i].x), static_cast<double>(found[i].y),
-                  static_cast<double>(found[i].width), static_cast<double>(found[i].height)};
-      b.confidence = i < weights.size() ? weights[i] : 0.0;
-      out.push_back(b);
-    }
-    sort_by_confidence(out);
-    return out;
+    return person_boxes(found, weights, gray.size(), 1.0);
   }
   std::string name() const override { return "haar-fullbody"; }
   std::string score_meaning() const override {

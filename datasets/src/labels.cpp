@@ -96,6 +96,24 @@ bool numeric_label(const std::string& s, std::int64_t& out) {
   return true;
 }
 
+// The txt variants to left top width height in pixels.
+void to_pixel_xywh(std::vector<LabeledBox>& boxes, const LabelSource& src,
+                   const std::function<std::optional<std::pair<int, int>>(const std::string&)>& size_of) {
+  if (src.txt_boxes != "xywh" && src.txt_boxes != "xyxy" && src.txt_boxes != "cxcywh")
+    throw UsageError("--txt-boxes", "'" + src.txt_boxes + "': expected xywh, xyxy or cxcywh");
+  for (LabeledBox& b : boxes) {
+    Box& x = b.box;
+    if (src.relative) {
+      const auto size = size_of(b.image);
+      if (!size) throw InputError(src.path + "/" + b.image + ".txt", "relative boxes need the image size: give --images");
+      x = Box{x.x * size->first, x.y * size->second, x.w * size->first, x.h * size->second};
+    }
+    if (src.txt_boxes == "xyxy") x = Box{x.x, x.y, x.w - x.x, x.h - x.y};
+    if (src.txt_boxes == "cxcywh") x = Box{x.x - x.w / 2, x.y - x.h / 2, x.w, x.h};
+    if (x.w < 0 || x.h < 0) throw InputError(src.path + "/" + b.image + ".txt", "a box with x2 < x1 or y2 < y1");
+  }
+}
+
 std::string temp_sibling(const std::string& out) {
   return out + ".tmp-" + std::to_string(::getpid());
 }
@@ -228,6 +246,12 @@ LabelSet load_label_set(const LabelSource& src) {
   } else {
     boxes = load_txt_boxes(src.path, false);
     stems = label_stems(src.path, ".txt");
+    if (src.txt_boxes != "xywh" || src.relative)
+      to_pixel_xywh(boxes, src, [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
+        const auto im = images.find(stem);
+        if (im == images.end()) return std::nullopt;
+        return image_size(im->second);
+      });
   }
   const std::set<std::string> labelled(stems.begin(), stems.end());
   std::set<std::string> all = labelled;
@@ -312,6 +336,14 @@ std::vector<Detection> load_predictions(const LabelSource& src, const CocoGround
   std::vector<LabeledBox> boxes;
   if (format == "txt") {
     boxes = load_txt_boxes(src.path, true);
+    if (src.txt_boxes != "xywh" || src.relative)
+      to_pixel_xywh(boxes, src, [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
+        const auto im = image_of.find(stem);
+        if (im == image_of.end()) return std::nullopt;
+        const auto s = gt.image_sizes.find(im->second);
+        if (s == gt.image_sizes.end()) return std::nullopt;
+        return s->second;
+      });
   } else {
     const std::string names_file = find_names_file(src);
     const std::vector<std::string> names =

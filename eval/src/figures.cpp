@@ -309,14 +309,16 @@ std::vector<nlohmann::json> mission_figure(const nlohmann::json& r, const std::s
 std::vector<nlohmann::json> detection_figure(const nlohmann::json& r, const std::string& stem,
                                              const std::string& where) {
   need_kind(r, "detect_eval", where, "detection");
-  need(r.contains("pr_curves") && r.contains("recall_thresholds"), where,
+  // Schema 2 keeps the COCO results in a "coco" block; schema 1 had them at the top.
+  const nlohmann::json& c = r.contains("coco") ? r["coco"] : r;
+  need(c.contains("pr_curves") && c.contains("recall_thresholds"), where,
        "no precision-recall curves in this report: they come with `sarbench detect-eval --metric coco`");
   return {{{"figure", "detection"},
            {"name", stem + "_detection"},
-           {"recall_thresholds", r["recall_thresholds"]},
-           {"pr_curves", r["pr_curves"]},
-           {"per_class", r["per_class"]},
-           {"stats", r["stats"]}}};
+           {"recall_thresholds", c["recall_thresholds"]},
+           {"pr_curves", c["pr_curves"]},
+           {"per_class", c["per_class"]},
+           {"stats", c["stats"]}}};
 }
 
 }  // namespace

@@ -157,6 +157,23 @@ TEST(Predictions, BadInputsNameTheFileAndLine) {
   EXPECT_THROW(load_predictions({p.file("nan.json"), "coco", "", "", false, ""}, l.gt, rep), InputError);
 }
 
+TEST(Predictions, TxtXyxyAndRelativeVariants) {
+  VocSet s;
+  const LabelSet l = load_label_set({s.labels, "auto", s.images, "", false, ""});
+  test::TempDir p;
+  write(p.file("a.txt"), "person 0.9 0.05 0.2 0.25 0.9\n");  // image a is 200 x 100
+  LabelSource src{p.path(), "txt", "", "", false, ""};
+  src.txt_boxes = "xyxy";
+  src.relative = true;
+  ResultsReport rep;
+  const auto dets = load_predictions(src, l.gt, rep);
+  ASSERT_EQ(dets.size(), 1U);
+  EXPECT_NEAR(dets[0].bbox.x, 10, 1e-12);
+  EXPECT_NEAR(dets[0].bbox.y, 20, 1e-12);
+  EXPECT_NEAR(dets[0].bbox.w, 40, 1e-12);
+  EXPECT_NEAR(dets[0].bbox.h, 70, 1e-12);
+}
+
 TEST(RestrictClasses, KeepsOnlyTheNamedOnes) {
   VocSet s;
   LabelSet l = load_label_set({s.labels, "auto", s.images, "", false, ""});

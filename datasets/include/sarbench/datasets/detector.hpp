@@ -26,6 +26,7 @@ struct DetectorOptions {
   std::vector<std::string> class_names;  ///< ONNX class names by index; else the index is the label
   // HOG (cv::HOGDescriptor::detectMultiScale) and Haar (cv::CascadeClassifier::detectMultiScale).
   double hog_hit_threshold = 0.0, hog_scale = 1.05;
+  double hog_upscale = 1.0;  ///< HOG: enlarge the image first (its 64 x 128 window misses smaller people)
   int hog_group_threshold = 2;
   double haar_scale = 1.1;
   int haar_min_neighbors = 3;

@@ -35,6 +35,10 @@ struct LabelSource {
   /// YOLO: a size list, lines `stem width height`, for images that are not at hand; default
   /// image_sizes.txt in the labels folder (what write_label_set writes) if it is there.
   std::string sizes;
+  /// txt: the four numbers are left top width height (xywh), left top right bottom (xyxy) or centre and
+  /// size (cxcywh); `relative` divides them by the image size (then the sizes must be known).
+  std::string txt_boxes = "xywh";
+  bool relative = false;
 };
 
 /// Reads a size list (`stem width height` per line; '#' comments). Throws InputError naming the line.
