@@ -57,6 +57,6 @@ add_dependencies(eval_tests sarbench)
 sarbench_test(datasets_tests
   SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp datasets/labels_test.cpp
           datasets/metrics_test.cpp datasets/tools_test.cpp datasets/detector_test.cpp
-  LIBS sarbench::datasets opencv_imgcodecs nlohmann_json::nlohmann_json)
+  LIBS sarbench::datasets opencv_imgcodecs nlohmann_json::nlohmann_json TBB::tbb)
 
 add_subdirectory(cli)

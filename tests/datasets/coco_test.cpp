@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include <tbb/global_control.h>
+
 #include "sarbench/core/error.hpp"
 #include "tests/test_support.hpp"
 
@@ -83,6 +85,58 @@ TEST(CocoEval, EmptyResultsGiveZeroAndMissingCategoriesAreExcluded) {
   const CocoEvalResult r = evaluate_coco(gt, {}, CocoEvalOptions{});
   EXPECT_DOUBLE_EQ(r.stats[0], 0.0);
   EXPECT_DOUBLE_EQ(r.per_category_ap[1], -1.0);
+}
+
+TEST(CocoEval, TwoIdenticalDetectionsOfOneGroundTruth) {
+  // The first (file order on equal scores, stable sort) is the TP, the second an FP: precision 1 at
+  // recall 1 is reached first, so the envelope keeps AP at 1.
+  const CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
+  const CocoEvalResult r =
+      evaluate_coco(gt, {det(1, {0, 0, 10, 10}, 0.9), det(2, {0, 0, 10, 10}, 0.9)}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.stats[1], 1.0);
+  EXPECT_DOUBLE_EQ(r.stats[8], 1.0);
+}
+
+TEST(CocoEval, CategoryWithGroundTruthAndNoDetectionCountsAsZero) {
+  CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}, {2, 1, 2, {50, 50, 10, 10}, 100, false}});
+  gt.category_ids = {1, 2};
+  const CocoEvalResult r = evaluate_coco(gt, {det(1, {0, 0, 10, 10}, 0.9)}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.per_category_ap[1], 0.0);
+  EXPECT_DOUBLE_EQ(r.stats[1], 0.5);  // the mean over both categories
+}
+
+TEST(CocoEval, DetectionsOfACategoryWithoutGroundTruthAreExcluded) {
+  CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
+  gt.category_ids = {1, 2};
+  Detection other = det(2, {50, 50, 10, 10}, 0.99);
+  other.category_id = 2;
+  const CocoEvalResult r = evaluate_coco(gt, {det(1, {0, 0, 10, 10}, 0.9), other}, CocoEvalOptions{});
+  EXPECT_DOUBLE_EQ(r.per_category_ap[1], -1.0);
+  EXPECT_DOUBLE_EQ(r.stats[1], 1.0);
+}
+
+TEST(CocoEval, ResultDoesNotDependOnTheThreadCount) {
+  // Categories are evaluated in parallel into their own slots: one thread and many give the same bits.
+  CocoGroundTruth gt;
+  std::vector<Detection> dets;
+  for (std::int64_t c = 1; c <= 8; ++c) {
+    gt.category_ids.push_back(c);
+    gt.category_names[c] = "c" + std::to_string(c);
+  }
+  for (std::int64_t i = 1; i <= 20; ++i) {
+    gt.image_ids.push_back(i);
+    for (std::int64_t c = 1; c <= 8; ++c) {
+      const double x = static_cast<double>((i * 7 + c * 13) % 50);
+      gt.annotations.push_back({i * 10 + c, i, c, {x, x, 20, 20}, 400, false});
+      dets.push_back({static_cast<std::int64_t>(dets.size()) + 1, i, c, {x + static_cast<double>(c % 5), x, 20, 20},
+                      0.1 * static_cast<double>((i + c) % 10), 400});
+    }
+  }
+  const CocoEvalResult many = evaluate_coco(gt, dets, CocoEvalOptions{});
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const CocoEvalResult single = evaluate_coco(gt, dets, CocoEvalOptions{});
+  EXPECT_EQ(many.precision, single.precision);
+  EXPECT_EQ(many.stats, single.stats);
 }
 
 TEST(CocoBootstrap, SeededIntervalsAroundThePointEstimate) {
