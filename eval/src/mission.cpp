@@ -1,5 +1,8 @@
 #include "sarbench/eval/mission.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
@@ -129,19 +132,28 @@ struct RayHit {
   Index3 voxel;
 };
 
-// The true world's distance to the nearest occupied voxel centre, as a flat array (the ray tracer reads it
-// about a million times per simulated second).
+// The true world's distance to the nearest occupied voxel centre, as flat arrays: exact (float) for the
+// clearance metrics, and one byte per voxel in eighths of a voxel, rounded down, for the ray tracer, which
+// reads it about a million times per simulated second (a shorter distance is always safe for sphere
+// tracing, and the byte array of a forest world stays in cache).
 class Clearance {
  public:
-  explicit Clearance(const maps::VoxelGrid& truth) : g_(truth.geometry()) {
-    const maps::DistanceField f(g_, truth.occupied_bits(), Index3::Zero(), g_.size - Index3::Ones(), 2.0);
+  explicit Clearance(const maps::VoxelGrid& truth, double cap_m = 2.0) : g_(truth.geometry()) {
+    const maps::DistanceField f(g_, truth.occupied_bits(), Index3::Zero(), g_.size - Index3::Ones(), cap_m);
     d_.resize(static_cast<std::size_t>(g_.num_voxels()));
+    q_.resize(d_.size());
+    unit_ = g_.resolution / 8.0;
     for (int z = 0; z < g_.size.z(); ++z)
       for (int y = 0; y < g_.size.y(); ++y)
-        for (int x = 0; x < g_.size.x(); ++x)
-          d_[index(Index3(x, y, z))] = static_cast<float>(f.at(Index3(x, y, z)));
+        for (int x = 0; x < g_.size.x(); ++x) {
+          const std::size_t k = index(Index3(x, y, z));
+          d_[k] = static_cast<float>(f.at(Index3(x, y, z)));
+          q_[k] = static_cast<std::uint8_t>(std::clamp(std::floor(d_[k] / unit_), 0.0, 255.0));
+        }
   }
   double at(const Index3& i) const { return d_[index(i)]; }
+  /// A lower bound of at(i), at most an eighth of a voxel below it.
+  double lower_bound(const Index3& i) const { return q_[index(i)] * unit_; }
   double at_point(const Vec3& p) const {
     const Index3 i = g_.index_of(p);
     return g_.in_bounds(i) ? at(i) : 0.0;
@@ -152,38 +164,60 @@ class Clearance {
     return (static_cast<std::size_t>(i.z()) * g_.size.y() + i.y()) * g_.size.x() + i.x();
   }
   maps::GridGeometry g_;
+  double unit_ = 1.0;
   std::vector<float> d_;
+  std::vector<std::uint8_t> q_;
 };
 
 // The first occupied voxel of the TRUE world along p + t dir, t <= max_range: sphere tracing on the true
-// world's distance field (a step never passes an occupied voxel: every point within field - sqrt(3) res
-// of the voxel centre is outside every occupied cube), and single voxel steps near obstacles.
+// world's distance field where it is far from obstacles (a step never passes an occupied voxel: every
+// point within field - sqrt(3) res of the voxel centre is outside every occupied cube), and an incremental
+// voxel walk (Amanatides & Woo 1987) near them, back to sphere steps once the walk is clear again.
 std::optional<RayHit> trace_ray(const maps::VoxelGrid& truth, const Clearance& field, const Vec3& p,
                                 const Vec3& dir, double max_range) {
   const maps::GridGeometry& g = truth.geometry();
   const maps::BitGrid& occ = truth.occupied_bits();
   const double res = g.resolution, inv = 1.0 / res, diag = std::sqrt(3.0) * res;
   const Vec3 o = (p - g.origin) * inv, d = dir * inv;  // in voxel units
+  const Index3& size = g.size;
   double t = 0.0;
   while (t <= max_range) {
     const Vec3 q = o + d * t;
-    const Index3 i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-                   static_cast<int>(std::floor(q.z())));
+    Index3 i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+             static_cast<int>(std::floor(q.z())));
     if (!g.in_bounds(i)) return std::nullopt;
     if (occ.get(i)) return RayHit{t, i};
-    const double safe = field.at(i) - diag;
+    const double safe = field.lower_bound(i) - diag;
     if (safe > res) {
       t += safe;
       continue;
     }
-    double exit = std::numeric_limits<double>::infinity();  // leave voxel i along the ray
+    // The voxel walk from q: t_max[k] is the t at which the ray leaves voxel i through a face normal to k.
+    std::array<int, 3> step{};
+    std::array<double, 3> t_max{}, t_delta{};
     for (int k = 0; k < 3; ++k) {
-      if (d[k] > 1e-12)
-        exit = std::min(exit, (i[k] + 1 - q[k]) / d[k]);
-      else if (d[k] < -1e-12)
-        exit = std::min(exit, (i[k] - q[k]) / d[k]);
+      if (d[k] > 1e-12) {
+        step[k] = 1;
+        t_delta[k] = 1.0 / d[k];
+        t_max[k] = t + (i[k] + 1 - q[k]) / d[k];
+      } else if (d[k] < -1e-12) {
+        step[k] = -1;
+        t_delta[k] = -1.0 / d[k];
+        t_max[k] = t + (i[k] - q[k]) / d[k];
+      } else {
+        t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+      }
     }
-    t += exit + 1e-9;
+    for (;;) {
+      const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+      t = t_max[k];
+      if (t > max_range) return std::nullopt;
+      i[k] += step[k];
+      if (i[k] < 0 || i[k] >= size[k]) return std::nullopt;
+      t_max[k] += t_delta[k];
+      if (occ.get(i)) return RayHit{t, i};
+      if (field.lower_bound(i) - diag > 2 * res) break;  // clear of obstacles again: sphere steps
+    }
   }
   return std::nullopt;
 }
@@ -219,25 +253,41 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
   }
   const DepthCamera cam(s);
   const double R = s.max_range_m, res = g.resolution;
-  std::vector<double> depth(static_cast<std::size_t>(cam.width) * cam.height);
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  std::vector<double> depth(pixels), noise(pixels, 0.0);
+  std::vector<std::optional<RayHit>> hits(pixels);
+  if (s.range_noise_m > 0)  // drawn in pixel order, before the rays, whatever the threads
+    for (double& n : noise) n = s.range_noise_m * rng.normal();
+  const auto ray = [&](int u, int v) {
+    return (forward + left * ((cam.cx - u) / cam.f) + up * ((v - cam.cy) / cam.f)).normalized();
+  };
+  // The rays are independent: rows in parallel, each pixel written by one task, so the image does not
+  // depend on the thread count. The map is then updated in pixel order, as one thread would.
+  tbb::parallel_for(tbb::blocked_range<int>(0, cam.height), [&](const tbb::blocked_range<int>& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v)
+      for (int u = 0; u < cam.width; ++u) {
+        const std::size_t k = static_cast<std::size_t>(v) * cam.width + u;
+        hits[k] = trace_ray(truth, field, p, ray(u, v), R);
+      }
+  });
   Vec3 lo = p, hi = p;
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
-      const Vec3 dir = (forward + left * ((cam.cx - u) / cam.f) + up * ((v - cam.cy) / cam.f)).normalized();
-      const std::optional<RayHit> hit = trace_ray(truth, field, p, dir, R);
-      const double noise = s.range_noise_m > 0 ? s.range_noise_m * rng.normal() : 0.0;
-      double& d = depth[static_cast<std::size_t>(v) * cam.width + u];
+      const std::size_t k = static_cast<std::size_t>(v) * cam.width + u;
+      const std::optional<RayHit>& hit = hits[k];
+      double& d = depth[k];
       d = R + res;  // nothing within range: free up to the range
       if (hit) {
-        d = hit->t + noise;
+        d = hit->t + noise[k];
         if (hit->t >= s.min_range_m) {
-          const Index3 i = noise == 0.0 ? hit->voxel : g.index_of(p + dir * (hit->t + 0.5 * res + noise));
+          const Index3 i =
+              noise[k] == 0.0 ? hit->voxel : g.index_of(p + ray(u, v) * (hit->t + 0.5 * res + noise[k]));
           if (g.in_bounds(i)) map.mark(i, true);
         }
       }
       if ((u == 0 || u == cam.width - 1 || u == cam.width / 2) &&
           (v == 0 || v == cam.height - 1 || v == cam.height / 2)) {
-        const Vec3 far = p + dir * R;
+        const Vec3 far = p + ray(u, v) * R;
         lo = lo.cwiseMin(far);
         hi = hi.cwiseMax(far);
       }
@@ -245,7 +295,15 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
   const Index3 a = g.index_of(lo - Vec3::Constant(res)).cwiseMax(Index3::Zero());
   const Index3 b = g.index_of(hi + Vec3::Constant(res)).cwiseMin(g.size - Index3::Ones());
   const double r2max = R * R, r2min = s.min_range_m * s.min_range_m;
-  for (int z = a.z(); z <= b.z(); ++z)
+  // What the frustum says of each voxel, decided slice by slice in parallel (each voxel reads only its own
+  // state, which no other voxel's decision changes), then applied in z, y, x order as one thread would.
+  struct Mark {
+    Index3 i;
+    bool occupied;
+  };
+  std::vector<std::vector<Mark>> slices(static_cast<std::size_t>(std::max(0, b.z() - a.z() + 1)));
+  tbb::parallel_for(a.z(), b.z() + 1, [&](int z) {
+    std::vector<Mark>& out = slices[static_cast<std::size_t>(z - a.z())];
     for (int y = a.y(); y <= b.y(); ++y)
       for (int x = a.x(); x <= b.x(); ++x) {
         const Index3 i(x, y, z);
@@ -256,16 +314,25 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
         if (xc <= 1e-9) continue;
         const double r2 = d.squaredNorm();
         if (r2 > r2max || r2 < r2min) continue;
-        const long u = std::lround(cam.cx - cam.f * d.dot(left) / xc),
-                   v = std::lround(cam.cy + cam.f * d.z() / xc);
+        const double uf = cam.cx - cam.f * d.dot(left) / xc, vf = cam.cy + cam.f * d.z() / xc;
+        if (!(uf > -0.5 && vf > -0.5 && uf < cam.width - 0.5 && vf < cam.height - 0.5)) continue;
+        const long u = std::lround(uf), v = std::lround(vf);
         if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
         const double dp = depth[static_cast<std::size_t>(v) * cam.width + u];
         if (occupied) {  // the surface its pixel measured (fills the gaps between rays)
-          if (std::abs(std::sqrt(r2) - dp) <= res) map.mark(i, true);
+          if (std::abs(std::sqrt(r2) - dp) <= res) out.push_back({i, true});
         } else if (dp - 0.5 * res > 0 && r2 < (dp - 0.5 * res) * (dp - 0.5 * res)) {
-          map.mark_free(i);
+          out.push_back({i, false});
         }
       }
+  });
+  for (const auto& slice : slices)
+    for (const Mark& m : slice) {
+      if (m.occupied)
+        map.mark(m.i, true);
+      else
+        map.mark_free(m.i);
+    }
 }
 
 struct Brake {  // a straight stop at constant deceleration from (p0, v0) at t0

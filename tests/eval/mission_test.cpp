@@ -5,6 +5,8 @@
 
 #include <set>
 
+#include <tbb/global_control.h>
+
 #include "sarbench/core/error.hpp"
 #include "sarbench/planners/registry.hpp"
 
@@ -45,6 +47,22 @@ TEST(Mission, SameSeedSameTraceByteForByte) {
   for (auto* m : {&ma, &mb}) m->erase("wall_planning_seconds"), m->erase("simulation_wall_seconds");
   EXPECT_EQ(a.trace.dump(), b.trace.dump());
   EXPECT_EQ(ma.dump(), mb.dump());
+}
+
+TEST(Mission, TheDepthImageDoesNotDependOnTheThreadCount) {
+  // The rays of a frame are traced in parallel (oneTBB); one thread gives the same flight bit for bit.
+  const auto w = world(7.0);
+  MissionOptions o;
+  o.trace = true;
+  o.sensor.ray_step_deg = 1.0;
+  const MissionResult many = fly(w, "astar", o);
+  MissionResult one;
+  {
+    tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = fly(w, "astar", o);
+  }
+  EXPECT_EQ(many.trace.dump(), one.trace.dump());
+  EXPECT_EQ(many.metrics["distance_m"], one.metrics["distance_m"]);
 }
 
 TEST(Mission, AWallHidesWhatIsBehindIt) {
