@@ -387,7 +387,7 @@ void run_detect_eval(const DetectEvalArgs& a) {
         {"classes_evaluated", a.classes.empty() ? json("all") : json(a.classes)}}},
       {"predictions",
        {{"source", a.pred},
-        {"format", a.pred_format},
+        {"format", datasets::resolve_prediction_format(ps)},
         {"read", rep.read},
         {"evaluated", dets.size() - static_cast<std::size_t>(rep.unknown_category)},
         {"other_classes_left_out", other_classes},

@@ -105,12 +105,15 @@ void to_pixel_xywh(std::vector<LabeledBox>& boxes, const LabelSource& src,
     Box& x = b.box;
     if (src.relative) {
       const auto size = size_of(b.image);
-      if (!size) throw InputError(src.path + "/" + b.image + ".txt", "relative boxes need the image size: give --images");
+      if (!size)
+        throw InputError(src.path + "/" + b.image + ".txt",
+                         "relative boxes need the image size: give --images");
       x = Box{x.x * size->first, x.y * size->second, x.w * size->first, x.h * size->second};
     }
     if (src.txt_boxes == "xyxy") x = Box{x.x, x.y, x.w - x.x, x.h - x.y};
     if (src.txt_boxes == "cxcywh") x = Box{x.x - x.w / 2, x.y - x.h / 2, x.w, x.h};
-    if (x.w < 0 || x.h < 0) throw InputError(src.path + "/" + b.image + ".txt", "a box with x2 < x1 or y2 < y1");
+    if (x.w < 0 || x.h < 0)
+      throw InputError(src.path + "/" + b.image + ".txt", "a box with x2 < x1 or y2 < y1");
   }
 }
 
@@ -199,6 +202,11 @@ std::string resolve_label_format(const LabelSource& src) {
   if (has_voc_xml(src.path)) return "voc-xml";
   if (!find_names_file(src).empty()) return "yolo";
   return "txt";
+}
+
+std::string resolve_prediction_format(const LabelSource& src) {
+  if (src.format != "auto") return src.format;
+  return fs::is_regular_file(src.path) && fs::path(src.path).extension() == ".json" ? "coco" : "txt";
 }
 
 std::string image_stem(const CocoGroundTruth& gt, std::int64_t image_id) {
@@ -322,10 +330,8 @@ LabelSet load_label_set(const LabelSource& src) {
 
 std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt,
                                         ResultsReport& report) {
-  std::string format = src.format;
   if (!fs::exists(src.path)) throw InputError(src.path, "cannot open: no such file or folder");
-  if (format == "auto")
-    format = fs::is_regular_file(src.path) && fs::path(src.path).extension() == ".json" ? "coco" : "txt";
+  const std::string format = resolve_prediction_format(src);
   if (std::find(prediction_formats().begin(), prediction_formats().end(), format) ==
       prediction_formats().end())
     throw InputError(format, "unknown prediction format; expected one of coco, txt, yolo, ultralytics");

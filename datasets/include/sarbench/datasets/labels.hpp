@@ -46,6 +46,8 @@ std::map<std::string, std::pair<int, int>> load_size_list(const std::string& pat
 
 /// Ground-truth formats: coco, voc-xml, yolo, txt ("auto" picks by extension and folder contents).
 const std::vector<std::string>& label_formats();
+/// The prediction format "auto" stands for: coco for a .json file, else txt.
+std::string resolve_prediction_format(const LabelSource& src);
 /// Prediction formats: coco (results json), txt (`class confidence left top width height`), yolo
 /// (`class_id confidence cx cy w h`), ultralytics (`class_id cx cy w h confidence`).
 const std::vector<std::string>& prediction_formats();
