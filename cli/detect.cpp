@@ -54,20 +54,10 @@ void run_detect(DetectArgs a) {
   if (!a.gt.empty()) {
     set = datasets::load_label_set({a.gt, a.gt_format, a.images, a.names, false, ""}).gt;
   } else {
-    if (!fs::is_directory(a.images)) throw InputError(a.images, "expected a folder of images");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(a.images)) {
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp"))
-        files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
     std::int64_t id = 0;
-    for (const auto& f : files) {
+    for (const std::string& f : datasets::list_images(a.images)) {
       set.image_ids.push_back(++id);
-      set.image_files[id] = f.filename().string();
+      set.image_files[id] = fs::path(f).filename().string();
     }
   }
   if (set.image_ids.empty()) throw InputError(a.images, "no images (.jpg, .jpeg, .png, .bmp)");
@@ -81,13 +71,10 @@ void run_detect(DetectArgs a) {
   std::int64_t n = 0;
   for (const std::int64_t id : set.image_ids) {
     const std::string name = set.image_files.count(id) ? set.image_files.at(id) : std::to_string(id);
-    fs::path file = fs::path(a.images) / fs::path(name).filename();
-    if (!fs::exists(file)) file = datasets::find_image(a.images, datasets::image_stem(set, id));
+    const std::string file = datasets::image_file(set, id, a.images);
     const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
-    if (img.empty())
-      throw InputError(file.string().empty() ? a.images + "/" + name : file.string(),
-                       "cannot read the image");
+    const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
+    if (img.empty()) throw InputError(file.empty() ? a.images + "/" + name : file, "cannot read the image");
     set.image_sizes[id] = {img.cols, img.rows};
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<datasets::LabeledBox> boxes = detector->detect(img);

@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
-#include <set>
 #include <sstream>
 
 #include "common.hpp"
@@ -16,6 +15,7 @@
 #include "sarbench/datasets/draw.hpp"
 #include "sarbench/datasets/labels.hpp"
 #include "sarbench/datasets/metrics.hpp"
+#include "sarbench/datasets/tools.hpp"
 #include "sarbench/datasets/voc.hpp"
 #include "sarbench/eval/provenance.hpp"
 
@@ -364,12 +364,7 @@ void run_detect_eval(const DetectEvalArgs& a) {
       datasets::evaluate_at_threshold(gt, dets, a.conf, a.iou, a.errors_per_image);
   json at = threshold_json(gt, thr, a.error_images, os);
   const double thr_s = seconds_since(t2);
-  std::int64_t without_objects = 0;
-  {
-    std::set<std::int64_t> with;
-    for (const auto& g : gt.annotations) with.insert(g.image_id);
-    without_objects = static_cast<std::int64_t>(gt.image_ids.size() - with.size());
-  }
+  const std::int64_t without_objects = datasets::dataset_stats(gt).images_without_objects;
   json report = {
       {"schema_version", 2},
       {"kind", "detect_eval"},

@@ -11,40 +11,15 @@
 
 #include <tbb/parallel_for.h>
 
+#include "numeric.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
 
 namespace sarbench::datasets {
 namespace {
 
-// pycocotools' stable argsort of -score (np.argsort(-s, kind='mergesort')).
-template <class T, class Key>
-std::vector<std::size_t> stable_order(const std::vector<T>& v, Key key) {
-  std::vector<std::size_t> idx(v.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(),
-                   [&](std::size_t a, std::size_t b) { return key(v[a]) < key(v[b]); });
-  return idx;
-}
-
-// maskApi.c bbIou: continuous coordinates, no +1; a crowd ground truth's union is the detection's area.
-double iou(const Box& d, const Box& g, bool crowd) {
-  const double w = std::fmin(d.w + d.x, g.w + g.x) - std::fmax(d.x, g.x);
-  if (w <= 0) return 0;
-  const double h = std::fmin(d.h + d.y, g.h + g.y) - std::fmax(d.y, g.y);
-  if (h <= 0) return 0;
-  const double i = w * h, da = d.w * d.h, ga = g.w * g.h;
-  return i / (crowd ? da : da + ga - i);
-}
-
-// numpy.linspace(start, stop, num) as numpy computes it: i * step + start, the last value set to stop.
-std::vector<double> linspace(double start, double stop, int num) {
-  std::vector<double> y(static_cast<std::size_t>(num));
-  const double step = (stop - start) / (num - 1);
-  for (int i = 0; i < num; ++i) y[i] = static_cast<double>(i) * step + start;
-  y.back() = stop;
-  return y;
-}
+using detail::coco_iou;
+using detail::linspace;
 
 }  // namespace
 
@@ -141,7 +116,7 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
       for (std::size_t dd = 0; dd < D; ++dd)
         for (std::size_t gg = 0; gg < G; ++gg) {
           const GtAnnotation& g = gt.annotations[g_idx[g0 + gg]];
-          ious[dd * G + gg] = iou(dets[d_sorted[dd]].bbox, g.bbox, g.iscrowd);
+          ious[dd * G + gg] = coco_iou(dets[d_sorted[dd]].bbox, g.bbox, g.iscrowd);
         }
       img_flags.assign(static_cast<std::size_t>(A) * T * D, 0);
       for (int a = 0; a < A; ++a) {

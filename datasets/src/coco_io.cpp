@@ -39,15 +39,19 @@ bool has(dom::object o, const char* key) {
   return !o.at_key(key).error();
 }
 
-double number(dom::object o, const char* key, const std::string& where) {
+// The field readers take the entry's location as a callable, so that the string naming it is built only
+// when something is wrong (a results file has half a million entries).
+template <class Where>
+double number(dom::object o, const char* key, const Where& where) {
   double v = 0;
   if (o.at_key(key).get_double().get(v))
-    throw InputError(where, std::string("missing or non-numeric '") + key + "'");
-  if (!std::isfinite(v)) throw InputError(where, std::string("'") + key + "' is not finite");
+    throw InputError(where(), std::string("missing or non-numeric '") + key + "'");
+  if (!std::isfinite(v)) throw InputError(where(), std::string("'") + key + "' is not finite");
   return v;
 }
 
-std::int64_t integer_id(dom::object o, const char* key, const std::string& where) {
+template <class Where>
+std::int64_t integer_id(dom::object o, const char* key, const Where& where) {
   return static_cast<std::int64_t>(number(o, key, where));
 }
 
@@ -57,20 +61,26 @@ std::string_view text(dom::object o, const char* key) {
   return s;
 }
 
-Box box(dom::object o, const std::string& where) {
+template <class Where>
+Box box(dom::object o, const Where& where) {
   dom::array a;
   if (o.at_key("bbox").get_array().get(a) || a.size() != 4)
-    throw InputError(where, "expected 'bbox': [x, y, w, h]");
+    throw InputError(where(), "expected 'bbox': [x, y, w, h]");
   Box b;
   double* f[4] = {&b.x, &b.y, &b.w, &b.h};
   int k = 0;
   for (dom::element v : a) {
-    if (v.get_double().get(*f[k])) throw InputError(where, "bbox values must be numbers");
-    if (!std::isfinite(*f[k])) throw InputError(where, "bbox values must be finite");
+    if (v.get_double().get(*f[k])) throw InputError(where(), "bbox values must be numbers");
+    if (!std::isfinite(*f[k])) throw InputError(where(), "bbox values must be finite");
     ++k;
   }
-  if (b.w < 0 || b.h < 0) throw InputError(where, "negative box size");
+  if (b.w < 0 || b.h < 0) throw InputError(where(), "negative box size");
   return b;
+}
+
+// The location of entry `i` of list `list` in `path`, e.g. "gt.json: images[3]".
+auto entry(const std::string& path, const char* list, std::size_t i) {
+  return [&path, list, i] { return path + ": " + list + "[" + std::to_string(i) + "]"; };
 }
 
 dom::array array_at(dom::object o, const char* key, const std::string& path) {
@@ -102,10 +112,10 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
   std::unordered_set<std::int64_t> ids;
   std::size_t i = 0;
   for (dom::element e : array_at(root, "images", path)) {
-    const std::string where = path + ": images[" + std::to_string(i++) + "]";
-    const dom::object im = object_of(e, where);
+    const auto where = entry(path, "images", i++);
+    const dom::object im = object_of(e, where());
     const std::int64_t id = integer_id(im, "id", where);
-    if (!ids.insert(id).second) throw InputError(where, "duplicate image id " + std::to_string(id));
+    if (!ids.insert(id).second) throw InputError(where(), "duplicate image id " + std::to_string(id));
     gt.image_ids.push_back(id);
     if (const auto f = text(im, "file_name"); !f.empty()) gt.image_files[id] = std::string(f);
     if (has(im, "width") && has(im, "height"))
@@ -114,10 +124,10 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
   }
   i = 0;
   for (dom::element e : array_at(root, "categories", path)) {
-    const std::string where = path + ": categories[" + std::to_string(i++) + "]";
-    const dom::object c = object_of(e, where);
+    const auto where = entry(path, "categories", i++);
+    const dom::object c = object_of(e, where());
     const std::int64_t id = integer_id(c, "id", where);
-    if (gt.category_names.count(id)) throw InputError(where, "duplicate category id " + std::to_string(id));
+    if (gt.category_names.count(id)) throw InputError(where(), "duplicate category id " + std::to_string(id));
     const auto name = text(c, "name");
     gt.category_names[id] = name.empty() ? std::to_string(id) : std::string(name);
     gt.category_ids.push_back(id);
@@ -127,16 +137,16 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
   std::unordered_set<std::int64_t> ann_ids;
   i = 0;
   for (dom::element e : array_at(root, "annotations", path)) {
-    const std::string where = path + ": annotations[" + std::to_string(i++) + "]";
-    const dom::object a = object_of(e, where);
+    const auto where = entry(path, "annotations", i++);
+    const dom::object a = object_of(e, where());
     GtAnnotation g;
     g.id = integer_id(a, "id", where);
     if (!ann_ids.insert(g.id).second)
-      throw InputError(where, "duplicate annotation id " + std::to_string(g.id));
+      throw InputError(where(), "duplicate annotation id " + std::to_string(g.id));
     g.image_id = integer_id(a, "image_id", where);
     g.category_id = integer_id(a, "category_id", where);
     if (!ids.count(g.image_id))
-      throw InputError(where, "image_id " + std::to_string(g.image_id) + " is not in 'images'");
+      throw InputError(where(), "image_id " + std::to_string(g.image_id) + " is not in 'images'");
     g.bbox = box(a, where);
     g.area = number(a, "area", where);
     double flag = 0;
@@ -174,21 +184,9 @@ std::vector<Detection> load_coco_results(const std::string& path, const CocoGrou
     if (e.get_object().get(r)) throw InputError(where(), "expected an object");
     Detection d;
     d.id = index;
-    double v = 0;
-    const auto num = [&](const char* key) {
-      if (r.at_key(key).get_double().get(v)) return number(r, key, where());  // throws the message
-      if (!std::isfinite(v)) throw InputError(where(), std::string("'") + key + "' is not finite");
-      return v;
-    };
-    d.image_id = static_cast<std::int64_t>(num("image_id"));
-    d.score = num("score");
-    dom::array a;
-    if (r.at_key("bbox").get_array().get(a) || a.size() != 4) (void)box(r, where());
-    double* f[4] = {&d.bbox.x, &d.bbox.y, &d.bbox.w, &d.bbox.h};
-    int k = 0;
-    for (dom::element x : a)
-      if (x.get_double().get(*f[k++]) || !std::isfinite(*f[k - 1])) (void)box(r, where());
-    if (d.bbox.w < 0 || d.bbox.h < 0) throw InputError(where(), "negative box size");
+    d.image_id = integer_id(r, "image_id", where);
+    d.score = number(r, "score", where);
+    d.bbox = box(r, where);
     d.area = d.bbox.w * d.bbox.h;
     ++report.read;
     if (const auto cn = text(r, "category_name"); !cn.empty()) {
@@ -198,10 +196,10 @@ std::vector<Detection> load_coco_results(const std::string& path, const CocoGrou
         d.category_id = it->second;
         ++report.mapped_by_category_name;
       } else {
-        d.category_id = has(r, "category_id") ? static_cast<std::int64_t>(num("category_id")) : -1;
+        d.category_id = has(r, "category_id") ? integer_id(r, "category_id", where) : -1;
       }
     } else {
-      d.category_id = static_cast<std::int64_t>(num("category_id"));
+      d.category_id = integer_id(r, "category_id", where);
     }
     if (const auto fn = text(r, "file_name"); !fn.empty()) {
       name.assign(fn);

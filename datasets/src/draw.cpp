@@ -10,7 +10,6 @@
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/datasets/labels.hpp"
-#include "sarbench/datasets/yolo.hpp"
 
 namespace sarbench::datasets {
 namespace {
@@ -63,12 +62,7 @@ std::int64_t draw_images(const CocoGroundTruth& gt, const std::vector<Detection>
   std::int64_t written = 0;
   for (const std::int64_t id : gt.image_ids) {
     const std::string stem = image_stem(gt, id);
-    std::string file;
-    if (const auto f = gt.image_files.find(id); f != gt.image_files.end()) {
-      const fs::path p = fs::path(o.images) / fs::path(f->second).filename();
-      if (fs::exists(p)) file = p.string();
-    }
-    if (file.empty()) file = find_image(o.images, stem);
+    const std::string file = image_file(gt, id, o.images);
     if (file.empty()) throw InputError(o.images, "no image file for '" + stem + "' to draw on");
     cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
     if (img.empty()) throw InputError(file, "cannot read the image");

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,21 @@ inline std::vector<std::string> files_with_extension(const std::string& dir, con
     if (e.is_regular_file() && e.path().extension() == ext) files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+/// Calls `fn(line_stream, line_number)` for every line of `path` with something on it (1-based numbers).
+template <class Fn>
+void for_each_line(const std::string& path, Fn&& fn) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open for reading");
+  std::string line;
+  long n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream ss(line);
+    fn(ss, n);
+  }
 }
 
 }  // namespace sarbench::datasets::detail

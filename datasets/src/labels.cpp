@@ -26,21 +26,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_image_file(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ".jpg" || e == ".jpeg" || e == ".png" || e == ".bmp";
-}
-
-// Image files of a folder by stem (sorted).
+// Image files of a folder by stem (the first in path order when two share a stem).
 std::map<std::string, std::string> images_in(const std::string& dir) {
   std::map<std::string, std::string> out;
   if (dir.empty()) return out;
-  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of images");
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && is_image_file(e.path()))
-      out.emplace(e.path().stem().string(), e.path().string());
+  for (const std::string& f : list_images(dir)) out.emplace(fs::path(f).stem().string(), f);
   return out;
 }
 
@@ -158,23 +148,39 @@ std::string format_g(double v, const char* fmt) {
 }  // namespace
 
 std::map<std::string, std::pair<int, int>> load_size_list(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the size list");
+  if (!fs::is_regular_file(path)) throw InputError(path, "cannot open the size list");
   std::map<std::string, std::pair<int, int>> out;
-  std::string line;
-  long n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
-      continue;
-    std::istringstream ss(line);
+  detail::for_each_line(path, [&](std::istringstream& ss, long n) {
     std::string stem, rest;
     int w = 0, h = 0;
-    if (!(ss >> stem >> w >> h) || (ss >> rest) || w <= 0 || h <= 0)
+    if (!(ss >> stem) || stem[0] == '#') return;
+    if (!(ss >> w >> h) || (ss >> rest) || w <= 0 || h <= 0)
       throw InputError(at_line(path, n), "expected 'stem width height' with positive sizes");
     out[stem] = {w, h};
-  }
+  });
   return out;
+}
+
+std::vector<std::string> list_images(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir, "expected a folder of images");
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp"))
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string image_file(const CocoGroundTruth& gt, std::int64_t image_id, const std::string& dir) {
+  if (const auto f = gt.image_files.find(image_id); f != gt.image_files.end()) {
+    const fs::path p = fs::path(dir) / fs::path(f->second).filename();
+    if (fs::exists(p)) return p.string();
+  }
+  return find_image(dir, image_stem(gt, image_id));
 }
 
 const std::vector<std::string>& label_formats() {

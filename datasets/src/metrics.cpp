@@ -6,6 +6,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "numeric.hpp"
+
 namespace sarbench::datasets {
 namespace {
 
@@ -37,13 +39,7 @@ double interp(double x, const std::vector<double>& xp, const std::vector<double>
   return slope * (x - xp[j]) + fp[j];
 }
 
-std::vector<double> linspace(double a, double b, int n) {
-  std::vector<double> y(static_cast<std::size_t>(n));
-  const double step = (b - a) / (n - 1);
-  for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = static_cast<double>(i) * step + a;
-  y.back() = b;
-  return y;
-}
+using detail::linspace;
 
 // Ultralytics' compute_ap, method "interp": 101-point trapezoidal integration of the precision envelope.
 double compute_ap(const std::vector<double>& recall, const std::vector<double>& precision) {
@@ -82,11 +78,7 @@ std::vector<double> smooth(const std::vector<double>& y, double f) {
 }  // namespace
 
 double box_iou(const Box& a, const Box& b) {
-  const double w = std::fmin(a.x + a.w, b.x + b.w) - std::fmax(a.x, b.x);
-  const double h = std::fmin(a.y + a.h, b.y + b.h) - std::fmax(a.y, b.y);
-  if (w <= 0 || h <= 0) return 0;
-  const double i = w * h;
-  return i / (a.w * a.h + b.w * b.h - i);
+  return detail::coco_iou(a, b, false);
 }
 
 UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vector<Detection>& dets) {

@@ -73,13 +73,7 @@ std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confide
       detail::files_with_extension(dir, ".txt", "expected a folder of .txt files");
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
-    std::ifstream in(f);
-    std::string line;
-    long n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      std::istringstream ls(line);
+    detail::for_each_line(f, [&](std::istringstream& ls, long n) {
       LabeledBox b;
       b.image = fs::path(f).stem().string();
       ls >> b.label;
@@ -93,7 +87,7 @@ std::vector<LabeledBox> load_txt_boxes(const std::string& dir, bool with_confide
         throw InputError(at_line(f, n), "non-finite number");
       if (b.box.w < 0 || b.box.h < 0) throw InputError(at_line(f, n), "negative box size");
       out.push_back(b);
-    }
+    });
   }
   return out;
 }

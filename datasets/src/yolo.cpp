@@ -133,13 +133,7 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
       size = image_size(image);
     }
     const auto [W, H] = *size;
-    std::ifstream in(f);
-    std::string line;
-    long n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      std::istringstream ss(line);
+    detail::for_each_line(f, [&, W = W, H = H](std::istringstream& ss, long n) {
       long id = -1;
       double conf = 1.0, cx = 0, cy = 0, w = 0, h = 0;
       bool ok = static_cast<bool>(ss >> id);
@@ -178,7 +172,7 @@ std::vector<LabeledBox> load_yolo_boxes(const std::string& labels_dir, const std
         b.box = Box{x1, y1, w * W, h * H};
       }
       out.push_back(b);
-    }
+    });
   }
   return out;
 }

@@ -84,6 +84,13 @@ std::vector<Detection> load_predictions(const LabelSource& src, const CocoGround
 std::int64_t restrict_classes(CocoGroundTruth& gt, std::vector<Detection>& dets,
                               const std::vector<std::string>& classes);
 
+/// The image files (.jpg, .jpeg, .png, .bmp in any case) of `dir`, sorted by path. Throws InputError when
+/// `dir` is not a folder.
+std::vector<std::string> list_images(const std::string& dir);
+
+/// The file of image `image_id` in `dir`: its file name there, else any image with its stem; "" if none.
+std::string image_file(const CocoGroundTruth& gt, std::int64_t image_id, const std::string& dir);
+
 /// The file stem of an image (its file_name's stem, else its id).
 std::string image_stem(const CocoGroundTruth& gt, std::int64_t image_id);
 
