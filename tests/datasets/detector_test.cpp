@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "sarbench/core/error.hpp"
+#include "tests/test_support.hpp"
 
 namespace sarbench::datasets {
 namespace {
@@ -58,13 +61,36 @@ TEST(OnnxDetector, UnsupportedOperatorIsNamedWithTheWayOut) {
   EXPECT_THROW(make_detector("yolo9000", {}), UsageError);
 }
 
-TEST(BuiltinDetectors, HogAndHaarRunOnAnImage) {
+TEST(BuiltinDetectors, AUniformImageHasNobodyInIt) {
   const cv::Mat img(240, 160, CV_8UC3, cv::Scalar(128, 128, 128));
   for (const char* name : {"hog", "haar-fullbody"}) {
     const auto d = make_detector(name, {});
-    const auto boxes = d->detect(img);
-    for (const auto& b : boxes) EXPECT_EQ(b.label, "person");
+    EXPECT_TRUE(d->detect(img).empty()) << name;
     EXPECT_FALSE(d->score_meaning().empty());
+  }
+}
+
+// The strongest box each baseline finds on coco128 (OpenCV 4.6, default options), as `sarbench detect`
+// wrote them into results/detection/.
+TEST(BuiltinDetectors, FindThePeopleTheyFoundOnCoco128) {
+  SARBENCH_REQUIRE_DATA(data);
+  const std::string dir = data + "/detection/coco128/images/train2017/";
+  const struct {
+    const char* detector;
+    const char* image;
+    Box box;
+  } cases[] = {{"hog", "000000000532.jpg", {106, 232, 81, 161}},
+               {"haar-fullbody", "000000000486.jpg", {148, 20, 36, 71}}};
+  for (const auto& c : cases) {
+    const cv::Mat img = cv::imread(dir + c.image, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty()) << c.image;
+    const auto boxes = make_detector(c.detector, {})->detect(img);
+    ASSERT_FALSE(boxes.empty()) << c.detector;
+    EXPECT_EQ(boxes[0].label, "person");
+    EXPECT_NEAR(boxes[0].box.x, c.box.x, 1.0) << c.detector;
+    EXPECT_NEAR(boxes[0].box.y, c.box.y, 1.0) << c.detector;
+    EXPECT_NEAR(boxes[0].box.w, c.box.w, 1.0) << c.detector;
+    EXPECT_NEAR(boxes[0].box.h, c.box.h, 1.0) << c.detector;
   }
 }
 
