@@ -12,5 +12,5 @@ sarbench_library(maps
     src/io_movingai.cpp
     src/render.cpp
   PUBLIC_DEPS sarbench::core Eigen3::Eigen
-  PRIVATE_DEPS octomap octomath Open3D::Open3D opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS TBB::tbb octomap octomath Open3D::Open3D opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sarbench_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

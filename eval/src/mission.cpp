@@ -9,9 +9,11 @@
 #include <cmath>
 
 #include <array>
+#include <bit>
 #include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
@@ -149,10 +151,12 @@ class Clearance {
           const std::size_t k = index(Index3(x, y, z));
           d_[k] = static_cast<float>(f.at(Index3(x, y, z)));
           q_[k] = static_cast<std::uint8_t>(std::clamp(std::floor(d_[k] / unit_), 0.0, 255.0));
+          if ((q_[k] == 0) != truth.occupied(Index3(x, y, z)))  // the ray tracer reads occupancy here
+            throw std::logic_error("clearance field: a zero lower bound must mean an occupied voxel");
         }
   }
   double at(const Index3& i) const { return d_[index(i)]; }
-  /// A lower bound of at(i), at most an eighth of a voxel below it.
+  /// A lower bound of at(i), at most an eighth of a voxel below it; 0 exactly for occupied voxels.
   double lower_bound(const Index3& i) const { return q_[index(i)] * unit_; }
   double at_point(const Vec3& p) const {
     const Index3 i = g_.index_of(p);
@@ -173,54 +177,110 @@ class Clearance {
 // world's distance field where it is far from obstacles (a step never passes an occupied voxel: every
 // point within field - sqrt(3) res of the voxel centre is outside every occupied cube), and an incremental
 // voxel walk (Amanatides & Woo 1987) near them, back to sphere steps once the walk is clear again.
-std::optional<RayHit> trace_ray(const maps::VoxelGrid& truth, const Clearance& field, const Vec3& p,
-                                const Vec3& dir, double max_range) {
-  const maps::GridGeometry& g = truth.geometry();
-  const maps::BitGrid& occ = truth.occupied_bits();
-  const double res = g.resolution, inv = 1.0 / res, diag = std::sqrt(3.0) * res;
-  const Vec3 o = (p - g.origin) * inv, d = dir * inv;  // in voxel units
-  const Index3& size = g.size;
-  double t = 0.0;
-  while (t <= max_range) {
-    const Vec3 q = o + d * t;
-    Index3 i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-             static_cast<int>(std::floor(q.z())));
-    if (!g.in_bounds(i)) return std::nullopt;
-    if (occ.get(i)) return RayHit{t, i};
-    const double safe = field.lower_bound(i) - diag;
-    if (safe > res) {
-      t += safe;
-      continue;
-    }
-    // The voxel walk from q: t_max[k] is the t at which the ray leaves voxel i through a face normal to k.
+//
+// Each step waits on the one before it (the voxel it lands in decides how far the next one goes), so one
+// ray at a time leaves the core idle most of the time. RayTracer advances a group of rays a step each in
+// turn, whose independent chains overlap; every ray's arithmetic is the same as alone.
+class RayTracer {
+ public:
+  RayTracer(const maps::GridGeometry& g, const Clearance& field, const Vec3& p, double max_range)
+      : field_(field),
+        size_(g.size),
+        res_(g.resolution),
+        diag_(std::sqrt(3.0) * g.resolution),
+        max_range_(max_range),
+        o_((p - g.origin) / g.resolution) {}
+
+  /// Traces dirs[0..n) (n <= kGroup) into hits.
+  static constexpr int kGroup = 16;
+  void trace(const Vec3* dirs, int n, std::optional<RayHit>* hits) const {
+    std::array<Ray, kGroup> rays;
+    for (int k = 0; k < n; ++k) rays[k].d = dirs[k] / res_;  // in voxel units
+    int active = n;
+    while (active > 0)
+      for (int k = 0; k < n; ++k) {
+        Ray& r = rays[k];
+        if (r.done) continue;
+        if (r.walking ? walk_step(r) : sphere_step(r)) {
+          r.done = true;
+          hits[k] = r.hit;
+          --active;
+        }
+      }
+  }
+
+ private:
+  struct Ray {
+    Vec3 d;
+    double t = 0.0;
+    Index3 i;
+    bool walking = false, done = false;
     std::array<int, 3> step{};
     std::array<double, 3> t_max{}, t_delta{};
+    std::optional<RayHit> hit;
+  };
+
+  // One sphere step, or the start of a voxel walk from here. True when the ray is finished.
+  bool sphere_step(Ray& r) const {
+    if (r.t > max_range_) return true;
+    const Vec3 q = o_ + r.d * r.t;
+    Index3& i = r.i;
+    i = Index3(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+               static_cast<int>(std::floor(q.z())));
+    if ((i.array() < 0).any() || (i.array() >= size_.array()).any()) return true;
+    const double lb = field_.lower_bound(i);
+    if (lb == 0.0) {  // occupied
+      r.hit = RayHit{r.t, i};
+      return true;
+    }
+    const double safe = lb - diag_;
+    if (safe > res_) {
+      r.t += safe;
+      return false;
+    }
+    // The voxel walk from q: t_max[k] is the t at which the ray leaves voxel i through a face normal to k.
     for (int k = 0; k < 3; ++k) {
-      if (d[k] > 1e-12) {
-        step[k] = 1;
-        t_delta[k] = 1.0 / d[k];
-        t_max[k] = t + (i[k] + 1 - q[k]) / d[k];
-      } else if (d[k] < -1e-12) {
-        step[k] = -1;
-        t_delta[k] = -1.0 / d[k];
-        t_max[k] = t + (i[k] - q[k]) / d[k];
+      if (r.d[k] > 1e-12) {
+        r.step[k] = 1;
+        r.t_delta[k] = 1.0 / r.d[k];
+        r.t_max[k] = r.t + (i[k] + 1 - q[k]) / r.d[k];
+      } else if (r.d[k] < -1e-12) {
+        r.step[k] = -1;
+        r.t_delta[k] = -1.0 / r.d[k];
+        r.t_max[k] = r.t + (i[k] - q[k]) / r.d[k];
       } else {
-        t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+        r.step[k] = 0;
+        r.t_max[k] = r.t_delta[k] = std::numeric_limits<double>::infinity();
       }
     }
-    for (;;) {
-      const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-      t = t_max[k];
-      if (t > max_range) return std::nullopt;
-      i[k] += step[k];
-      if (i[k] < 0 || i[k] >= size[k]) return std::nullopt;
-      t_max[k] += t_delta[k];
-      if (occ.get(i)) return RayHit{t, i};
-      if (field.lower_bound(i) - diag > 2 * res) break;  // clear of obstacles again: sphere steps
-    }
+    r.walking = true;
+    return false;
   }
-  return std::nullopt;
-}
+
+  // One voxel of the walk. True when the ray is finished.
+  bool walk_step(Ray& r) const {
+    const int k =
+        r.t_max[0] < r.t_max[1] ? (r.t_max[0] < r.t_max[2] ? 0 : 2) : (r.t_max[1] < r.t_max[2] ? 1 : 2);
+    r.t = r.t_max[k];
+    if (r.t > max_range_) return true;
+    Index3& i = r.i;
+    i[k] += r.step[k];
+    if (i[k] < 0 || i[k] >= size_[k]) return true;
+    r.t_max[k] += r.t_delta[k];
+    const double lb = field_.lower_bound(i);
+    if (lb == 0.0) {
+      r.hit = RayHit{r.t, i};
+      return true;
+    }
+    if (lb - diag_ > 2 * res_) r.walking = false;  // clear of obstacles again: sphere steps
+    return false;
+  }
+
+  const Clearance& field_;
+  Index3 size_;
+  double res_, diag_, max_range_;
+  Vec3 o_;
+};
 
 // One sensor frame from position p looking along yaw. Occluding sensors: a depth image (one ray per
 // pixel), then every voxel of the frustum whose centre lies in front of its pixel's depth (by half a
@@ -263,11 +323,14 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
   };
   // The rays are independent: rows in parallel, each pixel written by one task, so the image does not
   // depend on the thread count. The map is then updated in pixel order, as one thread would.
+  const RayTracer tracer(g, field, p, R);
   tbb::parallel_for(tbb::blocked_range<int>(0, cam.height), [&](const tbb::blocked_range<int>& rows) {
+    std::array<Vec3, RayTracer::kGroup> dirs;
     for (int v = rows.begin(); v != rows.end(); ++v)
-      for (int u = 0; u < cam.width; ++u) {
-        const std::size_t k = static_cast<std::size_t>(v) * cam.width + u;
-        hits[k] = trace_ray(truth, field, p, ray(u, v), R);
+      for (int u0 = 0; u0 < cam.width; u0 += RayTracer::kGroup) {
+        const int n = std::min(RayTracer::kGroup, cam.width - u0);
+        for (int k = 0; k < n; ++k) dirs[k] = ray(u0 + k, v);
+        tracer.trace(dirs.data(), n, &hits[static_cast<std::size_t>(v) * cam.width + u0]);
       }
   });
   Vec3 lo = p, hi = p;
@@ -302,29 +365,42 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
     bool occupied;
   };
   std::vector<std::vector<Mark>> slices(static_cast<std::size_t>(std::max(0, b.z() - a.z() + 1)));
+  const maps::BitGrid& true_occ = truth.occupied_bits();
+  const maps::BitGrid& known = map.grid().known_bits();
+  const maps::BitGrid& seen_occ = map.grid().occupied_bits();
+  const bool skip_known_free = !map.log_odds();
   tbb::parallel_for(a.z(), b.z() + 1, [&](int z) {
     std::vector<Mark>& out = slices[static_cast<std::size_t>(z - a.z())];
-    for (int y = a.y(); y <= b.y(); ++y)
-      for (int x = a.x(); x <= b.x(); ++x) {
-        const Index3 i(x, y, z);
-        const bool occupied = truth.occupied(i);
-        if (!occupied && map.known_free(i)) continue;  // most of the frustum after the first frames
-        const Vec3 d = g.center(i) - p;
-        const double xc = d.dot(forward);
-        if (xc <= 1e-9) continue;
-        const double r2 = d.squaredNorm();
-        if (r2 > r2max || r2 < r2min) continue;
-        const double uf = cam.cx - cam.f * d.dot(left) / xc, vf = cam.cy + cam.f * d.z() / xc;
-        if (!(uf > -0.5 && vf > -0.5 && uf < cam.width - 0.5 && vf < cam.height - 0.5)) continue;
-        const long u = std::lround(uf), v = std::lround(vf);
-        if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
-        const double dp = depth[static_cast<std::size_t>(v) * cam.width + u];
-        if (occupied) {  // the surface its pixel measured (fills the gaps between rays)
-          if (std::abs(std::sqrt(r2) - dp) <= res) out.push_back({i, true});
-        } else if (dp - 0.5 * res > 0 && r2 < (dp - 0.5 * res) * (dp - 0.5 * res)) {
-          out.push_back({i, false});
+    for (int y = a.y(); y <= b.y(); ++y) {
+      const std::uint64_t *to = true_occ.row(y, z), *kn = known.row(y, z), *so = seen_occ.row(y, z);
+      for (int w = a.x() >> 6; w <= b.x() >> 6; ++w) {
+        // The voxels of this word to look at: occupied in the true world, or not known free yet (most of
+        // the frustum is known free after the first frames), within [a.x, b.x].
+        std::uint64_t todo = skip_known_free ? (to[w] | ~(kn[w] & ~so[w])) : ~std::uint64_t{0};
+        if (w == a.x() >> 6) todo &= ~std::uint64_t{0} << (a.x() & 63);
+        if (w == b.x() >> 6 && (b.x() & 63) != 63) todo &= (std::uint64_t{1} << ((b.x() & 63) + 1)) - 1;
+        for (; todo != 0; todo &= todo - 1) {
+          const int x = w * 64 + std::countr_zero(todo);
+          const Index3 i(x, y, z);
+          const bool occupied = (to[w] >> (x & 63)) & 1U;
+          const Vec3 d = g.center(i) - p;
+          const double xc = d.dot(forward);
+          if (xc <= 1e-9) continue;
+          const double r2 = d.squaredNorm();
+          if (r2 > r2max || r2 < r2min) continue;
+          const double uf = cam.cx - cam.f * d.dot(left) / xc, vf = cam.cy + cam.f * d.z() / xc;
+          if (!(uf > -0.5 && vf > -0.5 && uf < cam.width - 0.5 && vf < cam.height - 0.5)) continue;
+          const long u = std::lround(uf), v = std::lround(vf);
+          if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
+          const double dp = depth[static_cast<std::size_t>(v) * cam.width + u];
+          if (occupied) {  // the surface its pixel measured (fills the gaps between rays)
+            if (std::abs(std::sqrt(r2) - dp) <= res) out.push_back({i, true});
+          } else if (dp - 0.5 * res > 0 && r2 < (dp - 0.5 * res) * (dp - 0.5 * res)) {
+            out.push_back({i, false});
+          }
         }
       }
+    }
   });
   for (const auto& slice : slices)
     for (const Mark& m : slice) {

@@ -1,5 +1,8 @@
 #include "sarbench/maps/distance_field.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,25 +59,28 @@ DistanceField::DistanceField(const GridGeometry& g, const BitGrid& occupied, con
     for (int y = 0; y < n.y(); ++y)
       for (int x = 0; x < n.x(); ++x)
         buf[(std::size_t(z) * n.y() + y) * n.x() + x] = occupied.get(lo_.x() + x, lo_.y() + y, lo_.z() + z) ? 0.0 : kFar;
-  const int nmax = n.maxCoeff();
-  std::vector<double> f(nmax), d(nmax), zz(nmax + 1);
-  std::vector<int> v(nmax);
+  // Each pass transforms independent lines: in parallel, each line written by one task, so the field does
+  // not depend on the thread count.
   auto pass = [&](int axis) {
     const int len = n[axis];
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int i = 0; i < n[a1]; ++i)
-      for (int j = 0; j < n[a2]; ++j) {
-        Index3 c;
-        c[a1] = i;
-        c[a2] = j;
-        auto at = [&](int q) -> double& {
-          c[axis] = q;
-          return buf[(std::size_t(c.z()) * n.y() + c.y()) * n.x() + c.x()];
-        };
-        for (int q = 0; q < len; ++q) f[q] = at(q);
-        dt1d(f.data(), len, d.data(), v.data(), zz.data());
-        for (int q = 0; q < len; ++q) at(q) = d[q];
-      }
+    tbb::parallel_for(tbb::blocked_range<int>(0, n[a1]), [&](const tbb::blocked_range<int>& r) {
+      std::vector<double> f(len), d(len), zz(len + 1);
+      std::vector<int> v(len);
+      for (int i = r.begin(); i != r.end(); ++i)
+        for (int j = 0; j < n[a2]; ++j) {
+          Index3 c;
+          c[a1] = i;
+          c[a2] = j;
+          auto at = [&](int q) -> double& {
+            c[axis] = q;
+            return buf[(std::size_t(c.z()) * n.y() + c.y()) * n.x() + c.x()];
+          };
+          for (int q = 0; q < len; ++q) f[q] = at(q);
+          dt1d(f.data(), len, d.data(), v.data(), zz.data());
+          for (int q = 0; q < len; ++q) at(q) = d[q];
+        }
+    });
   };
   if (total > 0) {
     pass(0);
