@@ -236,19 +236,24 @@ class OpenList {
 /// Monotone priority queue for consistent heuristics (a radix heap, Ahuja et al. 1990, over the bit
 /// patterns of non-negative doubles, which order like the doubles). Keys below the last minimum (a
 /// rounding error of one ulp when f(child) is computed as g + c + h) are raised to it. Entries with the
-/// current minimum key wait in bucket 0, a binary heap on the tie key, so tie-breaking is exact.
+/// current minimum key wait in bucket 0, a binary heap on the tie key, so tie-breaking is exact. Bucket 0
+/// is where most of the time goes on maps with wide plateaus of equal f (A* with high-g tie-breaking pushes
+/// each child of a plateau node as the new minimum), so its entries drop the key they share: 8 bytes, two
+/// per 16-byte entry of the other buckets.
 class RadixHeap {
  public:
   void clear() {
     for (auto& b : buckets_) b.clear();
+    min_bucket_.clear();
     last_ = 0;
     size_ = 0;
   }
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
-  const OpenEntry& top() {
+  OpenEntry top() {
     settle();
-    return buckets_[0].front();
+    const MinEntry& e = min_bucket_.front();
+    return OpenEntry{std::bit_cast<double>(last_), e.tie, e.slot};
   }
   void push(OpenEntry e) {
     std::uint64_t k = key(e.f);
@@ -261,28 +266,33 @@ class RadixHeap {
   }
   void pop() {
     settle();
-    std::pop_heap(buckets_[0].begin(), buckets_[0].end(), tie_greater);
-    buckets_[0].pop_back();
+    std::pop_heap(min_bucket_.begin(), min_bucket_.end(), tie_greater);
+    min_bucket_.pop_back();
     --size_;
   }
 
  private:
+  struct MinEntry {
+    float tie;
+    std::uint32_t slot;
+  };
   static std::uint64_t key(double f) { return std::bit_cast<std::uint64_t>(f); }
   struct TieGreater {
-    bool operator()(const OpenEntry& a, const OpenEntry& b) const { return a.tie > b.tie; }
+    bool operator()(const MinEntry& a, const MinEntry& b) const { return a.tie > b.tie; }
   };
   static constexpr TieGreater tie_greater{};
   void place(const OpenEntry& e, std::uint64_t k) {
     if (k == last_) {
-      buckets_[0].push_back(e);
-      std::push_heap(buckets_[0].begin(), buckets_[0].end(), tie_greater);
+      min_bucket_.push_back(MinEntry{e.tie, e.slot});
+      std::push_heap(min_bucket_.begin(), min_bucket_.end(), tie_greater);
     } else {
       buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
     }
   }
-  // Makes bucket 0 non-empty (size_ > 0 required): moves the lowest non-empty bucket down around its minimum.
+  // Makes the minimum bucket non-empty (size_ > 0 required): moves the lowest non-empty bucket down around
+  // its minimum.
   void settle() {
-    if (!buckets_[0].empty()) return;
+    if (!min_bucket_.empty()) return;
     std::size_t b = 1;
     while (buckets_[b].empty()) ++b;
     std::vector<OpenEntry>& src = buckets_[b];
@@ -294,7 +304,8 @@ class RadixHeap {
     for (const OpenEntry& e : src) place(e, key(e.f));
     src.clear();
   }
-  std::array<std::vector<OpenEntry>, 65> buckets_;
+  std::vector<MinEntry> min_bucket_;               ///< bucket 0: key == last_
+  std::array<std::vector<OpenEntry>, 65> buckets_;  ///< [0] unused
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;
 };
@@ -350,8 +361,7 @@ class SearchSide {
   /// radix heap raised by an ulp.)
   bool clean_top() {
     while (!open_.empty()) {
-      const OpenEntry& e = open_.top();
-      if (store_.state(e.slot) & kClosed) {
+      if (store_.state(open_.top().slot) & kClosed) {
         open_.pop();
         continue;
       }
