@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -235,16 +236,21 @@ class OpenList {
 
 /// Monotone priority queue for consistent heuristics (a radix heap, Ahuja et al. 1990, over the bit
 /// patterns of non-negative doubles, which order like the doubles). Keys below the last minimum (a
-/// rounding error of one ulp when f(child) is computed as g + c + h) are raised to it. Entries with the
-/// current minimum key wait in bucket 0, a binary heap on the tie key, so tie-breaking is exact. Bucket 0
-/// is where most of the time goes on maps with wide plateaus of equal f (A* with high-g tie-breaking pushes
-/// each child of a plateau node as the new minimum), so its entries drop the key they share: 8 bytes, two
-/// per 16-byte entry of the other buckets.
+/// rounding error of one ulp when f(child) is computed as g + c + h) are raised to it.
+///
+/// Entries with the current minimum key wait in bucket 0, ordered by the tie key; among equal ties the
+/// entry pushed last leaves first. Bucket 0 is where the time goes on maps with wide plateaus of equal f
+/// (DA1: 5,800 entries on average at a pop), and on a plateau a push is nearly always a new extreme: with
+/// high-g tie-breaking each child of the node just expanded has the largest g (the smallest tie key), with
+/// low-g the largest tie key. So bucket 0 is a sorted deque, smallest tie key at the back: both cases are
+/// O(1) at an end, any other push a binary search and a move of the shorter side. Its entries drop the f they
+/// share: 8 bytes.
 class RadixHeap {
  public:
   void clear() {
     for (auto& b : buckets_) b.clear();
     min_bucket_.clear();
+    batch_.clear();
     last_ = 0;
     size_ = 0;
   }
@@ -252,7 +258,7 @@ class RadixHeap {
   std::size_t size() const { return size_; }
   OpenEntry top() {
     settle();
-    const MinEntry& e = min_bucket_.front();
+    const MinEntry& e = min_bucket_.back();
     return OpenEntry{std::bit_cast<double>(last_), e.tie, e.slot};
   }
   void push(OpenEntry e) {
@@ -266,7 +272,6 @@ class RadixHeap {
   }
   void pop() {
     settle();
-    std::pop_heap(min_bucket_.begin(), min_bucket_.end(), tie_greater);
     min_bucket_.pop_back();
     --size_;
   }
@@ -277,16 +282,22 @@ class RadixHeap {
     std::uint32_t slot;
   };
   static std::uint64_t key(double f) { return std::bit_cast<std::uint64_t>(f); }
-  struct TieGreater {
-    bool operator()(const MinEntry& a, const MinEntry& b) const { return a.tie > b.tie; }
-  };
-  static constexpr TieGreater tie_greater{};
   void place(const OpenEntry& e, std::uint64_t k) {
-    if (k == last_) {
-      min_bucket_.push_back(MinEntry{e.tie, e.slot});
-      std::push_heap(min_bucket_.begin(), min_bucket_.end(), tie_greater);
-    } else {
+    if (k == last_)
+      insert_min(MinEntry{e.tie, e.slot});
+    else
       buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
+  }
+  // Bucket 0 is sorted by decreasing tie; e goes after every entry with a tie >= its own.
+  void insert_min(const MinEntry& e) {
+    if (min_bucket_.empty() || e.tie <= min_bucket_.back().tie) {
+      min_bucket_.push_back(e);
+    } else if (e.tie > min_bucket_.front().tie) {
+      min_bucket_.push_front(e);
+    } else {
+      const auto at = std::partition_point(min_bucket_.begin(), min_bucket_.end(),
+                                           [&](const MinEntry& m) { return m.tie >= e.tie; });
+      min_bucket_.insert(at, e);
     }
   }
   // Makes the minimum bucket non-empty (size_ > 0 required): moves the lowest non-empty bucket down around
@@ -300,11 +311,48 @@ class RadixHeap {
     for (const OpenEntry& e : src) m = std::min(m, key(e.f));
     last_ = m;
     // Every entry lands in a bucket below b (its key agrees with the new minimum above bit b), so src can
-    // be read in place and cleared, keeping its capacity for the next query.
-    for (const OpenEntry& e : src) place(e, key(e.f));
+    // be read in place and cleared, keeping its capacity for the next query. The entries with the new
+    // minimum are sorted at once (stable: in push order among equal ties, the last pushed at the back).
+    batch_.clear();
+    for (const OpenEntry& e : src) {
+      const std::uint64_t k = key(e.f);
+      if (k == last_)
+        batch_.push_back(MinEntry{e.tie, e.slot});
+      else
+        buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
+    }
     src.clear();
+    sort_batch();
+    min_bucket_.assign(batch_.begin(), batch_.end());
   }
-  std::vector<MinEntry> min_bucket_;               ///< bucket 0: key == last_
+  // Sorts batch_ by decreasing tie, stable: insertion sort when short, else an LSD radix sort (three passes
+  // of 11 bits) on the tie's bits mapped to an unsigned key that orders like -tie.
+  void sort_batch() {
+    const auto by_tie = [](const MinEntry& x, const MinEntry& y) { return x.tie > y.tie; };
+    const std::size_t n = batch_.size();
+    if (n < 256) {
+      std::stable_sort(batch_.begin(), batch_.end(), by_tie);
+      return;
+    }
+    const auto order = [](float tie) {
+      const std::uint32_t u = std::bit_cast<std::uint32_t>(tie);
+      return ~(u & 0x80000000U ? ~u : u | 0x80000000U);  // increasing in -tie
+    };
+    scratch_.resize(n);
+    std::vector<MinEntry>* from = &batch_;
+    std::vector<MinEntry>* to = &scratch_;
+    for (int shift = 0; shift < 32; shift += 11) {
+      std::array<std::uint32_t, 2049> count{};
+      for (const MinEntry& e : *from) ++count[((order(e.tie) >> shift) & 2047U) + 1];
+      for (std::size_t d = 1; d < count.size(); ++d) count[d] += count[d - 1];
+      for (const MinEntry& e : *from) (*to)[count[(order(e.tie) >> shift) & 2047U]++] = e;
+      std::swap(from, to);
+    }
+    if (from != &batch_) batch_.swap(scratch_);
+  }
+
+  std::deque<MinEntry> min_bucket_;  ///< bucket 0: key == last_
+  std::vector<MinEntry> batch_, scratch_;
   std::array<std::vector<OpenEntry>, 65> buckets_;  ///< [0] unused
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;

@@ -126,8 +126,13 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
   ASSERT_EQ(slow.status, "reached");
   EXPECT_GT(slow.metrics["first_plan_latency_s"].get<double>(),
             fast.metrics["first_plan_latency_s"].get<double>());
-  EXPECT_GT(slow.metrics["modelled_planning_s"].get<double>(),
-            3 * fast.metrics["modelled_planning_s"].get<double>());
+  // Per plan (the totals also depend on how many replans each flight needed): 0.089 s vs 0.024 s.
+  const auto per_plan = [](const MissionResult& r) {
+    return r.metrics["modelled_planning_s"].get<double>() / r.metrics["replans"].get<double>();
+  };
+  EXPECT_GT(per_plan(slow), 3 * per_plan(fast));
+  EXPECT_GT(slow.metrics["hover_before_motion_s"].get<double>(),
+            fast.metrics["hover_before_motion_s"].get<double>());
   // With a fixed budget the front ends wait the same.
   o.latency.mode = "budget";
   o.latency.budget_s = 0.5;
