@@ -94,6 +94,8 @@ class VehicleMap {
   bool known_free(const Index3& i) const {
     return !log_odds_ && grid_.known_bits().get(i) && !grid_.occupied_bits().get(i);
   }
+  /// Seen and free (any update model).
+  bool seen_free(const Index3& i) const { return grid_.known_bits().get(i) && !grid_.occupied_bits().get(i); }
   /// Fast path of mark(i, false) for the rays: most voxels a ray crosses are known free already.
   void mark_free(const Index3& i) {
     if (log_odds_ || !grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
@@ -651,12 +653,35 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     return Vec3(start + s * line_u);
   };
 
+  // After a failed plan, a local target the vehicle has not seen free (often the unseen inside of an obstacle
+  // on the line, which no plan can reach) moves to the nearest voxel seen free and not blocked within 1 m.
+  const auto seen_target = [&](const Vec3& t, const maps::CollisionMap& map) {
+    const Index3 c = g.index_of(t);
+    if (!g.in_bounds(c) || (vmap.seen_free(c) && !map.blocked(c.x(), c.y(), c.z()))) return t;
+    const int r = static_cast<int>(std::ceil(1.0 / g.resolution));
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 moved = t;
+    for (int dz = -r; dz <= r; ++dz)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const Index3 i = c + Index3(dx, dy, dz);
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (d2 >= best || d2 > r * r || !g.in_bounds(i) || !vmap.seen_free(i) ||
+              map.blocked(i.x(), i.y(), i.z()))
+            continue;
+          best = d2;
+          moved = g.center(i);
+        }
+    return moved;
+  };
+
   // One replan from the state predicted at now + the last latency. Returns false when it failed.
   const auto replan = [&](std::int64_t now_us, const char* reason) {
     const std::int64_t t0_us = now_us + micros(last_latency_s);
     const State s0 = state_at(act, t0_us);
     const maps::CollisionMap& map = planning_map();
-    const Vec3 target = o.guide == "frontend" ? goal : local_target(s0.p);
+    Vec3 target = o.guide == "frontend" ? goal : local_target(s0.p);
+    if (consecutive_failures > 0 && target != goal) target = seen_target(target, map);
     const auto wt = std::chrono::steady_clock::now();
     planners::trajopt::EgoProblem prob;
     prob.map = &map;
@@ -715,8 +740,9 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     if (status == "ok") {
       prob.goal = end;
       const bool final_leg = (end - goal).norm() < 1e-6;
-      // EGO's local target: at rest at the goal, else moving on at v_max along the guide.
-      if (!final_leg) {
+      // EGO's local target: at rest at the goal, else moving on at v_max along the guide; after a failed plan,
+      // at rest there too (an easier problem: from rest it is rest to rest, where a time stretch is exact).
+      if (!final_leg && consecutive_failures == 0) {
         const Vec3 before = prob.guide.size() >= 2 ? prob.guide[prob.guide.size() - 2] : s0.p;
         const Vec3 d = end - before;
         prob.goal_vel =
@@ -757,6 +783,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
       events.push_back({{"t_s", seconds(now_us)},
                         {"reason", reason},
                         {"status", status},
+                        {"message", status == "ok" ? "" : er.message},
                         {"latency_s", latency},
                         {"start", v3(s0.p)},
                         {"target", v3(end)},

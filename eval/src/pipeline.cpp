@@ -103,6 +103,7 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
         {"refined", st.refined},
         {"refine_retries", st.refine_retries},
         {"stretch_fallback", st.stretch_fallback},
+        {"path_fallback", st.path_fallback},
         {"segment_searches", st.segment_searches},
         {"segment_expansions", st.segment_expansions},
         {"control_points", st.control_points}}},

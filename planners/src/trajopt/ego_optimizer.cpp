@@ -69,6 +69,9 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
                          "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
   params_.declare_bool("stretch_fallback", &o.stretch_fallback,
                        "rest-to-rest plans whose refinement collides keep the safe curve, time-stretched (sarbench)");
+  params_.declare_bool("path_fallback", &o.path_fallback,
+                       "a failed plan from the polynomial initialisation is planned again from the segment search's "
+                       "start-goal path (sarbench)");
   params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more", 0, 10);
   params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance, "verification tolerance on limits", 0, 10);
   params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
@@ -387,6 +390,58 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
   o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
   if (o.lambda_smooth <= 0) o.lambda_smooth = o.smoothness == SmoothnessModel::kPaper ? 1e-3 : 1.0;
+  if (!impl_->search || impl_->search_name != o.segment_search) {
+    impl_->search = default_registry().create(o.segment_search);
+    impl_->search_name = o.segment_search;
+  }
+  EgoResult first = attempt(problem, termination, o);
+  const bool polynomial = problem.guide.empty() && problem.guide_trajectory.empty();
+  const bool retry = first.status == EgoStatus::kOptimizerFailed ||
+                     first.status == EgoStatus::kCollidesAfterRefinement || first.status == EgoStatus::kInfeasible;
+  if (!o.path_fallback || !polynomial || !retry || termination.check(0) != StopReason::kNone) return first;
+  // The fallback: the segment search from start to goal, its path as the initial curve.
+  PlanningProblem sp;
+  sp.map = problem.map;
+  sp.start = problem.start;
+  sp.goal = problem.goal;
+  sp.snap_radius_m = o.segment_snap_m;
+  const auto ts = Clock::now();
+  PlanResult path = impl_->search->solve(sp, Termination::after_seconds(std::max(1e-3, termination.seconds_left())));
+  EgoStats& fs = first.stats;
+  ++fs.segment_searches;
+  fs.segment_expansions += path.counters.expansions;
+  fs.segment_search_s += since(ts);
+  if (!path.solved() || path.waypoints.size() < 2) {
+    fs.total_s = since(t0);
+    return first;
+  }
+  EgoProblem again = problem;
+  again.guide = std::move(path.waypoints);
+  again.guide.front() = problem.start;  // grid paths join voxel centres: keep the exact endpoints
+  again.guide.back() = problem.goal;
+  EgoResult second = attempt(again, termination, o);
+  // Counters and times over both attempts; the final cost terms, shape and flags are the second's.
+  EgoStats& ss = second.stats;
+  ss.path_fallback = true;
+  ss.init_s += fs.init_s;
+  ss.rebound_s += fs.rebound_s;
+  ss.refine_s += fs.refine_s;
+  ss.iterations += fs.iterations;
+  ss.evaluations += fs.evaluations;
+  ss.rebounds += fs.rebounds;
+  ss.restarts += fs.restarts;
+  ss.refine_retries += fs.refine_retries;
+  ss.segment_searches += fs.segment_searches;
+  ss.segment_search_s += fs.segment_search_s;
+  ss.segment_expansions += fs.segment_expansions;
+  ss.total_s = since(t0);
+  if (!second.ok())
+    second.message = "polynomial initialisation: " + first.message + "; path initialisation: " + second.message;
+  return second;
+}
+
+EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o) {
+  const auto t0 = Clock::now();
   EgoResult r;
   EgoStats& st = r.stats;
   auto done = [&](EgoStatus s, const std::string& msg) {
@@ -401,10 +456,6 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
                        problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
   if (map.blocked_at(problem.start) || map.blocked_at(problem.goal))
     return done(EgoStatus::kEndpointInCollision, map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
-  if (!impl_->search || impl_->search_name != o.segment_search) {
-    impl_->search = default_registry().create(o.segment_search);
-    impl_->search_name = o.segment_search;
-  }
   UniformBspline curve;
   std::string why;
   if (!initial_curve(o, problem, curve, why)) return done(EgoStatus::kOptimizerFailed, why);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sarbench/eval/pipeline.hpp"
+#include "sarbench/maps/generators.hpp"
 
 namespace sarbench::planners::trajopt {
 namespace {
@@ -82,6 +83,46 @@ TEST(EgoOptimizer, DeterministicAndStatusesForBlockedEndpoints) {
   EXPECT_EQ(ra.stats.evaluations, rb.stats.evaluations);
   p.goal = Vec3(4.0, 0.0, 1.0);  // inside the wall
   EXPECT_EQ(a.optimize(p, Termination()).status, EgoStatus::kEndpointInCollision);
+}
+
+// Local replanning queries of the seeded forest (scripts/bench_ego, 200 pillars) on which EGO's polynomial
+// initialisation fails in the optimizer: the path fallback plans them again from the segment search's path.
+TEST(EgoOptimizer, PathFallbackRescuesFailedPolynomialPlans) {
+  const maps::VoxelGrid grid = maps::generate_forest(maps::ForestOptions{});
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  const std::vector<std::pair<Vec3, Vec3>> queries = {
+      {{-12.926443568047365, 2.3678269899228965, 1}, {-16.72289928177966, -4.1003198863987445, 1}},
+      {{-0.5305636888690621, -0.341238415747096, 1}, {-7.203479528145331, 3.082530589594224, 1}},
+      {{-3.296175514756815, 17.01265075853751, 1}, {4.198430122668567, 17.297055996660305, 1}},
+      {{-7.53219143335135, 3.3059027082522547, 1}, {-11.55844679187898, -3.021756241780336, 1}},
+      {{-15.534740979421766, -1.1464977025363439, 1}, {-14.393103148965187, 6.266103936839024, 1}},
+      {{-2.601189778491843, 6.946207674647944, 1}, {-6.404624545775763, 0.4821621943766363, 1}},
+  };
+  int failed_without = 0, rescued = 0;
+  for (const auto& [start, goal] : queries) {
+    EgoOptimizer without, with;
+    without.params().set("path_fallback", "false", "test");
+    const eval::PipelineResult a =
+        eval::run_pipeline(nullptr, without, map, grid.occupied_bits(), start, goal, 1.0);
+    const eval::PipelineResult b =
+        eval::run_pipeline(nullptr, with, map, grid.occupied_bits(), start, goal, 1.0);
+    EXPECT_FALSE(a.ego.stats.path_fallback);
+    if (a.success) {  // then the fallback is not used and nothing changes
+      EXPECT_FALSE(b.ego.stats.path_fallback);
+      EXPECT_EQ(a.ego.trajectory.control_points(), b.ego.trajectory.control_points());
+      continue;
+    }
+    ++failed_without;
+    EXPECT_TRUE(b.ego.stats.path_fallback);
+    if (b.success) {
+      ++rescued;
+      EXPECT_TRUE(b.metrics.collision_free_full);
+      EXPECT_TRUE(b.metrics.feasible);
+      EXPECT_GT(b.ego.stats.evaluations, a.ego.stats.evaluations);  // counted over both attempts
+    }
+  }
+  EXPECT_GE(failed_without, 4);
+  EXPECT_EQ(rescued, failed_without);
 }
 
 TEST(EgoOptimizer, UnknownParameterIsAnError) {

@@ -42,6 +42,10 @@ struct EgoOptions {
   /// When every retry collides and the plan is rest-to-rest, keep the collision-free curve with its knot
   /// span stretched by the time ratio (same geometry, limits met). (sarbench addition, default on)
   bool stretch_fallback = true;
+  /// When a plan from EGO's polynomial initialisation fails in the optimizer, plan once more from the
+  /// segment search's path from start to goal (sarbench addition, default on; the reference reports the
+  /// failure and its FSM retries with a randomised polynomial at the next replan).
+  bool path_fallback = true;
   std::int64_t max_evaluations = 20000;  ///< cost evaluations over the whole plan
   double rebound_check_fraction = 1.0;  ///< share of control points checked for new obstacles (reference: 2/3)
   double smooth_enough = 0.1;      ///< rebound checks start when the reference jerk cost / (N - 6) is below this
@@ -80,6 +84,7 @@ struct EgoStats {
   int rebounds = 0, restarts = 0, refine_retries = 0;
   bool refined = false;
   bool stretch_fallback = false;  ///< the refinement collided and the safe curve was time-stretched instead
+  bool path_fallback = false;     ///< the polynomial initialisation failed; this result is the path's
   int segment_searches = 0;
   double segment_search_s = 0;
   std::int64_t segment_expansions = 0;
@@ -105,6 +110,7 @@ class EgoOptimizer {
 
  private:
   struct Impl;
+  EgoResult attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o);
   EgoOptions options_;
   ParamSet params_;
   std::string smoothness_name_ = "paper", feasibility_name_ = "paper";
