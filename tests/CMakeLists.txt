@@ -32,6 +32,7 @@ target_include_directories(maps_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 sarbench_test(planners_tests
   SOURCES
     planners/grid_search_test.cpp
+    planners/grid_engine_test.cpp
     planners/kinodynamic_astar_test.cpp
     planners/registry_test.cpp
     planners/conformance_test.cpp

@@ -325,13 +325,18 @@ class RadixHeap {
     sort_batch();
     min_bucket_.assign(batch_.begin(), batch_.end());
   }
-  // Sorts batch_ by decreasing tie, stable: insertion sort when short, else an LSD radix sort (three passes
-  // of 11 bits) on the tie's bits mapped to an unsigned key that orders like -tie.
+  // Sorts batch_ by decreasing tie, stable: insertion sort when short, else an LSD radix sort (bytes, a pass
+  // skipped when every key shares its byte) on the tie's bits mapped to an unsigned key that orders like
+  // -tie.
   void sort_batch() {
-    const auto by_tie = [](const MinEntry& x, const MinEntry& y) { return x.tie > y.tie; };
     const std::size_t n = batch_.size();
-    if (n < 256) {
-      std::stable_sort(batch_.begin(), batch_.end(), by_tie);
+    if (n < 32) {
+      for (std::size_t i = 1; i < n; ++i) {
+        const MinEntry e = batch_[i];
+        std::size_t j = i;
+        for (; j > 0 && batch_[j - 1].tie < e.tie; --j) batch_[j] = batch_[j - 1];
+        batch_[j] = e;
+      }
       return;
     }
     const auto order = [](float tie) {
@@ -341,11 +346,12 @@ class RadixHeap {
     scratch_.resize(n);
     std::vector<MinEntry>* from = &batch_;
     std::vector<MinEntry>* to = &scratch_;
-    for (int shift = 0; shift < 32; shift += 11) {
-      std::array<std::uint32_t, 2049> count{};
-      for (const MinEntry& e : *from) ++count[((order(e.tie) >> shift) & 2047U) + 1];
+    for (int shift = 0; shift < 32; shift += 8) {
+      std::array<std::uint32_t, 257> count{};
+      for (const MinEntry& e : *from) ++count[((order(e.tie) >> shift) & 255U) + 1];
+      if (std::find(count.begin() + 1, count.end(), n) != count.end()) continue;  // one byte value: in order
       for (std::size_t d = 1; d < count.size(); ++d) count[d] += count[d - 1];
-      for (const MinEntry& e : *from) (*to)[count[(order(e.tie) >> shift) & 2047U]++] = e;
+      for (const MinEntry& e : *from) (*to)[count[(order(e.tie) >> shift) & 255U]++] = e;
       std::swap(from, to);
     }
     if (from != &batch_) batch_.swap(scratch_);
