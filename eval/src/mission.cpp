@@ -194,7 +194,7 @@ class RayTracer {
         o_((p - g.origin) / g.resolution) {}
 
   /// Traces dirs[0..n) (n <= kGroup) into hits.
-  static constexpr int kGroup = 16;
+  static constexpr int kGroup = 16;  // 4, 8, 16 and 32 measured the same within noise
   void trace(const Vec3* dirs, int n, std::optional<RayHit>* hits) const {
     std::array<Ray, kGroup> rays;
     for (int k = 0; k < n; ++k) rays[k].d = dirs[k] / res_;  // in voxel units
