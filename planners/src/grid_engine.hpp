@@ -137,10 +137,12 @@ class NodeStore {
                                               static_cast<std::uint32_t>(local(x, y, z)));
   }
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
-  std::uint32_t touch(int x, int y, int z) {
+  /// Called for every neighbour of a node near its block's faces: inlined, with the allocation out of line.
+  [[gnu::always_inline]] std::uint32_t touch(int x, int y, int z) {
     const std::size_t bi = block_index(x, y, z);
     std::uint32_t b = table_[bi];
-    if (b == 0) b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
+    if (b == 0) [[unlikely]]
+      b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
     return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
   }
   static int local(int x, int y, int z) {
@@ -159,7 +161,7 @@ class NodeStore {
                blocks_dim_.x() +
            static_cast<std::size_t>(x >> kShift);
   }
-  std::uint32_t allocate(std::size_t bi, int x0, int y0, int z0) {
+  [[gnu::noinline]] std::uint32_t allocate(std::size_t bi, int x0, int y0, int z0) {
     if (used_ == pool_.size()) pool_.push_back(std::make_unique<Block>());
     Block& blk = *pool_[used_];
     blk.g.fill(kInf);
