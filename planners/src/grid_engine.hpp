@@ -327,9 +327,10 @@ class RadixHeap {
     sort_batch();
     min_bucket_.assign(batch_.begin(), batch_.end());
   }
-  // Sorts batch_ by decreasing tie, stable: insertion sort when short, else an LSD radix sort (bytes, a pass
-  // skipped when every key shares its byte) on the tie's bits mapped to an unsigned key that orders like
-  // -tie.
+  // Sorts batch_ by decreasing tie, stable, on the tie's bits mapped to an unsigned order like -tie:
+  // insertion sort when short, std::sort on 64-bit keys (that order above the entry's position) up to 1024
+  // entries, a byte-wise LSD radix sort above (a pass skipped when every key shares its byte). Chosen by
+  // instruction counts (callgrind) on Complex (short batches) and DA1 (long ones).
   void sort_batch() {
     const std::size_t n = batch_.size();
     if (n < 32) {
@@ -346,6 +347,15 @@ class RadixHeap {
       return ~(u & 0x80000000U ? ~u : u | 0x80000000U);  // increasing in -tie
     };
     scratch_.resize(n);
+    if (n < 1024) {
+      keys_.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        keys_[i] = (static_cast<std::uint64_t>(order(batch_[i].tie)) << 32) | i;
+      std::sort(keys_.begin(), keys_.end());
+      for (std::size_t i = 0; i < n; ++i) scratch_[i] = batch_[keys_[i] & 0xffffffffU];
+      batch_.swap(scratch_);
+      return;
+    }
     std::vector<MinEntry>* from = &batch_;
     std::vector<MinEntry>* to = &scratch_;
     for (int shift = 0; shift < 32; shift += 8) {
@@ -361,6 +371,7 @@ class RadixHeap {
 
   std::deque<MinEntry> min_bucket_;  ///< bucket 0: key == last_
   std::vector<MinEntry> batch_, scratch_;
+  std::vector<std::uint64_t> keys_;
   std::array<std::vector<OpenEntry>, 65> buckets_;  ///< [0] unused
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;

@@ -13,7 +13,7 @@ namespace {
 
 TEST(RadixHeap, PopsInFThenTieOrderLastPushedFirst) {
   std::mt19937 rng(7);
-  for (const int plateau : {1, 20, 100, 1000}) {  // entries per f value: the insertion-sort and radix paths
+  for (const int plateau : {1, 20, 100, 1000, 3000}) {  // entries per f value: each sort of a batch
     RadixHeap heap;
     // Reference: (f, tie, -push index) ascending; slot = push index.
     std::set<std::tuple<double, float, std::int64_t>> ref;
@@ -26,7 +26,7 @@ TEST(RadixHeap, PopsInFThenTieOrderLastPushedFirst) {
     };
     for (int k = 0; k < 5 * plateau; ++k)
       push(1.0 + std::uniform_int_distribution<int>(0, 4)(rng) * 0.25,
-           static_cast<float>(-std::uniform_int_distribution<int>(0, 30)(rng)));
+           static_cast<float>(-std::uniform_int_distribution<int>(0, 3000)(rng) / 7.0));  // every byte varies
     while (!ref.empty()) {
       ASSERT_FALSE(heap.empty());
       const OpenEntry top = heap.top();
@@ -40,7 +40,7 @@ TEST(RadixHeap, PopsInFThenTieOrderLastPushedFirst) {
       // Monotone pushes, as A* with a consistent heuristic makes them: some on the current plateau.
       if (pushed < 20u * static_cast<std::uint32_t>(plateau) && std::uniform_int_distribution<int>(0, 1)(rng))
         push(last_f + std::uniform_int_distribution<int>(0, 2)(rng) * 0.25,
-             static_cast<float>(-std::uniform_int_distribution<int>(0, 40)(rng)));
+             static_cast<float>(-std::uniform_int_distribution<int>(0, 4000)(rng) / 7.0));
     }
     EXPECT_TRUE(heap.empty());
   }
