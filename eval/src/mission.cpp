@@ -91,14 +91,11 @@ class VehicleMap {
     grid_.set_state(i, s);
     dirty_ = true;
   }
-  bool known_free(const Index3& i) const {
-    return !log_odds_ && grid_.known_bits().get(i) && !grid_.occupied_bits().get(i);
-  }
   /// Seen and free (any update model).
   bool seen_free(const Index3& i) const { return grid_.known_bits().get(i) && !grid_.occupied_bits().get(i); }
   /// Fast path of mark(i, false) for the rays: most voxels a ray crosses are known free already.
   void mark_free(const Index3& i) {
-    if (log_odds_ || !grid_.known_bits().get(i) || grid_.occupied_bits().get(i)) mark(i, false);
+    if (log_odds_ || !seen_free(i)) mark(i, false);
   }
   const maps::VoxelGrid& grid() const { return grid_; }
   bool dirty() const { return dirty_; }
@@ -142,8 +139,8 @@ struct RayHit {
 // tracing, and the byte array of a forest world stays in cache).
 class Clearance {
  public:
-  explicit Clearance(const maps::VoxelGrid& truth, double cap_m = 2.0) : g_(truth.geometry()) {
-    const maps::DistanceField f(g_, truth.occupied_bits(), Index3::Zero(), g_.size - Index3::Ones(), cap_m);
+  explicit Clearance(const maps::VoxelGrid& truth) : g_(truth.geometry()) {
+    const maps::DistanceField f(g_, truth.occupied_bits(), Index3::Zero(), g_.size - Index3::Ones(), 2.0);
     d_.resize(static_cast<std::size_t>(g_.num_voxels()));
     q_.resize(d_.size());
     unit_ = g_.resolution / 8.0;
@@ -392,8 +389,7 @@ void sense(const maps::VoxelGrid& truth, const Clearance& field, VehicleMap& map
           if (r2 > r2max || r2 < r2min) continue;
           const double uf = cam.cx - cam.f * d.dot(left) / xc, vf = cam.cy + cam.f * d.z() / xc;
           if (!(uf > -0.5 && vf > -0.5 && uf < cam.width - 0.5 && vf < cam.height - 0.5)) continue;
-          const long u = std::lround(uf), v = std::lround(vf);
-          if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
+          const long u = std::lround(uf), v = std::lround(vf);  // inside the image: the test above
           const double dp = depth[static_cast<std::size_t>(v) * cam.width + u];
           if (occupied) {  // the surface its pixel measured (fills the gaps between rays)
             if (std::abs(std::sqrt(r2) - dp) <= res) out.push_back({i, true});
@@ -740,8 +736,9 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     if (status == "ok") {
       prob.goal = end;
       const bool final_leg = (end - goal).norm() < 1e-6;
-      // EGO's local target: at rest at the goal, else moving on at v_max along the guide; after a failed plan,
-      // at rest there too (an easier problem: from rest it is rest to rest, where a time stretch is exact).
+      // EGO's local target: at rest at the goal, else moving on at v_max along the guide; after a failed
+      // plan, at rest there too (an easier problem: from rest it is rest to rest, where a time stretch is
+      // exact).
       if (!final_leg && consecutive_failures == 0) {
         const Vec3 before = prob.guide.size() >= 2 ? prob.guide[prob.guide.size() - 2] : s0.p;
         const Vec3 d = end - before;

@@ -399,24 +399,16 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   const bool retry = first.status == EgoStatus::kOptimizerFailed ||
                      first.status == EgoStatus::kCollidesAfterRefinement || first.status == EgoStatus::kInfeasible;
   if (!o.path_fallback || !polynomial || !retry || termination.check(0) != StopReason::kNone) return first;
-  // The fallback: the segment search from start to goal, its path as the initial curve.
-  PlanningProblem sp;
-  sp.map = problem.map;
-  sp.start = problem.start;
-  sp.goal = problem.goal;
-  sp.snap_radius_m = o.segment_snap_m;
-  const auto ts = Clock::now();
-  PlanResult path = impl_->search->solve(sp, Termination::after_seconds(std::max(1e-3, termination.seconds_left())));
+  // The fallback: the segment search from start to goal (counted in the first attempt's stats), its path as
+  // the initial curve.
   EgoStats& fs = first.stats;
-  ++fs.segment_searches;
-  fs.segment_expansions += path.counters.expansions;
-  fs.segment_search_s += since(ts);
-  if (!path.solved() || path.waypoints.size() < 2) {
+  std::optional<std::vector<Vec3>> path = Run(o, problem, *impl_->search, termination, fs).search_segment(problem.start, problem.goal);
+  if (!path || path->size() < 2) {
     fs.total_s = since(t0);
     return first;
   }
   EgoProblem again = problem;
-  again.guide = std::move(path.waypoints);
+  again.guide = std::move(*path);
   again.guide.front() = problem.start;  // grid paths join voxel centres: keep the exact endpoints
   again.guide.back() = problem.goal;
   EgoResult second = attempt(again, termination, o);
