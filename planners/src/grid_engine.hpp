@@ -284,11 +284,13 @@ class RadixHeap {
     std::uint32_t slot;
   };
   static std::uint64_t key(double f) { return std::bit_cast<std::uint64_t>(f); }
+  /// The bucket of a key above last_: the highest bit where the two differ.
+  std::vector<OpenEntry>& bucket(std::uint64_t k) { return buckets_[64 - std::countl_zero(k ^ last_)]; }
   void place(const OpenEntry& e, std::uint64_t k) {
     if (k == last_)
       insert_min(MinEntry{e.tie, e.slot});
     else
-      buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
+      bucket(k).push_back(e);
   }
   // Bucket 0 is sorted by decreasing tie; e goes after every entry with a tie >= its own.
   void insert_min(const MinEntry& e) {
@@ -321,7 +323,7 @@ class RadixHeap {
       if (k == last_)
         batch_.push_back(MinEntry{e.tie, e.slot});
       else
-        buckets_[64 - std::countl_zero(k ^ last_)].push_back(e);
+        bucket(k).push_back(e);
     }
     src.clear();
     sort_batch();
