@@ -136,15 +136,36 @@ class NodeStore {
                   : static_cast<std::int64_t>(((b - 1) << kLocalBits) |
                                               static_cast<std::uint32_t>(local(x, y, z)));
   }
+  /// Allocates blocks on first touch (g = infinity) and gives slots. It copies the block table's address and
+  /// dimensions out of the store, so that they stay in registers across the byte stores of a node expansion
+  /// (a uint8_t store may alias any member: the compiler reloads members after each one). Called for every
+  /// neighbour of a node near its block's faces: inlined, with the allocation out of line. Valid until the
+  /// next reset().
+  class Toucher {
+   public:
+    explicit Toucher(NodeStore& s)
+        : s_(s), table_(s.table_.data()), nx_(static_cast<std::size_t>(s.blocks_dim_.x())),
+          ny_(static_cast<std::size_t>(s.blocks_dim_.y())) {}
+    [[gnu::always_inline]] std::uint32_t operator()(int x, int y, int z) const {
+      const std::size_t bi =
+          (static_cast<std::size_t>(z >> kShift) * ny_ + static_cast<std::size_t>(y >> kShift)) * nx_ +
+          static_cast<std::size_t>(x >> kShift);
+      std::uint32_t b = table_[bi];
+      if (b == 0) [[unlikely]]
+        b = s_.allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
+      return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
+    }
+
+   private:
+    NodeStore& s_;
+    const std::uint32_t* table_;
+    std::size_t nx_, ny_;
+  };
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
-  /// Called for every neighbour of a node near its block's faces: inlined, with the allocation out of line.
-  [[gnu::always_inline]] std::uint32_t touch(int x, int y, int z) {
-    const std::size_t bi = block_index(x, y, z);
-    std::uint32_t b = table_[bi];
-    if (b == 0) [[unlikely]]
-      b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
-    return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
-  }
+  std::uint32_t touch(int x, int y, int z) { return Toucher(*this)(x, y, z); }
+  /// Blocks by the id in a slot's high bits; valid until the next allocation.
+  const std::unique_ptr<Block>* blocks() const { return pool_.data(); }
+
   static int local(int x, int y, int z) {
     return (x & kMask) | ((y & kMask) << kShift) | ((z & kMask) << (2 * kShift));
   }
@@ -379,6 +400,21 @@ class RadixHeap {
   std::size_t size_ = 0;
 };
 
+/// The octile (26- and 18-connectivity) or Manhattan (6-connectivity) distance to a target voxel in
+/// metres, or 0 without a heuristic (Dijkstra): admissible and consistent for the move costs above.
+struct Heuristic {
+  int tx = 0, ty = 0, tz = 0;
+  double res = 1.0;
+  bool on = true, manhattan = false;
+  double operator()(int x, int y, int z) const {
+    if (!on) return 0.0;
+    const double a = std::abs(x - tx), b = std::abs(y - ty), c = std::abs(z - tz);
+    if (manhattan) return (a + b + c) * res;
+    const double lo = std::min({a, b, c}), hi = std::max({a, b, c}), mid = a + b + c - lo - hi;
+    return (kSqrt3 * lo + kSqrt2 * (mid - lo) + (hi - mid)) * res;
+  }
+};
+
 struct SearchConfig {
   const CollisionMap* map = nullptr;
   const std::vector<Move>* moves = nullptr;
@@ -398,8 +434,7 @@ class SearchSide {
 
   void start(const Config& c, const Index3& source, const Index3& target) {
     cfg_ = c;
-    res_ = c.map->geometry().resolution;
-    target_ = target;
+    h_ = Heuristic{target.x(), target.y(), target.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
     store_.reset(c.map->geometry());
     open_.clear();
     expansions_ = generated_ = reexpansions_ = 0;
@@ -415,13 +450,7 @@ class SearchSide {
   }
 
   /// Admissible, consistent distance to the target in metres (unweighted).
-  double h(int x, int y, int z) const {
-    if (!cfg_.heuristic) return 0.0;
-    const double a = std::abs(x - target_.x()), b = std::abs(y - target_.y()), c = std::abs(z - target_.z());
-    if (cfg_.manhattan) return (a + b + c) * res_;
-    const double lo = std::min({a, b, c}), hi = std::max({a, b, c}), mid = a + b + c - lo - hi;
-    return (kSqrt3 * lo + kSqrt2 * (mid - lo) + (hi - mid)) * res_;
-  }
+  double h(int x, int y, int z) const { return h_(x, y, z); }
 
   /// Drops entries of closed nodes from the top. Returns false if the open list is empty.
   /// Stale entries (pushed before the node's g improved) need no test of their own: the improved entry
@@ -455,56 +484,74 @@ class SearchSide {
 
   /// Generates the neighbours of the node in `slot`. on_improve(x, y, z, g) is called for every node whose
   /// g improved.
+  ///
+  /// Everything the loops read is first copied into locals: the stores of parent and state bytes may alias
+  /// any member, so member reads in the loops would be repeated after each of them.
   template <class OnImprove>
   void expand(std::uint32_t slot, OnImprove&& on_improve) {
     const Node cur = store_.node(slot);
     const int x = cur.x, y = cur.y, z = cur.z;
     const std::uint32_t blocked = neighbourhood_mask(*cfg_.map, x, y, z);
-    const std::vector<Move>& moves = *cfg_.moves;
+    const Move* const moves = cfg_.moves->data();
+    const std::size_t num_moves = cfg_.moves->size();
+    const int* const offsets = offsets_.data();
     const bool inside = static_cast<unsigned>((x & NodeStore::kMask) - 1) < NodeStore::kSide - 2 &&
                         static_cast<unsigned>((y & NodeStore::kMask) - 1) < NodeStore::kSide - 2 &&
                         static_cast<unsigned>((z & NodeStore::kMask) - 1) < NodeStore::kSide - 2;
-    NodeStore::Block& blk = store_.block_of(slot);
-    const std::uint32_t base = slot & ~static_cast<std::uint32_t>(NodeStore::kBlock - 1);
-    const int local = static_cast<int>(slot & (NodeStore::kBlock - 1));
     // First pass: find the legal neighbours and prefetch their records, so the cache misses overlap;
     // second pass: relax them.
     std::array<std::uint32_t, 26> slots;
     std::array<std::uint8_t, 26> which;
     int count = 0;
-    for (std::size_t m = 0; m < moves.size(); ++m) {
-      const Move& mv = moves[m];
-      if (blocked & mv.required) continue;
-      std::uint32_t ns;
-      if (inside) {
-        const int nl = local + offsets_[m];
-        ns = base | static_cast<std::uint32_t>(nl);
+    if (inside) {
+      const NodeStore::Block& blk = store_.block_of(slot);
+      const std::uint32_t base = slot & ~static_cast<std::uint32_t>(NodeStore::kBlock - 1);
+      const int local = NodeStore::local_of(slot);
+      for (std::size_t m = 0; m < num_moves; ++m) {
+        if (blocked & moves[m].required) continue;
+        const int nl = local + offsets[m];
         __builtin_prefetch(&blk.g[nl], 1);
-      } else {
-        ns = store_.touch(x + mv.dx, y + mv.dy, z + mv.dz);
-        __builtin_prefetch(&store_.g(ns), 1);
+        slots[count] = base | static_cast<std::uint32_t>(nl);
+        which[count++] = static_cast<std::uint8_t>(m);
       }
-      slots[count] = ns;
-      which[count++] = static_cast<std::uint8_t>(m);
+    } else {
+      const NodeStore::Toucher touch(store_);
+      for (std::size_t m = 0; m < num_moves; ++m) {
+        const Move& mv = moves[m];
+        if (blocked & mv.required) continue;
+        const std::uint32_t ns = touch(x + mv.dx, y + mv.dy, z + mv.dz);
+        __builtin_prefetch(&store_.g(ns), 1);
+        slots[count] = ns;
+        which[count++] = static_cast<std::uint8_t>(m);
+      }
     }
+    const std::unique_ptr<NodeStore::Block>* const blocks = store_.blocks();  // no allocation below
+    const Heuristic h = h_;
+    const double weight = cfg_.weight;
+    const bool high_g = cfg_.high_g, reopen = cfg_.reopen_closed;
+    std::int64_t pushed = 0;
     for (int k = 0; k < count; ++k) {
       const std::size_t m = which[k];
       const Move& mv = moves[m];
       const std::uint32_t ns = slots[k];
-      NodeStore::Block& nb = store_.block_of(ns);
+      NodeStore::Block& nb = *blocks[ns >> NodeStore::kLocalBits];
       const int nl = NodeStore::local_of(ns);
       const double ng = cur.g + mv.cost;
       if (ng >= nb.g[nl]) continue;
       if (nb.state[nl] & kClosed) {
-        if (!cfg_.reopen_closed) continue;
+        if (!reopen) continue;
         nb.state[nl] &= static_cast<std::uint8_t>(~kClosed);
       }
       nb.g[nl] = ng;
       nb.parent[nl] = static_cast<std::uint8_t>(m);
       const int nx = x + mv.dx, ny = y + mv.dy, nz = z + mv.dz;
-      push(ns, ng, h(nx, ny, nz));
+      open_.push(OpenEntry{ng + weight * h(nx, ny, nz), static_cast<float>(high_g ? -ng : ng), ns});
+      ++pushed;
       on_improve(nx, ny, nz, ng);
     }
+    // The open list only grew during this expansion: its peak is now.
+    generated_ += pushed;
+    peak_open_ = std::max(peak_open_, static_cast<std::int64_t>(open_.size()));
   }
 
   Node node(std::uint32_t slot) { return store_.node(slot); }
@@ -547,8 +594,7 @@ class SearchSide {
   }
 
   Config cfg_;
-  double res_ = 1.0;
-  Index3 target_ = Index3::Zero();
+  Heuristic h_;
   NodeStore store_;
   Open open_;
   std::vector<int> offsets_;
