@@ -144,7 +144,9 @@ class NodeStore {
   class Toucher {
    public:
     explicit Toucher(NodeStore& s)
-        : s_(s), table_(s.table_.data()), nx_(static_cast<std::size_t>(s.blocks_dim_.x())),
+        : s_(s),
+          table_(s.table_.data()),
+          nx_(static_cast<std::size_t>(s.blocks_dim_.x())),
           ny_(static_cast<std::size_t>(s.blocks_dim_.y())) {}
     [[gnu::always_inline]] std::uint32_t operator()(int x, int y, int z) const {
       const std::size_t bi =
@@ -434,7 +436,8 @@ class SearchSide {
 
   void start(const Config& c, const Index3& source, const Index3& target) {
     cfg_ = c;
-    h_ = Heuristic{target.x(), target.y(), target.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
+    h_ =
+        Heuristic{target.x(), target.y(), target.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
     store_.reset(c.map->geometry());
     open_.clear();
     expansions_ = generated_ = reexpansions_ = 0;
