@@ -165,6 +165,42 @@ class NodeStore {
   };
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
   std::uint32_t touch(int x, int y, int z) { return Toucher(*this)(x, y, z); }
+
+  /// touch() for the 26 neighbours (x + dx, y + dy, z + dz) of one node near its block's faces: each axis
+  /// gives, for d = -1, 0, 1, a block-index step and the local index bits, so a neighbour's slot costs
+  /// three table reads and a lookup of its block.
+  class Around {
+   public:
+    Around(NodeStore& s, int x, int y, int z) : s_(s), table_(s.table_.data()), x_(x), y_(y), z_(z) {
+      const auto nx = static_cast<std::ptrdiff_t>(s.blocks_dim_.x());
+      const auto nxy = nx * s.blocks_dim_.y();
+      bi0_ = static_cast<std::ptrdiff_t>(s.block_index(x, y, z));
+      for (int d = -1; d <= 1; ++d) {
+        step_[0][d + 1] = ((x + d) >> kShift) - (x >> kShift);
+        step_[1][d + 1] = (((y + d) >> kShift) - (y >> kShift)) * nx;
+        step_[2][d + 1] = (((z + d) >> kShift) - (z >> kShift)) * nxy;
+        bits_[0][d + 1] = static_cast<std::uint32_t>((x + d) & kMask);
+        bits_[1][d + 1] = static_cast<std::uint32_t>(((y + d) & kMask) << kShift);
+        bits_[2][d + 1] = static_cast<std::uint32_t>(((z + d) & kMask) << (2 * kShift));
+      }
+    }
+    [[gnu::always_inline]] std::uint32_t operator()(int dx, int dy, int dz) const {
+      const std::size_t bi =
+          static_cast<std::size_t>(bi0_ + step_[0][dx + 1] + step_[1][dy + 1] + step_[2][dz + 1]);
+      std::uint32_t b = table_[bi];
+      if (b == 0) [[unlikely]]
+        b = s_.allocate(bi, (x_ + dx) & ~kMask, (y_ + dy) & ~kMask, (z_ + dz) & ~kMask);
+      return ((b - 1) << kLocalBits) | bits_[0][dx + 1] | bits_[1][dy + 1] | bits_[2][dz + 1];
+    }
+
+   private:
+    NodeStore& s_;
+    const std::uint32_t* table_;
+    int x_, y_, z_;
+    std::ptrdiff_t bi0_;
+    std::array<std::array<std::ptrdiff_t, 3>, 3> step_;
+    std::array<std::array<std::uint32_t, 3>, 3> bits_;
+  };
   /// Blocks by the id in a slot's high bits; valid until the next allocation.
   const std::unique_ptr<Block>* blocks() const { return pool_.data(); }
 
@@ -518,11 +554,11 @@ class SearchSide {
         which[count++] = static_cast<std::uint8_t>(m);
       }
     } else {
-      const NodeStore::Toucher touch(store_);
+      const NodeStore::Around touch(store_, x, y, z);
       for (std::size_t m = 0; m < num_moves; ++m) {
         const Move& mv = moves[m];
         if (blocked & mv.required) continue;
-        const std::uint32_t ns = touch(x + mv.dx, y + mv.dy, z + mv.dz);
+        const std::uint32_t ns = touch(mv.dx, mv.dy, mv.dz);
         __builtin_prefetch(&store_.g(ns), 1);
         slots[count] = ns;
         which[count++] = static_cast<std::uint8_t>(m);
