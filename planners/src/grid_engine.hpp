@@ -64,14 +64,9 @@ class MoveTable {
 /// 27-bit mask of blocked cells around (x, y, z); out-of-bounds cells are blocked.
 inline std::uint32_t neighbourhood_mask(const CollisionMap& map, int x, int y, int z) {
   const Index3& s = map.geometry().size;
+  if (x >= 1 && y >= 1 && z >= 1 && x + 1 < s.x() && y + 1 < s.y() && z + 1 < s.z())
+    return map.bits().get3x3x3(x, y, z);
   std::uint32_t m = 0;
-  if (x >= 1 && y >= 1 && z >= 1 && x + 1 < s.x() && y + 1 < s.y() && z + 1 < s.z()) {
-    const maps::BitGrid& b = map.bits();
-    int bit = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy, bit += 3) m |= b.get3(x, y + dy, z + dz) << bit;
-    return m;
-  }
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)

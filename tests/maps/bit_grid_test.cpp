@@ -44,9 +44,28 @@ TEST(BitGrid, Get3AcrossWordBoundaries) {
   Rng rng(5);
   for (int x = 0; x < 200; ++x) b.set(x, 0, 0, rng.below(2) == 1);
   for (int x = 1; x < 199; ++x) {
-    const std::uint32_t expect = (b.get(x - 1, 0, 0) ? 1U : 0U) | (b.get(x, 0, 0) ? 2U : 0U) | (b.get(x + 1, 0, 0) ? 4U : 0U);
+    const std::uint32_t expect =
+        (b.get(x - 1, 0, 0) ? 1U : 0U) | (b.get(x, 0, 0) ? 2U : 0U) | (b.get(x + 1, 0, 0) ? 4U : 0U);
     ASSERT_EQ(b.get3(x, 0, 0), expect) << "x=" << x;
   }
+}
+
+TEST(BitGrid, Get3x3x3MatchesGetAcrossWordBoundaries) {
+  BitGrid b(Index3(140, 5, 4));  // three words per row
+  Rng rng(9);
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 140; ++x) b.set(x, y, z, rng.below(2) == 1);
+  for (int z = 1; z < 3; ++z)
+    for (int y = 1; y < 4; ++y)
+      for (int x = 1; x < 139; ++x) {
+        std::uint32_t expect = 0;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              if (b.get(x + dx, y + dy, z + dz)) expect |= 1U << ((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1));
+        ASSERT_EQ(b.get3x3x3(x, y, z), expect) << x << "," << y << "," << z;
+      }
 }
 
 }  // namespace

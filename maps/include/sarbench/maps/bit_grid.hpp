@@ -44,6 +44,24 @@ class BitGrid {
     return static_cast<std::uint32_t>(v & 7U);
   }
 
+  /// The 3 x 3 x 3 bits around (x, y, z), bit (dx + 1) + 3 (dy + 1) + 9 (dz + 1) for dx, dy, dz in {-1, 0, 1}
+  /// (the neighbourhood strictly inside the grid required): nine get3() sharing one word index and shift.
+  std::uint32_t get3x3x3(int x, int y, int z) const {
+    const int b = x - 1, sh = b & 63;
+    const std::uint64_t* p = words_.data() + row_offset(y - 1, z - 1) + (b >> 6);
+    const std::int64_t ry = words_per_row_, rz = words_per_row_ * size_.y();
+    std::uint32_t m = 0;
+    int bit = 0;
+    for (int dz = 0; dz < 3; ++dz)
+      for (int dy = 0; dy < 3; ++dy, bit += 3) {
+        const std::uint64_t* w = p + dz * rz + dy * ry;
+        std::uint64_t v = w[0] >> sh;
+        if (sh > 61) v |= w[1] << (64 - sh);
+        m |= static_cast<std::uint32_t>(v & 7U) << bit;
+      }
+    return m;
+  }
+
   std::uint64_t* row(int y, int z) { return words_.data() + row_offset(y, z); }
   const std::uint64_t* row(int y, int z) const { return words_.data() + row_offset(y, z); }
 
