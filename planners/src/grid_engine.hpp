@@ -10,6 +10,7 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "sarbench/maps/collision_map.hpp"
@@ -310,7 +311,14 @@ class RadixHeap {
     last_ = 0;
     size_ = 0;
   }
-  bool empty() const { return size_ == 0; }
+  /// With a store, entries of nodes it has closed are dropped when they reach the minimum bucket (they would
+  /// only be popped and skipped), before they are sorted.
+  void drop_closed_of(NodeStore* store) { store_ = store; }
+  /// Not const: drops closed entries at the minimum first.
+  bool empty() {
+    settle();
+    return size_ == 0;
+  }
   std::size_t size() const { return size_; }
   OpenEntry top() {
     settle();
@@ -361,7 +369,9 @@ class RadixHeap {
   // Makes the minimum bucket non-empty (size_ > 0 required): moves the lowest non-empty bucket down around
   // its minimum.
   void settle() {
-    if (!min_bucket_.empty()) return;
+    while (min_bucket_.empty() && size_ > 0) refill();
+  }
+  void refill() {
     std::size_t b = 1;
     while (buckets_[b].empty()) ++b;
     std::vector<OpenEntry>& src = buckets_[b];
@@ -374,9 +384,12 @@ class RadixHeap {
     batch_.clear();
     for (const OpenEntry& e : src) {
       const std::uint64_t k = key(e.f);
-      if (k == last_)
-        batch_.push_back(MinEntry{e.tie, e.slot});
-      else
+      if (k == last_) {
+        if (store_ && (store_->state(e.slot) & kClosed))
+          --size_;
+        else
+          batch_.push_back(MinEntry{e.tie, e.slot});
+      } else
         bucket(k).push_back(e);
     }
     src.clear();
@@ -431,6 +444,7 @@ class RadixHeap {
   std::array<std::vector<OpenEntry>, 65> buckets_;  ///< [0] unused
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;
+  NodeStore* store_ = nullptr;
 };
 
 /// The octile (26- and 18-connectivity) or Manhattan (6-connectivity) distance to a target voxel in
@@ -471,6 +485,7 @@ class SearchSide {
         Heuristic{target.x(), target.y(), target.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
     store_.reset(c.map->geometry());
     open_.clear();
+    if constexpr (std::is_same_v<Open, RadixHeap>) open_.drop_closed_of(c.reopen_closed ? nullptr : &store_);
     expansions_ = generated_ = reexpansions_ = 0;
     peak_open_ = 0;
     // Offsets of each move inside a block, for nodes whose neighbours all lie in their own block.
