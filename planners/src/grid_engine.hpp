@@ -302,6 +302,11 @@ class OpenList {
 /// low-g the largest tie key. So bucket 0 is a sorted deque, smallest tie key at the back: both cases are
 /// O(1) at an end, any other push a binary search and a move of the shorter side. Its entries drop the f they
 /// share: 8 bytes.
+///
+/// Most entries go stale (A* on Complex pushes 4.4 per expansion): the node was reached again more cheaply
+/// and the better entry, with a lower f, closed it first. Given the search's node store, entries of closed
+/// nodes are dropped as they come down to bucket 0, before they are sorted; the pop order of the others
+/// does not change.
 class RadixHeap {
  public:
   void clear() {
