@@ -468,9 +468,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
     bool success = false;
     for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
       st.restarts = restart;
+      ControlPoints gs, gc, gd;  // term gradients, kept between evaluations (no allocation per evaluation)
       for (;;) {
         auto cost = [&](const ControlPoints& w, ControlPoints& g) {
-          ControlPoints gs, gc, gd;
           const double js = smoothness_cost(w, dt, o.smoothness, &gs);
           const double jc = collision_cost(w, pairs, o.clearance_m, &gc);
           const double jd = feasibility_cost(w, dt, lim, o.feasibility, &gd);
@@ -544,8 +544,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         UniformBspline fitted = UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
                                                     safe.velocity(T), problem.goal_acc);
         ControlPoints qr = fitted.control_points();
+        ControlPoints gs, gd, gf;
         auto cost = [&](const ControlPoints& w, ControlPoints& g) {
-          ControlPoints gs, gd, gf;
           const double js = smoothness_cost(w, ndt, o.smoothness, &gs);
           const double jd = feasibility_cost(w, ndt, lim, o.feasibility, &gd);
           const double jf = fitness_cost(w, ref, tan, o.fitness_a2, o.fitness_b2, &gf);
