@@ -43,6 +43,10 @@ Vec3 UniformBspline::derivative(double t, int k) const {
   }
   Vec3 p = Vec3::Zero();
   for (int j = 0; j < 4; ++j) p += b[j] * ctrl_.row(s + j).transpose();
+  // Position and velocity (every collision check samples positions) without pow(): the same values, as
+  // pow(dt, 1) is exactly dt.
+  if (k == 0) return p;
+  if (k == 1) return p / dt_;
   return p / std::pow(dt_, k);
 }
 
