@@ -1,6 +1,7 @@
 #pragma once
 // The engine shared by A*, Dijkstra and bidirectional A*: move tables, the neighbourhood bit mask,
-// block-sparse node storage and a binary-heap open list with lazy re-push. Private to planners/.
+// block-sparse node storage and the open lists with lazy re-push (a radix heap for consistent heuristics, a
+// 4-ary heap for weighted A*). Private to planners/.
 
 #include <algorithm>
 #include <array>
@@ -132,39 +133,19 @@ class NodeStore {
                   : static_cast<std::int64_t>(((b - 1) << kLocalBits) |
                                               static_cast<std::uint32_t>(local(x, y, z)));
   }
-  /// Allocates blocks on first touch (g = infinity) and gives slots. It copies the block table's address and
-  /// dimensions out of the store, so that they stay in registers across the byte stores of a node expansion
-  /// (a uint8_t store may alias any member: the compiler reloads members after each one). Called for every
-  /// neighbour of a node near its block's faces: inlined, with the allocation out of line. Valid until the
-  /// next reset().
-  class Toucher {
-   public:
-    explicit Toucher(NodeStore& s)
-        : s_(s),
-          table_(s.table_.data()),
-          nx_(static_cast<std::size_t>(s.blocks_dim_.x())),
-          ny_(static_cast<std::size_t>(s.blocks_dim_.y())) {}
-    [[gnu::always_inline]] std::uint32_t operator()(int x, int y, int z) const {
-      const std::size_t bi =
-          (static_cast<std::size_t>(z >> kShift) * ny_ + static_cast<std::size_t>(y >> kShift)) * nx_ +
-          static_cast<std::size_t>(x >> kShift);
-      std::uint32_t b = table_[bi];
-      if (b == 0) [[unlikely]]
-        b = s_.allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
-      return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
-    }
-
-   private:
-    NodeStore& s_;
-    const std::uint32_t* table_;
-    std::size_t nx_, ny_;
-  };
   /// Slot of the node at (x, y, z), allocating its block (g = infinity) if needed.
-  std::uint32_t touch(int x, int y, int z) { return Toucher(*this)(x, y, z); }
+  std::uint32_t touch(int x, int y, int z) {
+    const std::size_t bi = block_index(x, y, z);
+    std::uint32_t b = table_[bi];
+    if (b == 0) b = allocate(bi, x & ~kMask, y & ~kMask, z & ~kMask);
+    return ((b - 1) << kLocalBits) | static_cast<std::uint32_t>(local(x, y, z));
+  }
 
   /// touch() for the 26 neighbours (x + dx, y + dy, z + dz) of one node near its block's faces: each axis
   /// gives, for d = -1, 0, 1, a block-index step and the local index bits, so a neighbour's slot costs
-  /// three table reads and a lookup of its block.
+  /// three table reads and a lookup of its block. The block table's address is a member here, so it stays in
+  /// a register across the byte stores of an expansion (a uint8_t store may alias any member of the store).
+  /// Inlined, with the allocation out of line. Valid until the next reset().
   class Around {
    public:
     Around(NodeStore& s, int x, int y, int z) : s_(s), table_(s.table_.data()), x_(x), y_(y), z_(z) {
@@ -371,11 +352,12 @@ class RadixHeap {
       min_bucket_.insert(at, e);
     }
   }
-  // Makes the minimum bucket non-empty (size_ > 0 required): moves the lowest non-empty bucket down around
-  // its minimum.
+  // Makes the minimum bucket non-empty, unless the heap is empty (a refill can drop every entry it brings
+  // down).
   void settle() {
     while (min_bucket_.empty() && size_ > 0) refill();
   }
+  // Moves the lowest non-empty bucket down around its minimum.
   void refill() {
     std::size_t b = 1;
     while (buckets_[b].empty()) ++b;
@@ -569,11 +551,11 @@ class SearchSide {
         which[count++] = static_cast<std::uint8_t>(m);
       }
     } else {
-      const NodeStore::Around touch(store_, x, y, z);
+      const NodeStore::Around around(store_, x, y, z);
       for (std::size_t m = 0; m < num_moves; ++m) {
         const Move& mv = moves[m];
         if (blocked & mv.required) continue;
-        const std::uint32_t ns = touch(mv.dx, mv.dy, mv.dz);
+        const std::uint32_t ns = around(mv.dx, mv.dy, mv.dz);
         __builtin_prefetch(&store_.g(ns), 1);
         slots[count] = ns;
         which[count++] = static_cast<std::uint8_t>(m);
