@@ -746,7 +746,10 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
             d.norm() > 1e-9 ? Vec3(d.normalized() * vmax * o.target_speed_fraction) : Vec3::Zero();
       }
       er = ego.optimize(prob, planners::Termination::after_seconds(o.plan_time_limit_s));
-      if (!er.ok()) status = std::string("optimizer_") + planners::trajopt::to_string(er.status);
+      if (!er.ok()) {  // "optimizer_" + the EGO status, which may already say it ("optimizer_failed")
+        const std::string why = planners::trajopt::to_string(er.status);
+        status = why.rfind("optimizer_", 0) == 0 ? why : "optimizer_" + why;
+      }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wt).count();
     double latency = 0.0;

@@ -108,6 +108,24 @@ TEST(Mission, AWallUnknownAtTheStartIsDiscoveredAndPassed) {
   EXPECT_GT(r.metrics["min_clearance_m"].get<double>(), 0.15);
 }
 
+TEST(Mission, FailedPlansNameTheOptimizerOnce) {
+  const auto w = world(7.0);
+  MissionOptions o;
+  o.trace = true;
+  o.sensor.ray_step_deg = 2.0;
+  o.timeout_s = 20.0;
+  auto front = planners::default_registry().create("astar");
+  planners::trajopt::EgoOptimizer ego;  // no rebound and no fallback: plans through the found wall fail
+  ego.options().max_rebounds = 0;
+  ego.options().path_fallback = false;
+  const MissionResult r = run_mission(w, Vec3(1, 2, 1), Vec3(19, 2, 1), front.get(), ego, o);
+  std::set<std::string> statuses;
+  for (const auto& e : r.trace["events"])
+    if (e.contains("status")) statuses.insert(e["status"].get<std::string>());
+  EXPECT_TRUE(statuses.count("optimizer_failed")) << r.trace["events"].dump().substr(0, 500);
+  for (const std::string& st : statuses) EXPECT_EQ(st.find("optimizer_optimizer"), std::string::npos) << st;
+}
+
 TEST(Mission, TimeoutAndStuckAreDetected) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
