@@ -57,8 +57,8 @@ void run_planner(benchmark::State& state, const std::string& map, const std::str
   }
   auto p = planners::default_registry().create(planner);
   // One untimed pass first, so that the planner's buffers have grown to their steady-state sizes (as in
-  // any long run; the dense baseline's arrays are also allocated before its timed loop). Without it the first
-  // iteration's page faults cost DA1 A* about 5 %.
+  // any long run; the dense baseline's arrays are also allocated before its timed loop). Without it perf put
+  // 5 % of DA1 A*'s samples in the page-fault handler, nearly all in the first iteration.
   for (const auto& q : w->queries) {
     planners::PlanningProblem prob{&w->map, q.start, q.goal};
     benchmark::DoNotOptimize(p->solve(prob, planners::Termination::after_seconds(10)).cost);

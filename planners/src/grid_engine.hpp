@@ -581,7 +581,7 @@ class SearchSide {
       nb.g[nl] = ng;
       nb.parent[nl] = static_cast<std::uint8_t>(m);
       const int nx = x + mv.dx, ny = y + mv.dy, nz = z + mv.dz;
-      open_.push(OpenEntry{ng + weight * h(nx, ny, nz), static_cast<float>(high_g ? -ng : ng), ns});
+      open_.push(entry(ns, ng, h(nx, ny, nz), weight, high_g));
       ++pushed;
       on_improve(nx, ny, nz, ng);
     }
@@ -622,8 +622,12 @@ class SearchSide {
   }
 
  private:
+  /// The open-list entry of a node reached at cost g: f = g + weight h, tie key -g (high-g first) or g.
+  static OpenEntry entry(std::uint32_t slot, double g, double hv, double weight, bool high_g) {
+    return OpenEntry{g + weight * hv, static_cast<float>(high_g ? -g : g), slot};
+  }
   void push(std::uint32_t slot, double g, double hv) {
-    open_.push(OpenEntry{g + cfg_.weight * hv, static_cast<float>(cfg_.high_g ? -g : g), slot});
+    open_.push(entry(slot, g, hv, cfg_.weight, cfg_.high_g));
     ++generated_;
     if (static_cast<std::int64_t>(open_.size()) > peak_open_)
       peak_open_ = static_cast<std::int64_t>(open_.size());
