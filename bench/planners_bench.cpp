@@ -1,11 +1,14 @@
 // Micro-benchmarks of the grid searches (Google Benchmark; not part of ctest). Expansions per second
 // are reported as a counter, next to a straightforward dense-array A* with std::priority_queue measured
-// in the same run, so the two can be compared as a ratio on a noisy shared machine.
+// in the same run, so the two can be compared as a ratio on a noisy shared machine. Also: EGO replans
+// (ego/..., the median replan time of fixed queries) and closed-loop missions (mission/...).
 //
 //   build/bench/planners_bench --benchmark_counters_tabular=true [--benchmark_filter=...]
 // Needs SARBENCH_DATA (the shared data folder) for the MovingAI maps; the forest world is generated.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -162,6 +165,59 @@ void register_all() {
   }
 }
 
+// EGO local replanning as in scripts/bench_ego (forest world, inflated 0.099 m, 7.5 m local goals at 1 m,
+// polynomial initialisation, the reference's cost terms): 60 fixed queries per iteration, each replan timed.
+// Counters: the median replan in microseconds over all iterations, and the cost evaluations and successes
+// per pass (identical between builds unless the optimizer's arithmetic changed).
+void bm_ego(benchmark::State& state, int pillars, const std::string& search) {
+  maps::ForestOptions fo;
+  fo.pillars = pillars;
+  static std::map<int, std::unique_ptr<World>> cache;
+  auto& w = cache[pillars];
+  if (!w) {
+    w = std::make_unique<World>();
+    w->grid = maps::generate_forest(fo);
+    w->map = maps::CollisionMap(w->grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+    w->queries = eval::random_local_queries(w->map, 60, 7, 7.5, 1.0);
+  }
+  planners::trajopt::EgoOptimizer ego;
+  for (const auto& [k, v] : std::map<std::string, std::string>{{"smoothness", "reference"},
+                                                               {"feasibility", "reference"},
+                                                               {"time_ratio_jerk", "false"},
+                                                               {"segment_search", search}})
+    ego.params().set(k, v, "planners_bench");
+  // More parameters for experiments: SARBENCH_EGO_PARAMS="name=value,name=value".
+  if (const char* extra = std::getenv("SARBENCH_EGO_PARAMS")) {
+    std::string s = extra;
+    for (std::size_t at = 0; at < s.size();) {
+      const std::size_t end = std::min(s.find(',', at), s.size()), eq = s.find('=', at);
+      if (eq < end)
+        ego.params().set(s.substr(at, eq - at), s.substr(eq + 1, end - eq - 1), "SARBENCH_EGO_PARAMS");
+      at = end + 1;
+    }
+  }
+  std::vector<double> us;
+  std::int64_t evaluations = 0, successes = 0, passes = 0;
+  for (auto _ : state) {
+    for (const auto& q : w->queries) {
+      planners::trajopt::EgoProblem prob;
+      prob.map = &w->map;
+      prob.start = q.start;
+      prob.goal = q.goal;
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = ego.optimize(prob, planners::Termination::after_seconds(0.2));
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      evaluations += r.stats.evaluations;
+      successes += r.ok();
+    }
+    ++passes;
+  }
+  std::nth_element(us.begin(), us.begin() + us.size() / 2, us.end());
+  state.counters["median_replan_us"] = us[us.size() / 2];
+  state.counters["evaluations"] = static_cast<double>(evaluations) / passes;
+  state.counters["ok"] = static_cast<double>(successes) / passes;
+}
+
 // A 36 m crossing of the seeded forest as a closed-loop mission (issue target: at most 2 s of wall time with
 // the D435i model, 10 x faster than real time). Counter: simulated seconds per wall second.
 void bm_mission(benchmark::State& state, const std::string& sensor, double ray_step_deg) {
@@ -185,6 +241,12 @@ void bm_mission(benchmark::State& state, const std::string& sensor, double ray_s
 
 int main(int argc, char** argv) {
   register_all();
+  for (const int pillars : {200, 400})
+    for (const std::string search : {"astar", "bidir_astar"})
+      benchmark::RegisterBenchmark(("ego/forest" + std::to_string(pillars) + "/" + search).c_str(), bm_ego,
+                                   pillars, search)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(5);
   benchmark::RegisterBenchmark("mission/forest_crossing/d435i_0.5deg", bm_mission, std::string("d435i"), 0.5)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);

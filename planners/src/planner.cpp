@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 namespace sarbench::planners {
 
@@ -31,17 +32,25 @@ std::optional<Index3> nearest_free_voxel(const maps::CollisionMap& map, const Ve
   const int r = static_cast<int>(std::ceil(radius_m / g.resolution));
   std::optional<Index3> best;
   double best_d = radius_m + 1e-12;
-  for (int z = c.z() - r; z <= c.z() + r; ++z)
-    for (int y = c.y() - r; y <= c.y() + r; ++y)
-      for (int x = c.x() - r; x <= c.x() + r; ++x) {
-        const Index3 q(x, y, z);
-        if (map.blocked(q)) continue;
-        const double d = (g.center(q) - p).norm();
-        if (d < best_d) {
-          best_d = d;
-          best = q;
+  // Shells of Chebyshev radius k = 0, 1, ... around c: every voxel beyond shell k is at least (k + 1/2)
+  // voxels from p, so the search stops once the best distance is below that. Ties go to the smallest
+  // (z, y, x), as a full scan in that order would give.
+  for (int k = 0; k <= r; ++k) {
+    for (int z = c.z() - k; z <= c.z() + k; ++z)
+      for (int y = c.y() - k; y <= c.y() + k; ++y) {
+        const bool face = std::abs(z - c.z()) == k || std::abs(y - c.y()) == k;
+        for (int x = c.x() - k; x <= c.x() + k; x += face || k == 0 ? 1 : 2 * k) {
+          const Index3 q(x, y, z);
+          if (map.blocked(q)) continue;
+          const double d = (g.center(q) - p).norm();
+          if (d < best_d || (d == best_d && best && std::tie(z, y, x) < std::tie(best->z(), best->y(), best->x()))) {
+            best_d = d;
+            best = q;
+          }
         }
       }
+    if (best && best_d < (k + 0.5) * g.resolution * (1 - 1e-9)) break;
+  }
   return best;
 }
 

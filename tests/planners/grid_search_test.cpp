@@ -212,6 +212,41 @@ TEST(GridSearch, StatusesForInvalidEndpointsSnappingAndTermination) {
   EXPECT_EQ(b->solve(far, Termination::after_expansions(5)).status, PlanStatus::kBudgetExhausted);
 }
 
+// The shell search of nearest_free_voxel against a full scan of the cube in (z, y, x) order, at random points
+// and at voxel centres and faces (where many candidates tie), on dense and sparse worlds.
+TEST(GridSearch, NearestFreeVoxelMatchesAFullScan) {
+  for (const double fill : {0.3, 0.8, 0.97}) {
+    const maps::VoxelGrid grid = random_world(17, Index3(14, 13, 12), fill);
+    const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
+    const maps::GridGeometry& g = map.geometry();
+    Rng rng(5);
+    for (int trial = 0; trial < 400; ++trial) {
+      Vec3 p = g.origin + Vec3(rng.uniform() * 14, rng.uniform() * 13, rng.uniform() * 12) * g.resolution;
+      if (trial % 3 == 1) p = g.center(g.index_of(p));                                // a voxel centre
+      if (trial % 3 == 2) p = g.center(g.index_of(p)) + Vec3(0.5, 0, 0) * g.resolution;  // a face
+      const double radius = (0.5 + rng.uniform() * 3) * g.resolution;
+      const Index3 c = g.index_of(p);
+      const int r = static_cast<int>(std::ceil(radius / g.resolution));
+      std::optional<Index3> want;
+      double want_d = radius + 1e-12;
+      for (int z = c.z() - r; z <= c.z() + r; ++z)
+        for (int y = c.y() - r; y <= c.y() + r; ++y)
+          for (int x = c.x() - r; x <= c.x() + r; ++x) {
+            const Index3 v(x, y, z);
+            if (!map.blocked(v) && (g.center(v) - p).norm() < want_d) {
+              want_d = (g.center(v) - p).norm();
+              want = v;
+            }
+          }
+      const auto got = nearest_free_voxel(map, p, radius);
+      ASSERT_EQ(got.has_value(), want.has_value()) << "fill " << fill << " trial " << trial;
+      if (want) {
+        EXPECT_EQ(*got, *want) << "fill " << fill << " trial " << trial;
+      }
+    }
+  }
+}
+
 TEST(GridSearch, MemoryGrowsWithTouchedNodesNotTheMap) {
   maps::GridGeometry g;
   g.size = Index3(1000, 1000, 250);  // 2.5e8 voxels, like BA3

@@ -1,6 +1,7 @@
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
 #include <LBFGS.h>
+#include <LBFGSpp/LineSearchMoreThuente.h>
 
 #include <chrono>
 #include <cmath>
@@ -28,6 +29,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// LBFGSpp 0.2 offers More-Thuente only to its bound-constrained solver; this adapter gives it to the
+// unconstrained one (no upper bound on the step beyond max_step).
+template <class Scalar>
+struct LineSearchMoreThuente {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  template <class Foo>
+  static void LineSearch(Foo& f, Scalar& fx, Vector& x, Vector& grad, Scalar& step, const Vector& drt,
+                         const Vector& xp, const LBFGSpp::LBFGSParam<Scalar>& param) {
+    LBFGSpp::LBFGSBParam<Scalar> p;
+    p.max_linesearch = param.max_linesearch;
+    p.min_step = param.min_step;
+    p.max_step = param.max_step;
+    p.ftol = param.ftol;
+    p.wolfe = param.wolfe;
+    LBFGSpp::LineSearchMoreThuente<Scalar>::LineSearch(f, fx, x, grad, step, param.max_step, drt, xp, p);
+  }
+};
 
 struct Rebound {};      // thrown from the cost function to cancel L-BFGS (EGO's "rebound")
 struct OutOfBudget {};  // evaluations or time exhausted
@@ -59,6 +78,9 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_double("feasibility_lambda", &o.feasibility_lambda, "eq. 8 lambda", 0.1, 2);
   params_.declare_bool("time_ratio_jerk", &o.time_ratio_jerk, "eq. 11 with the jerk term (false: the reference)");
   params_.declare_int("lbfgs_memory", &o.lbfgs_memory, "L-BFGS memory", 1, 100);
+  params_.declare_choice("line_search", &o.line_search,
+                         "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
+                         {"nocedal_wright", "more_thuente"});
   params_.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
   params_.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
   params_.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
@@ -267,8 +289,6 @@ class Run {
     param.max_iterations = o_.max_iterations;
     param.max_linesearch = 64;
     param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-    // Strong-Wolfe line search (LBFGSpp 0.2 has More-Thuente only for L-BFGS-B; Nocedal-Wright zoom here).
-    LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
     ControlPoints work = q, grad;
     auto fun = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
       check_budget();
@@ -281,7 +301,13 @@ class Run {
     };
     double fx;
     try {
-      stats_.iterations += solver.minimize(fun, x, fx);
+      if (o_.line_search == "more_thuente") {
+        LBFGSpp::LBFGSSolver<double, LineSearchMoreThuente> solver(param);
+        stats_.iterations += solver.minimize(fun, x, fx);
+      } else {
+        LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
+        stats_.iterations += solver.minimize(fun, x, fx);
+      }
       for (int i = 0; i < m; ++i) q.row(i + 3) = x.segment<3>(3 * i).transpose();
     } catch (const Rebound&) {
       q = work;  // continue from where the rebound was found

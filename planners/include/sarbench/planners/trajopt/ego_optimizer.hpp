@@ -34,6 +34,8 @@ struct EgoOptions {
   double feasibility_lambda = 1.0; ///< eq. 8's lambda
   bool time_ratio_jerk = true;     ///< eq. 11 with the jerk term (paper, default); false: the reference
   int lbfgs_memory = 16;
+  /// Strong-Wolfe line search of L-BFGS: "nocedal_wright" (default) or "more_thuente" (the reference's LBFGS-Lite).
+  std::string line_search = "nocedal_wright";
   int max_iterations = 200;        ///< per L-BFGS run
   double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||)
   int max_rebounds = 20;
