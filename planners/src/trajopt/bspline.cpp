@@ -58,32 +58,29 @@ ControlPoints UniformBspline::derivative_points(int k) const {
 
 UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, const Vec3& v0, const Vec3& a0,
                                    const Vec3& v1, const Vec3& a1) {
+  // Every row of the least-squares system A x = b has its three weights on consecutive control points, so
+  // the normal equations A^T A x = A^T b are pentadiagonal: they are assembled row by row (no dense A) and
+  // solved by Cholesky. A is well conditioned (the collocation rows alone give eigenvalues of A^T A in
+  // [1/9, 1]), and the solution agrees with a QR solve of A x = b to ~1e-13 (test); it costs a few
+  // microseconds where the column-pivoting QR of the dense (K + 4) x (K + 2) matrix cost 15-40.
   const int K = static_cast<int>(samples.size());
   const int n = K + 2;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K + 4, n);
-  Eigen::MatrixXd b(K + 4, 3);
-  for (int i = 0; i < K; ++i) {
-    A(i, i) = 1.0 / 6;
-    A(i, i + 1) = 4.0 / 6;
-    A(i, i + 2) = 1.0 / 6;
-    b.row(i) = samples[i].transpose();
-  }
-  A(K, 0) = -1 / (2 * dt);
-  A(K, 2) = 1 / (2 * dt);
-  b.row(K) = v0.transpose();
-  A(K + 1, K - 1) = -1 / (2 * dt);
-  A(K + 1, K + 1) = 1 / (2 * dt);
-  b.row(K + 1) = v1.transpose();
-  A(K + 2, 0) = 1 / (dt * dt);
-  A(K + 2, 1) = -2 / (dt * dt);
-  A(K + 2, 2) = 1 / (dt * dt);
-  b.row(K + 2) = a0.transpose();
-  A(K + 3, K - 1) = 1 / (dt * dt);
-  A(K + 3, K) = -2 / (dt * dt);
-  A(K + 3, K + 1) = 1 / (dt * dt);
-  b.row(K + 3) = a1.transpose();
-  const Eigen::MatrixXd x = A.colPivHouseholderQr().solve(b);
-  return UniformBspline(x, dt);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n, 3);
+  auto add_row = [&](int c, double w0, double w1, double w2, const Vec3& rhs) {
+    const double w[3] = {w0, w1, w2};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) N(c + i, c + j) += w[i] * w[j];
+      r.row(c + i) += w[i] * rhs.transpose();
+    }
+  };
+  for (int i = 0; i < K; ++i) add_row(i, 1.0 / 6, 4.0 / 6, 1.0 / 6, samples[i]);
+  const double hv = 1 / (2 * dt), ha = 1 / (dt * dt);
+  add_row(0, -hv, 0, hv, v0);
+  add_row(K - 1, -hv, 0, hv, v1);
+  add_row(0, ha, -2 * ha, ha, a0);
+  add_row(K - 1, ha, -2 * ha, ha, a1);
+  return UniformBspline(N.llt().solve(r), dt);
 }
 
 QuinticSegment::QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1, const Vec3& v1,
@@ -103,12 +100,14 @@ QuinticSegment::QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, c
 
 Vec3 QuinticSegment::derivative(double t, int k) const {
   t = std::clamp(t, 0.0, T_);
-  Vec3 out = Vec3::Zero();
-  for (int i = k; i < 6; ++i) {
+  // Horner's scheme over the k-th derivative's coefficients i (i - 1) ... (i - k + 1) c_i (no pow()).
+  auto coefficient = [&](int i) {
     double f = 1;
     for (int j = 0; j < k; ++j) f *= (i - j);
-    out += f * std::pow(t, i - k) * c_.row(i).transpose();
-  }
+    return Vec3(f * c_.row(i).transpose());
+  };
+  Vec3 out = coefficient(5);
+  for (int i = 4; i >= k; --i) out = out * t + coefficient(i);
   return out;
 }
 

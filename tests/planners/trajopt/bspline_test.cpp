@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+
 #include "sarbench/core/rng.hpp"
 
 namespace sarbench::planners::trajopt {
@@ -44,6 +46,32 @@ TEST(UniformBspline, FitReproducesSamplesAndBoundaryStates) {
   EXPECT_LT((b.position(b.duration()) - pts.back()).norm(), 0.05);
   EXPECT_LT((b.velocity(0) - v0).norm(), 0.2);
   EXPECT_LT((b.velocity(b.duration()) - v1).norm(), 0.2);
+}
+
+// The banded normal-equation solve against a QR solve of the dense least-squares system it stands for.
+TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
+  for (const int K : {7, 12, 40}) {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < K; ++i) pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
+    const double dt = 0.24;
+    const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K + 4, K + 2), b(K + 4, 3);
+    for (int i = 0; i < K; ++i) {
+      A.row(i).segment<3>(i) << 1.0 / 6, 4.0 / 6, 1.0 / 6;
+      b.row(i) = pts[i].transpose();
+    }
+    A.row(K).segment<3>(0) << -1 / (2 * dt), 0, 1 / (2 * dt);
+    A.row(K + 1).segment<3>(K - 1) << -1 / (2 * dt), 0, 1 / (2 * dt);
+    A.row(K + 2).segment<3>(0) << 1 / (dt * dt), -2 / (dt * dt), 1 / (dt * dt);
+    A.row(K + 3).segment<3>(K - 1) << 1 / (dt * dt), -2 / (dt * dt), 1 / (dt * dt);
+    b.row(K) = v0.transpose();
+    b.row(K + 1) = v1.transpose();
+    b.row(K + 2) = a0.transpose();
+    b.row(K + 3) = a1.transpose();
+    const Eigen::MatrixXd want = A.colPivHouseholderQr().solve(b);
+    const UniformBspline got = UniformBspline::fit(pts, dt, v0, a0, v1, a1);
+    EXPECT_LT((got.control_points() - want).cwiseAbs().maxCoeff(), 1e-11) << "K = " << K;
+  }
 }
 
 TEST(QuinticSegment, MeetsBoundaryConditions) {
