@@ -43,7 +43,8 @@ std::optional<Index3> nearest_free_voxel(const maps::CollisionMap& map, const Ve
           const Index3 q(x, y, z);
           if (map.blocked(q)) continue;
           const double d = (g.center(q) - p).norm();
-          if (d < best_d || (d == best_d && best && std::tie(z, y, x) < std::tie(best->z(), best->y(), best->x()))) {
+          const bool tie_first = d == best_d && best && std::tie(z, y, x) < std::tie(best->z(), best->y(), best->x());
+          if (d < best_d || tie_first) {
             best_d = d;
             best = q;
           }

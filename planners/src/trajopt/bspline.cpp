@@ -61,8 +61,9 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, 
   // Every row of the least-squares system A x = b has its three weights on consecutive control points, so
   // the normal equations A^T A x = A^T b are pentadiagonal: they are assembled row by row (no dense A) and
   // solved by Cholesky. A is well conditioned (the collocation rows alone give eigenvalues of A^T A in
-  // [1/9, 1]), and the solution agrees with a QR solve of A x = b to ~1e-13 (test); it costs a few
-  // microseconds where the column-pivoting QR of the dense (K + 4) x (K + 2) matrix cost 15-40.
+  // [1/9, 1]), and the solution agrees with a QR solve of A x = b within 1e-11 (test). EGO's initialisation,
+  // which was mostly the column-pivoting QR of the dense (K + 4) x (K + 2) matrix, fell from 0.041 to 0.019
+  // ms (median of 300 local replans, README).
   const int K = static_cast<int>(samples.size());
   const int n = K + 2;
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, n);
