@@ -1,5 +1,6 @@
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
+#include <Eigen/Cholesky>
 #include <LBFGS.h>
 #include <LBFGSpp/LineSearchMoreThuente.h>
 
@@ -48,6 +49,22 @@ struct LineSearchMoreThuente {
   }
 };
 
+// L-BFGS iterations of this thread's current run, counted as line searches (one per iteration): a run
+// that ends by an exception (convergence, rebound) does not return LBFGSpp's count.
+thread_local int t_line_searches = 0;
+template <template <class> class Inner>
+struct Counted {
+  template <class Scalar>
+  struct Search {
+    template <class Foo, class Vector, class Param>
+    static void LineSearch(Foo& f, Scalar& fx, Vector& x, Vector& grad, Scalar& step, const Vector& drt,
+                           const Vector& xp, const Param& param) {
+      ++t_line_searches;
+      Inner<Scalar>::LineSearch(f, fx, x, grad, step, drt, xp, param);
+    }
+  };
+};
+
 struct Rebound {};      // thrown from the cost function to cancel L-BFGS (EGO's "rebound")
 struct OutOfBudget {};  // evaluations or time exhausted
 
@@ -81,6 +98,10 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_choice("line_search", &o.line_search,
                          "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
                          {"nocedal_wright", "more_thuente"});
+  params_.declare_double("precondition", &o.precondition,
+                         "L-BFGS preconditioner: the smoothness Hessian plus this times the identity (sarbench; "
+                         "0 = none, the reference)",
+                         0, 1e6);
   params_.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
   params_.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
   params_.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
@@ -275,47 +296,72 @@ class Run {
     if ((stats_.evaluations & 15) == 0 && term_.check(0) == StopReason::kDeadline) throw OutOfBudget{};
   }
 
-  // Runs L-BFGS on the free rows (3 .. N-4) of q with cost `f(q, grad) -> value`.
+  // Runs L-BFGS on the free rows (3 .. N-4) of q with cost `f(q, grad) -> value`. With a preconditioner
+  // factor L (L L^T = P, see smoothness_preconditioner) it works in the variables y = L^T x per axis (x: the
+  // free control points), where the smoothness part of the cost has the identity as Hessian. Converged when
+  // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation.
   template <class F>
-  void minimize(ControlPoints& q, double gtol, F&& f) {
+  void minimize(ControlPoints& q, double gtol, const Eigen::MatrixXd* L, F&& f) {
+    struct Converged {};
     const int n = static_cast<int>(q.rows());
     const int m = n - 6;
-    Eigen::VectorXd x(3 * m);
-    for (int i = 0; i < m; ++i) x.segment<3>(3 * i) = q.row(i + 3).transpose();
+    auto to_x = [&](const Eigen::VectorXd& y, ControlPoints& w) {
+      for (int k = 0; k < 3; ++k) {
+        if (L)
+          w.col(k).segment(3, m) = L->transpose().triangularView<Eigen::Upper>().solve(y.segment(k * m, m));
+        else
+          w.col(k).segment(3, m) = y.segment(k * m, m);
+      }
+    };
+    Eigen::VectorXd y(3 * m);
+    for (int k = 0; k < 3; ++k)
+      y.segment(k * m, m) = L ? Eigen::VectorXd(L->transpose() * q.col(k).segment(3, m))
+                              : Eigen::VectorXd(q.col(k).segment(3, m));
     LBFGSpp::LBFGSParam<double> param;
     param.m = o_.lbfgs_memory;
-    param.epsilon = gtol;
-    param.epsilon_rel = gtol;
+    param.epsilon = 0;  // the test is ours, on grad_x
+    param.epsilon_rel = 0;
     param.max_iterations = o_.max_iterations;
     param.max_linesearch = 64;
     param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
     ControlPoints work = q, grad;
-    auto fun = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
+    auto fun = [&](const Eigen::VectorXd& yv, Eigen::VectorXd& g) {
       check_budget();
       ++stats_.evaluations;
-      for (int i = 0; i < m; ++i) work.row(i + 3) = xv.segment<3>(3 * i).transpose();
+      to_x(yv, work);
       const double v = f(work, grad);
       g.resize(3 * m);
-      for (int i = 0; i < m; ++i) g.segment<3>(3 * i) = grad.row(i + 3).transpose();
+      for (int k = 0; k < 3; ++k) {
+        if (L)
+          g.segment(k * m, m) = L->triangularView<Eigen::Lower>().solve(grad.col(k).segment(3, m));
+        else
+          g.segment(k * m, m) = grad.col(k).segment(3, m);
+      }
+      if (grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm())) throw Converged{};
       return v;
     };
     double fx;
+    t_line_searches = 0;
     try {
       if (o_.line_search == "more_thuente") {
-        LBFGSpp::LBFGSSolver<double, LineSearchMoreThuente> solver(param);
-        stats_.iterations += solver.minimize(fun, x, fx);
+        LBFGSpp::LBFGSSolver<double, Counted<LineSearchMoreThuente>::Search> solver(param);
+        solver.minimize(fun, y, fx);
       } else {
-        LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
-        stats_.iterations += solver.minimize(fun, x, fx);
+        LBFGSpp::LBFGSSolver<double, Counted<LBFGSpp::LineSearchNocedalWright>::Search> solver(param);
+        solver.minimize(fun, y, fx);
       }
-      for (int i = 0; i < m; ++i) q.row(i + 3) = x.segment<3>(3 * i).transpose();
+      to_x(y, q);
+    } catch (const Converged&) {
+      q = work;
     } catch (const Rebound&) {
       q = work;  // continue from where the rebound was found
+      stats_.iterations += t_line_searches;
       throw;
     } catch (const std::runtime_error&) {
       // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
       q = work;
     }
+    stats_.iterations += t_line_searches;
   }
 
  private:
@@ -327,6 +373,32 @@ class Run {
   EgoStats& stats_;
   double res_;
 };
+
+// The preconditioner of Run::minimize: the Hessian of lambda_s times the smoothness term with respect to
+// the free control points (rows 3 .. N-4; the same for each axis), plus mu times the identity; returns its
+// Cholesky factor L. The smoothness terms are sums of squared k-th differences, so the Hessian is banded
+// and assembled difference by difference.
+Eigen::MatrixXd smoothness_preconditioner(int n, double dt, SmoothnessModel model, double lambda_s, double mu) {
+  static constexpr double kC[4][4] = {{1, 0, 0, 0}, {-1, 1, 0, 0}, {1, -2, 1, 0}, {-1, 3, -3, 1}};
+  const int m = n - 6;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m, m);
+  auto add = [&](int k, double weight) {  // weight * sum_i (k-th difference at i)^2
+    for (int i = 0; i + k < n; ++i)
+      for (int a = 0; a <= k; ++a)
+        for (int b = 0; b <= k; ++b) {
+          const int r = i + a - 3, c = i + b - 3;
+          if (r >= 0 && r < m && c >= 0 && c < m) P(r, c) += 2 * weight * kC[k][a] * kC[k][b];
+        }
+  };
+  if (model == SmoothnessModel::kReference) {
+    add(3, lambda_s);
+  } else {
+    add(2, lambda_s / std::pow(dt, 4));
+    add(3, lambda_s / std::pow(dt, 6));
+  }
+  P.diagonal().array() += mu;
+  return P.llt().matrixL();
+}
 
 struct LimitRatios {
   double vel, acc, jerk;  ///< max |derivative control point| per axis over its limit
@@ -486,6 +558,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   st.init_s = since(t0);
 
   const FeasibilityLimits lim{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda};
+  const Eigen::MatrixXd pre_rebound = o.precondition > 0
+                                          ? smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition)
+                                          : Eigen::MatrixXd();
   // ---- Rebound phase: f = l_s J_s + l_c J_c + l_d J_d.
   const auto t_rebound = Clock::now();
   double lambda_c = o.lambda_collision;
@@ -519,7 +594,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
         };
         try {
-          run.minimize(q, o.gtol_rebound, cost);
+          run.minimize(q, o.gtol_rebound, o.precondition > 0 ? &pre_rebound : nullptr, cost);
           break;
         } catch (const Rebound&) {
           if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
@@ -579,7 +654,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           st.final_fitness = jf;
           return o.lambda_smooth * js + o.lambda_feasibility * jd + lambda_f * jf;
         };
-        run.minimize(qr, o.gtol_refine, cost);
+        const Eigen::MatrixXd pre =
+            o.precondition > 0 ? smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition)
+                               : Eigen::MatrixXd();
+        run.minimize(qr, o.gtol_refine, o.precondition > 0 ? &pre : nullptr, cost);
         UniformBspline cand(qr, ndt);
         if (run.first_collision(cand) < 0) {
           r.trajectory = cand;

@@ -125,6 +125,29 @@ TEST(EgoOptimizer, PathFallbackRescuesFailedPolynomialPlans) {
   EXPECT_EQ(rescued, failed_without);
 }
 
+// The preconditioner changes the path to the optimum, not the problem: with and without it the wall is
+// passed by a collision-free, feasible trajectory of about the same duration, and with both cost models
+// the preconditioned runs need fewer evaluations (the smoothness term's Hessian is what slows plain L-BFGS).
+TEST(EgoOptimizer, PreconditionedRunsSolveTheSameProblemWithFewerEvaluations) {
+  const maps::VoxelGrid grid = box_world(true);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  for (const bool reference : {false, true}) {
+    std::vector<eval::PipelineResult> r;
+    for (const char* mu : {"0", "1"}) {
+      EgoOptimizer ego;
+      if (reference) use_reference_models(ego);
+      ego.params().set("precondition", mu, "test");
+      r.push_back(
+          eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5), 1.0));
+      ASSERT_TRUE(r.back().success) << "precondition " << mu << ": " << r.back().status << " "
+                                    << r.back().ego.message;
+      EXPECT_GT(r.back().ego.stats.iterations, 0);
+    }
+    EXPECT_LT(r[1].ego.stats.evaluations, r[0].ego.stats.evaluations) << (reference ? "reference" : "paper");
+    EXPECT_NEAR(r[1].metrics.duration_s, r[0].metrics.duration_s, 0.25 * r[0].metrics.duration_s);
+  }
+}
+
 TEST(EgoOptimizer, UnknownParameterIsAnError) {
   EgoOptimizer ego;
   EXPECT_THROW(ego.params().set("bogus", "1", "test"), std::exception);

@@ -37,7 +37,11 @@ struct EgoOptions {
   /// Strong-Wolfe line search of L-BFGS: "nocedal_wright" (default) or "more_thuente" (the reference's LBFGS-Lite).
   std::string line_search = "nocedal_wright";
   int max_iterations = 200;        ///< per L-BFGS run
-  double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||)
+  /// L-BFGS runs preconditioned by P = (smoothness Hessian on the free control points) + precondition x I,
+  /// i.e. in the variables L^T x with L L^T = P (sarbench addition, default 1; 0 = plain L-BFGS, the
+  /// reference). The cost, the pairs and the convergence test are unchanged; only the path to the optimum is.
+  double precondition = 1.0;
+  double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||), tested at every evaluation
   int max_rebounds = 20;
   int max_restarts = 10;           ///< collision restarts, l_c doubled each time (reference: 3)
   int max_refine_retries = 6;      ///< refined curve collides: retry with l_f doubled (the reference never retries)
