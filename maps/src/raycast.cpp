@@ -78,12 +78,8 @@ bool segment_free(const CollisionMap& map, const Vec3& a, const Vec3& b) {
   // Both ends in one voxel (as traverse_segment computes it): that voxel is the whole traversal. Most chords
   // of a finely sampled trajectory are such, and this skips the traversal's setup for them.
   const GridGeometry& g = map.geometry();
-  const Vec3 pa = (a - g.origin) / g.resolution, pb = (b - g.origin) / g.resolution;
-  const Index3 ia(static_cast<int>(std::floor(pa.x())), static_cast<int>(std::floor(pa.y())),
-                  static_cast<int>(std::floor(pa.z())));
-  if (ia == Index3(static_cast<int>(std::floor(pb.x())), static_cast<int>(std::floor(pb.y())),
-                   static_cast<int>(std::floor(pb.z()))))
-    return !map.blocked(ia);
+  const Index3 ia = g.index_of(a);  // the same floor((p - origin) / resolution) as the traversal's
+  if (ia == g.index_of(b)) return !map.blocked(ia);
   return traverse_segment(g, a, b, [&](const Index3& i) { return !map.blocked(i); });
 }
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "sarbench/maps/distance_field.hpp"
 #include "sarbench/maps/raycast.hpp"
@@ -301,8 +302,9 @@ class Run {
   // free control points), where the smoothness part of the cost has the identity as Hessian. Converged when
   // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation.
   template <class F>
-  void minimize(ControlPoints& q, double gtol, const Eigen::MatrixXd* L, F&& f) {
+  void minimize(ControlPoints& q, double gtol, const std::optional<Eigen::MatrixXd>& precond, F&& f) {
     struct Converged {};
+    const Eigen::MatrixXd* L = precond ? &*precond : nullptr;
     const int n = static_cast<int>(q.rows());
     const int m = n - 6;
     auto to_x = [&](const Eigen::VectorXd& y, ControlPoints& w) {
@@ -376,9 +378,11 @@ class Run {
 
 // The preconditioner of Run::minimize: the Hessian of lambda_s times the smoothness term with respect to
 // the free control points (rows 3 .. N-4; the same for each axis), plus mu times the identity; returns its
-// Cholesky factor L. The smoothness terms are sums of squared k-th differences, so the Hessian is banded
-// and assembled difference by difference.
-Eigen::MatrixXd smoothness_preconditioner(int n, double dt, SmoothnessModel model, double lambda_s, double mu) {
+// Cholesky factor L, or nothing when mu is 0 (plain L-BFGS). The smoothness terms are sums of squared k-th
+// differences, so the Hessian is banded and assembled difference by difference.
+std::optional<Eigen::MatrixXd> smoothness_preconditioner(int n, double dt, SmoothnessModel model, double lambda_s,
+                                                         double mu) {
+  if (mu <= 0) return std::nullopt;
   static constexpr double kC[4][4] = {{1, 0, 0, 0}, {-1, 1, 0, 0}, {1, -2, 1, 0}, {-1, 3, -3, 1}};
   const int m = n - 6;
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m, m);
@@ -397,7 +401,7 @@ Eigen::MatrixXd smoothness_preconditioner(int n, double dt, SmoothnessModel mode
     add(3, lambda_s / std::pow(dt, 6));
   }
   P.diagonal().array() += mu;
-  return P.llt().matrixL();
+  return Eigen::MatrixXd(P.llt().matrixL());
 }
 
 struct LimitRatios {
@@ -558,9 +562,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   st.init_s = since(t0);
 
   const FeasibilityLimits lim{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda};
-  const Eigen::MatrixXd pre_rebound = o.precondition > 0
-                                          ? smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition)
-                                          : Eigen::MatrixXd();
+  const auto pre_rebound = smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition);
   // ---- Rebound phase: f = l_s J_s + l_c J_c + l_d J_d.
   const auto t_rebound = Clock::now();
   double lambda_c = o.lambda_collision;
@@ -594,7 +596,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
         };
         try {
-          run.minimize(q, o.gtol_rebound, o.precondition > 0 ? &pre_rebound : nullptr, cost);
+          run.minimize(q, o.gtol_rebound, pre_rebound, cost);
           break;
         } catch (const Rebound&) {
           if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
@@ -637,13 +639,16 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         if (v.norm() < 1e-9) v = safe.position(std::min(T, t + 1e-3)) - safe.position(std::max(0.0, t - 1e-3));
         tan[k] = v.norm() > 1e-12 ? Vec3(v.normalized()) : Vec3::UnitX();
       }
+      // The stretched knot span, the fit to it and the preconditioner are the same for every retry; only the
+      // fitness weight changes.
+      const double ndt = ratio * dt;
+      const UniformBspline fitted =
+          UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T), problem.goal_acc);
+      const auto pre_refine = smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
       double lambda_f = o.lambda_fitness;
       bool refined_ok = false;
       for (int attempt = 0; attempt <= o.max_refine_retries && !refined_ok; ++attempt) {
         st.refine_retries = attempt;
-        const double ndt = ratio * dt;
-        UniformBspline fitted = UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
-                                                    safe.velocity(T), problem.goal_acc);
         ControlPoints qr = fitted.control_points();
         ControlPoints gs, gd, gf;
         auto cost = [&](const ControlPoints& w, ControlPoints& g) {
@@ -654,10 +659,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           st.final_fitness = jf;
           return o.lambda_smooth * js + o.lambda_feasibility * jd + lambda_f * jf;
         };
-        const Eigen::MatrixXd pre =
-            o.precondition > 0 ? smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition)
-                               : Eigen::MatrixXd();
-        run.minimize(qr, o.gtol_refine, o.precondition > 0 ? &pre : nullptr, cost);
+        run.minimize(qr, o.gtol_refine, pre_refine, cost);
         UniformBspline cand(qr, ndt);
         if (run.first_collision(cand) < 0) {
           r.trajectory = cand;
