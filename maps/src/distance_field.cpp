@@ -21,7 +21,9 @@ void dt1d(const double* f, int n, double* d, int* v, double* z) {
   v[0] = 0;
   z[0] = -kInf;
   z[1] = kInf;
-  auto meet = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * q - 2.0 * p); };
+  auto meet = [&](int q, int p) {
+    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * q - 2.0 * p);
+  };
   for (int q = 1; q < n; ++q) {
     double s = meet(q, v[k]);
     while (s <= z[k]) {
@@ -43,8 +45,8 @@ void dt1d(const double* f, int n, double* d, int* v, double* z) {
 
 }  // namespace
 
-DistanceField::DistanceField(const GridGeometry& g, const BitGrid& occupied, const Index3& lo, const Index3& hi,
-                             double max_distance_m)
+DistanceField::DistanceField(const GridGeometry& g, const BitGrid& occupied, const Index3& lo,
+                             const Index3& hi, double max_distance_m)
     : g_(g), max_distance_m_(max_distance_m) {
   const Index3 zero = Index3::Zero(), top = g.size - Index3::Ones();
   rlo_ = lo.cwiseMax(zero);
@@ -58,7 +60,8 @@ DistanceField::DistanceField(const GridGeometry& g, const BitGrid& occupied, con
   for (int z = 0; z < n.z(); ++z)
     for (int y = 0; y < n.y(); ++y)
       for (int x = 0; x < n.x(); ++x)
-        buf[(std::size_t(z) * n.y() + y) * n.x() + x] = occupied.get(lo_.x() + x, lo_.y() + y, lo_.z() + z) ? 0.0 : kFar;
+        buf[(std::size_t(z) * n.y() + y) * n.x() + x] =
+            occupied.get(lo_.x() + x, lo_.y() + y, lo_.z() + z) ? 0.0 : kFar;
   // Each pass transforms independent lines: in parallel, each line written by one task, so the field does
   // not depend on the thread count.
   auto pass = [&](int axis) {
@@ -104,7 +107,9 @@ double DistanceField::at(const Index3& i) const {
   return std::min(std::sqrt(sq) * g_.resolution, max_distance_m_);
 }
 
-double DistanceField::at_point(const Vec3& p) const { return at(g_.index_of(p)); }
+double DistanceField::at_point(const Vec3& p) const {
+  return at(g_.index_of(p));
+}
 
 double nearest_occupied_distance_brute(const GridGeometry& g, const BitGrid& occupied, const Vec3& p,
                                        double max_distance_m) {

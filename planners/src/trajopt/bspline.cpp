@@ -56,8 +56,8 @@ ControlPoints UniformBspline::derivative_points(int k) const {
   return d;
 }
 
-UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, const Vec3& v0, const Vec3& a0,
-                                   const Vec3& v1, const Vec3& a1) {
+UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, const Vec3& v0,
+                                   const Vec3& a0, const Vec3& v1, const Vec3& a1) {
   // Every row of the least-squares system A x = b has its three weights on consecutive control points, so
   // the normal equations A^T A x = A^T b are pentadiagonal: they are assembled row by row (no dense A) and
   // solved by Cholesky. A is well conditioned (the collocation rows alone give eigenvalues of A^T A in

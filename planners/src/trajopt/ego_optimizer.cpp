@@ -1,8 +1,8 @@
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
-#include <Eigen/Cholesky>
 #include <LBFGS.h>
 #include <LBFGSpp/LineSearchMoreThuente.h>
+#include <Eigen/Cholesky>
 
 #include <chrono>
 #include <cmath>
@@ -16,13 +16,20 @@ namespace sarbench::planners::trajopt {
 
 const char* to_string(EgoStatus s) {
   switch (s) {
-    case EgoStatus::kSuccess: return "success";
-    case EgoStatus::kFrontEndFailed: return "front_end_failed";
-    case EgoStatus::kEndpointInCollision: return "start_or_goal_in_collision";
-    case EgoStatus::kOptimizerFailed: return "optimizer_failed";
-    case EgoStatus::kCollidesAfterRefinement: return "collides_after_refinement";
-    case EgoStatus::kInfeasible: return "infeasible";
-    case EgoStatus::kTimeout: return "timeout";
+    case EgoStatus::kSuccess:
+      return "success";
+    case EgoStatus::kFrontEndFailed:
+      return "front_end_failed";
+    case EgoStatus::kEndpointInCollision:
+      return "start_or_goal_in_collision";
+    case EgoStatus::kOptimizerFailed:
+      return "optimizer_failed";
+    case EgoStatus::kCollidesAfterRefinement:
+      return "collides_after_refinement";
+    case EgoStatus::kInfeasible:
+      return "infeasible";
+    case EgoStatus::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -30,7 +37,9 @@ const char* to_string(EgoStatus s) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // LBFGSpp 0.2 offers More-Thuente only to its bound-constrained solver; this adapter gives it to the
 // unconstrained one (no upper bound on the step beyond max_step).
@@ -83,41 +92,51 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
   params_.declare_double("max_jerk", &o.max_jerk, "jerk limit, m/s^3 (paper terms only)", 0.01, 1000);
   params_.declare_double("lambda_smooth", &o.lambda_smooth,
-                         "smoothness weight; 0 = automatic (1.0 with smoothness=reference, 1e-3 with paper)", 0, 1e6);
+                         "smoothness weight; 0 = automatic (1.0 with smoothness=reference, 1e-3 with paper)",
+                         0, 1e6);
   params_.declare_double("lambda_collision", &o.lambda_collision, "collision weight", 0, 1e6);
   params_.declare_double("lambda_feasibility", &o.lambda_feasibility, "feasibility weight", 0, 1e6);
   params_.declare_double("lambda_fitness", &o.lambda_fitness, "refinement fitness weight", 0, 1e6);
   params_.declare_double("clearance", &o.clearance_m, "safety clearance s_f, m", 0.01, 10);
   params_.declare_choice("smoothness", &smoothness_name_,
-                         "paper: sum |A|^2 + |J|^2 (eq. 3); reference: EGO's jerk-only, unscaled", {"paper", "reference"});
+                         "paper: sum |A|^2 + |J|^2 (eq. 3); reference: EGO's jerk-only, unscaled",
+                         {"paper", "reference"});
   params_.declare_choice("feasibility", &feasibility_name_,
                          "paper: piecewise cubic on V, A, J (eq. 8); reference: quadratic on V and A",
                          {"paper", "reference"});
   params_.declare_double("feasibility_lambda", &o.feasibility_lambda, "eq. 8 lambda", 0.1, 2);
-  params_.declare_bool("time_ratio_jerk", &o.time_ratio_jerk, "eq. 11 with the jerk term (false: the reference)");
+  params_.declare_bool("time_ratio_jerk", &o.time_ratio_jerk,
+                       "eq. 11 with the jerk term (false: the reference)");
   params_.declare_int("lbfgs_memory", &o.lbfgs_memory, "L-BFGS memory", 1, 100);
-  params_.declare_choice("line_search", &o.line_search,
-                         "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
-                         {"nocedal_wright", "more_thuente"});
-  params_.declare_double("precondition", &o.precondition,
-                         "L-BFGS preconditioner: the smoothness Hessian plus this times the identity (sarbench; "
-                         "0 = none, the reference)",
-                         0, 1e6);
+  params_.declare_choice(
+      "line_search", &o.line_search,
+      "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
+      {"nocedal_wright", "more_thuente"});
+  params_.declare_double(
+      "precondition", &o.precondition,
+      "L-BFGS preconditioner: the smoothness Hessian plus this times the identity (sarbench; "
+      "0 = none, the reference)",
+      0, 1e6);
   params_.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
   params_.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
   params_.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
   params_.declare_int("max_rebounds", &o.max_rebounds, "rebounds per plan", 0, 10000);
   params_.declare_int("max_restarts", &o.max_restarts, "collision restarts per plan", 0, 1000);
-  params_.declare_int("max_refine_retries", &o.max_refine_retries, "refinement retries with doubled fitness weight", 0, 100);
+  params_.declare_int("max_refine_retries", &o.max_refine_retries,
+                      "refinement retries with doubled fitness weight", 0, 100);
   params_.declare_double("rebound_check_fraction", &o.rebound_check_fraction,
                          "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
-  params_.declare_bool("stretch_fallback", &o.stretch_fallback,
-                       "rest-to-rest plans whose refinement collides keep the safe curve, time-stretched (sarbench)");
-  params_.declare_bool("path_fallback", &o.path_fallback,
-                       "a failed plan from the polynomial initialisation is planned again from the segment search's "
-                       "start-goal path (sarbench)");
-  params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more", 0, 10);
-  params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance, "verification tolerance on limits", 0, 10);
+  params_.declare_bool(
+      "stretch_fallback", &o.stretch_fallback,
+      "rest-to-rest plans whose refinement collides keep the safe curve, time-stretched (sarbench)");
+  params_.declare_bool(
+      "path_fallback", &o.path_fallback,
+      "a failed plan from the polynomial initialisation is planned again from the segment search's "
+      "start-goal path (sarbench)");
+  params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more",
+                         0, 10);
+  params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance,
+                         "verification tolerance on limits", 0, 10);
   params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
                          {"bidir_astar", "astar", "dijkstra"});
 }
@@ -130,7 +149,13 @@ namespace {
 class Run {
  public:
   Run(const EgoOptions& o, const EgoProblem& p, Planner& search, const Termination& term, EgoStats& stats)
-      : o_(o), p_(p), map_(*p.map), search_(search), term_(term), stats_(stats), res_(map_.geometry().resolution) {}
+      : o_(o),
+        p_(p),
+        map_(*p.map),
+        search_(search),
+        term_(term),
+        stats_(stats),
+        res_(map_.geometry().resolution) {}
 
   bool blocked(const Vec3& x) const { return map_.blocked_at(x); }
 
@@ -339,7 +364,8 @@ class Run {
         else
           g.segment(k * m, m) = grad.col(k).segment(3, m);
       }
-      if (grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm())) throw Converged{};
+      if (grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm()))
+        throw Converged{};
       return v;
     };
     double fx;
@@ -380,8 +406,8 @@ class Run {
 // the free control points (rows 3 .. N-4; the same for each axis), plus mu times the identity; returns its
 // Cholesky factor L, or nothing when mu is 0 (plain L-BFGS). The smoothness terms are sums of squared k-th
 // differences, so the Hessian is banded and assembled difference by difference.
-std::optional<Eigen::MatrixXd> smoothness_preconditioner(int n, double dt, SmoothnessModel model, double lambda_s,
-                                                         double mu) {
+std::optional<Eigen::MatrixXd> smoothness_preconditioner(int n, double dt, SmoothnessModel model,
+                                                         double lambda_s, double mu) {
   if (mu <= 0) return std::nullopt;
   static constexpr double kC[4][4] = {{1, 0, 0, 0}, {-1, 1, 0, 0}, {1, -2, 1, 0}, {-1, 3, -3, 1}};
   const int m = n - 6;
@@ -408,7 +434,8 @@ struct LimitRatios {
   double vel, acc, jerk;  ///< max |derivative control point| per axis over its limit
 };
 LimitRatios limit_ratios(const UniformBspline& b, const EgoOptions& o) {
-  return {b.derivative_points(1).cwiseAbs().maxCoeff() / o.max_vel, b.derivative_points(2).cwiseAbs().maxCoeff() / o.max_acc,
+  return {b.derivative_points(1).cwiseAbs().maxCoeff() / o.max_vel,
+          b.derivative_points(2).cwiseAbs().maxCoeff() / o.max_acc,
           b.derivative_points(3).cwiseAbs().maxCoeff() / o.max_jerk};
 }
 
@@ -436,7 +463,8 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
     a1 = Vec3::Zero();
   } else if (!p.guide.empty()) {
     std::vector<double> cum{0};
-    for (std::size_t i = 1; i < p.guide.size(); ++i) cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
+    for (std::size_t i = 1; i < p.guide.size(); ++i)
+      cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
     const double L = cum.back();
     const int K = std::max(7, static_cast<int>(std::ceil(L / o.ctrl_pt_dist_m)) + 1);
     const double step = L / (K - 1);
@@ -499,12 +527,14 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   EgoResult first = attempt(problem, termination, o);
   const bool polynomial = problem.guide.empty() && problem.guide_trajectory.empty();
   const bool retry = first.status == EgoStatus::kOptimizerFailed ||
-                     first.status == EgoStatus::kCollidesAfterRefinement || first.status == EgoStatus::kInfeasible;
+                     first.status == EgoStatus::kCollidesAfterRefinement ||
+                     first.status == EgoStatus::kInfeasible;
   if (!o.path_fallback || !polynomial || !retry || termination.check(0) != StopReason::kNone) return first;
   // The fallback: the segment search from start to goal (counted in the first attempt's stats), its path as
   // the initial curve.
   EgoStats& fs = first.stats;
-  std::optional<std::vector<Vec3>> path = Run(o, problem, *impl_->search, termination, fs).search_segment(problem.start, problem.goal);
+  std::optional<std::vector<Vec3>> path =
+      Run(o, problem, *impl_->search, termination, fs).search_segment(problem.start, problem.goal);
   if (!path || path->size() < 2) {
     fs.total_s = since(t0);
     return first;
@@ -530,11 +560,13 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   ss.segment_expansions += fs.segment_expansions;
   ss.total_s = since(t0);
   if (!second.ok())
-    second.message = "polynomial initialisation: " + first.message + "; path initialisation: " + second.message;
+    second.message =
+        "polynomial initialisation: " + first.message + "; path initialisation: " + second.message;
   return second;
 }
 
-EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o) {
+EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination,
+                                const EgoOptions& o) {
   const auto t0 = Clock::now();
   EgoResult r;
   EgoStats& st = r.stats;
@@ -549,7 +581,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
                        problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
   if (map.blocked_at(problem.start) || map.blocked_at(problem.goal))
-    return done(EgoStatus::kEndpointInCollision, map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
+    return done(EgoStatus::kEndpointInCollision,
+                map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
   UniformBspline curve;
   std::string why;
   if (!initial_curve(o, problem, curve, why)) return done(EgoStatus::kOptimizerFailed, why);
@@ -567,7 +600,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const auto t_rebound = Clock::now();
   double lambda_c = o.lambda_collision;
   try {
-    if (!run.pairs_for_runs(q, 1.0, pairs)) return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+    if (!run.pairs_for_runs(q, 1.0, pairs))
+      return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
     bool success = false;
     for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
       st.restarts = restart;
@@ -583,8 +617,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           st.final_feasibility = jd;
           // Rebound: once smooth enough (measured with the reference's jerk sum), new obstacles met by the
           // control points get pairs and cancel this L-BFGS run.
-          const double jerk_sum =
-              o.smoothness == SmoothnessModel::kReference ? js : smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr);
+          const double jerk_sum = o.smoothness == SmoothnessModel::kReference
+                                      ? js
+                                      : smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr);
           if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough &&
               run.has_new_obstacle(w, pairs)) {
             std::size_t before = 0, after = 0;
@@ -610,7 +645,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
       std::size_t before = 0, after = 0;
       for (const auto& v : pairs) before += v.size();
-      if (!run.pairs_for_runs(q, 1.0, pairs)) return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+      if (!run.pairs_for_runs(q, 1.0, pairs))
+        return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
       for (const auto& v : pairs) after += v.size();
       if (after == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
         return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
@@ -636,15 +672,17 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         const double t = T * k / (K - 1);
         ref[k] = safe.position(t);
         Vec3 v = safe.velocity(t);
-        if (v.norm() < 1e-9) v = safe.position(std::min(T, t + 1e-3)) - safe.position(std::max(0.0, t - 1e-3));
+        if (v.norm() < 1e-9)
+          v = safe.position(std::min(T, t + 1e-3)) - safe.position(std::max(0.0, t - 1e-3));
         tan[k] = v.norm() > 1e-12 ? Vec3(v.normalized()) : Vec3::UnitX();
       }
       // The stretched knot span, the fit to it and the preconditioner are the same for every retry; only the
       // fitness weight changes.
       const double ndt = ratio * dt;
-      const UniformBspline fitted =
-          UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T), problem.goal_acc);
-      const auto pre_refine = smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
+      const UniformBspline fitted = UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
+                                                        safe.velocity(T), problem.goal_acc);
+      const auto pre_refine =
+          smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
       double lambda_f = o.lambda_fitness;
       bool refined_ok = false;
       for (int attempt = 0; attempt <= o.max_refine_retries && !refined_ok; ++attempt) {
@@ -670,8 +708,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       }
       st.refine_s = since(t_refine);
       if (!refined_ok) {
-        // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry exactly
-        // and divides velocity by the ratio and acceleration by its square, so the limits hold.
+        // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry
+        // exactly and divides velocity by the ratio and acceleration by its square, so the limits hold.
         if (!o.stretch_fallback || !at_rest)
           return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
         r.trajectory = UniformBspline(q, ratio * dt);
@@ -679,8 +717,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       }
     }
   } catch (const OutOfBudget&) {
-    return done(termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
-                "evaluation budget or deadline exhausted");
+    return done(
+        termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
+        "evaluation budget or deadline exhausted");
   }
   // A refined curve can still exceed the limits (the fitness term pulls its shape); for rest-to-rest plans a
   // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
@@ -719,7 +758,8 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
     hi = hi.cwiseMax(p);
     ps.push_back(p);
   }
-  const double max_d = 1.0;  // clearances above 1 m are reported as 1 m (the EDT region grows with this margin)
+  const double max_d =
+      1.0;  // clearances above 1 m are reported as 1 m (the EDT region grows with this margin)
   const maps::DistanceField df(g, raw, g.index_of(lo), g.index_of(hi), max_d);
   m.min_clearance_m = max_d;
   m.collision_free_full = m.collision_free_two_thirds = true;

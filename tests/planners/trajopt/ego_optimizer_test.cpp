@@ -56,10 +56,10 @@ TEST(EgoOptimizer, WallAcrossTheLineIsResolvedByRebound) {
     ego.params().set("segment_search", search, "test");
     const eval::PipelineResult r =
         eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5), 1.0);
-    ASSERT_TRUE(r.success) << search << ": " << r.status << " " << r.ego.message << " rebounds " << r.ego.stats.rebounds
-                           << " restarts " << r.ego.stats.restarts << " searches " << r.ego.stats.segment_searches
-                           << " evals " << r.ego.stats.evaluations << " cps " << r.ego.stats.control_points
-                           << " Jc " << r.ego.stats.final_collision;
+    ASSERT_TRUE(r.success) << search << ": " << r.status << " " << r.ego.message << " rebounds "
+                           << r.ego.stats.rebounds << " restarts " << r.ego.stats.restarts << " searches "
+                           << r.ego.stats.segment_searches << " evals " << r.ego.stats.evaluations << " cps "
+                           << r.ego.stats.control_points << " Jc " << r.ego.stats.final_collision;
     EXPECT_TRUE(r.metrics.collision_free_full);
     EXPECT_GT(r.ego.stats.segment_searches, 0);
     EXPECT_GT(r.metrics.min_clearance_m, 0.0);
@@ -76,7 +76,8 @@ TEST(EgoOptimizer, DeterministicAndStatusesForBlockedEndpoints) {
   p.map = &map;
   p.start = Vec3(0, 0.3, 1.2);
   p.goal = Vec3(7.5, -0.4, 1.4);
-  const EgoResult ra = a.optimize(p, Termination::after_seconds(1)), rb = b.optimize(p, Termination::after_seconds(1));
+  const EgoResult ra = a.optimize(p, Termination::after_seconds(1)),
+                  rb = b.optimize(p, Termination::after_seconds(1));
   EXPECT_EQ(ra.status, rb.status);
   ASSERT_EQ(ra.trajectory.size(), rb.trajectory.size());
   EXPECT_EQ(ra.trajectory.control_points(), rb.trajectory.control_points());
@@ -137,8 +138,8 @@ TEST(EgoOptimizer, PreconditionedRunsSolveTheSameProblemWithFewerEvaluations) {
       EgoOptimizer ego;
       if (reference) use_reference_models(ego);
       ego.params().set("precondition", mu, "test");
-      r.push_back(
-          eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5), 1.0));
+      r.push_back(eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5),
+                                     Vec3(7.5, 0, 1.5), 1.0));
       ASSERT_TRUE(r.back().success) << "precondition " << mu << ": " << r.back().status << " "
                                     << r.back().ego.message;
       EXPECT_GT(r.back().ego.stats.iterations, 0);

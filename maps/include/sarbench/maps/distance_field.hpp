@@ -28,7 +28,7 @@ class DistanceField {
 
  private:
   GridGeometry g_;
-  Index3 lo_, hi_;  // computed box (region plus margin), inclusive
+  Index3 lo_, hi_;    // computed box (region plus margin), inclusive
   Index3 rlo_, rhi_;  // requested region, inclusive
   double max_distance_m_;
   std::vector<float> sq_;  // squared distance in voxels
