@@ -36,6 +36,7 @@ sarbench_test(planners_tests
     planners/kinodynamic_astar_test.cpp
     planners/registry_test.cpp
     planners/conformance_test.cpp
+    planners/trajopt/banded_cholesky_test.cpp
     planners/trajopt/bspline_test.cpp
     planners/trajopt/costs_test.cpp
     planners/trajopt/ego_optimizer_test.cpp

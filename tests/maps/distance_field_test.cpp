@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "sarbench/core/rng.hpp"
 
 namespace sarbench::maps {
@@ -31,12 +33,44 @@ TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
   }
 }
 
+// The shell search gives the field's values exactly (the trajectory metrics rely on that), below any bound;
+// on sparse and dense grids, at the faces of the grid, and with bounds between voxel distances.
+TEST(DistanceField, ShellSearchGivesTheFieldsValuesBelowItsBound) {
+  for (const double density : {0.003, 0.02, 0.2}) {
+    Rng rng(11);
+    GridGeometry g;
+    g.resolution = 0.1;
+    g.size = Index3(23, 19, 11);
+    BitGrid occ(g.size);
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x)
+          if (rng.uniform() < density) occ.set(x, y, z, true);
+    const double max_d = 1.0;
+    const DistanceField df(g, occ, Index3::Zero(), g.size - Index3::Ones(), max_d);
+    int below = 0;
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) {
+          const Index3 i(x, y, z);
+          for (const double bound : {max_d, 0.25, 0.1}) {
+            const double expect = std::min(df.at(i), bound);
+            ASSERT_EQ(nearest_occupied_distance(g, occ, i, bound), expect)
+                << "density " << density << " at " << x << "," << y << "," << z << " bound " << bound;
+            below += expect < bound;
+          }
+        }
+    EXPECT_GT(below, 100);  // the bounds cut real distances, not only capped ones
+  }
+}
+
 TEST(DistanceField, EmptyGridIsCapped) {
   GridGeometry g;
   g.size = Index3(5, 5, 5);
   const BitGrid occ(g.size);
   const DistanceField df(g, occ, Index3::Zero(), Index3::Constant(4), 0.3);
   EXPECT_DOUBLE_EQ(df.at(Index3(2, 2, 2)), 0.3);
+  EXPECT_DOUBLE_EQ(nearest_occupied_distance(g, occ, Index3(2, 2, 2), 0.3), 0.3);
 }
 
 }  // namespace

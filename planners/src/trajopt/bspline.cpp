@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "banded_cholesky.hpp"
+
 namespace sarbench::planners::trajopt {
 
 UniformBspline::UniformBspline(ControlPoints ctrl, double dt) : ctrl_(std::move(ctrl)), dt_(dt) {}
@@ -60,19 +62,19 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, 
                                    const Vec3& a0, const Vec3& v1, const Vec3& a1) {
   // Every row of the least-squares system A x = b has its three weights on consecutive control points, so
   // the normal equations A^T A x = A^T b are pentadiagonal: they are assembled row by row (no dense A) and
-  // solved by Cholesky. A is well conditioned (the collocation rows alone give eigenvalues of A^T A in
-  // [1/9, 1]), and the solution agrees with a QR solve of A x = b within 1e-11 (test). EGO's initialisation,
-  // which was mostly the column-pivoting QR of the dense (K + 4) x (K + 2) matrix, fell from 0.041 to 0.019
-  // ms (median of 300 local replans, README).
+  // solved by a banded Cholesky factorisation. A is well conditioned (the collocation rows alone give
+  // eigenvalues of A^T A in [1/9, 1]), and the solution agrees with a QR solve of A x = b within 1e-11
+  // (test). EGO's initialisation, which was mostly the column-pivoting QR of the dense (K + 4) x (K + 2)
+  // matrix, fell from 0.041 to 0.019 ms (median of 300 local replans, README).
   const int K = static_cast<int>(samples.size());
   const int n = K + 2;
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, n);
-  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n, 3);
+  detail::BandedCholesky N(n, 2);
+  ControlPoints x = ControlPoints::Zero(n, 3);  // A^T b, then the solution
   auto add_row = [&](int c, double w0, double w1, double w2, const Vec3& rhs) {
     const double w[3] = {w0, w1, w2};
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) N(c + i, c + j) += w[i] * w[j];
-      r.row(c + i) += w[i] * rhs.transpose();
+      for (int j = 0; j <= i; ++j) N.add(c + i, c + j, w[i] * w[j]);
+      x.row(c + i) += w[i] * rhs.transpose();
     }
   };
   for (int i = 0; i < K; ++i) add_row(i, 1.0 / 6, 4.0 / 6, 1.0 / 6, samples[i]);
@@ -81,7 +83,9 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, 
   add_row(K - 1, -hv, 0, hv, v1);
   add_row(0, ha, -2 * ha, ha, a0);
   add_row(K - 1, ha, -2 * ha, ha, a1);
-  return UniformBspline(N.llt().solve(r), dt);
+  N.factor();  // positive definite: the collocation rows alone make it so
+  N.solve(x, x);
+  return UniformBspline(std::move(x), dt);
 }
 
 QuinticSegment::QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1, const Vec3& v1,

@@ -2,12 +2,12 @@
 
 #include <LBFGS.h>
 #include <LBFGSpp/LineSearchMoreThuente.h>
-#include <Eigen/Cholesky>
 
 #include <chrono>
 #include <cmath>
 #include <optional>
 
+#include "banded_cholesky.hpp"
 #include "sarbench/maps/distance_field.hpp"
 #include "sarbench/maps/raycast.hpp"
 #include "sarbench/planners/registry.hpp"
@@ -327,23 +327,25 @@ class Run {
   // free control points), where the smoothness part of the cost has the identity as Hessian. Converged when
   // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation.
   template <class F>
-  void minimize(ControlPoints& q, double gtol, const std::optional<Eigen::MatrixXd>& precond, F&& f) {
+  void minimize(ControlPoints& q, double gtol, const std::optional<detail::BandedCholesky>& precond, F&& f) {
     struct Converged {};
-    const Eigen::MatrixXd* L = precond ? &*precond : nullptr;
+    const detail::BandedCholesky* L = precond ? &*precond : nullptr;
     const int n = static_cast<int>(q.rows());
     const int m = n - 6;
+    using Block3 = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3>>;  // y, g: one axis after the other
+    using ConstBlock3 = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>;
     auto to_x = [&](const Eigen::VectorXd& y, ControlPoints& w) {
-      for (int k = 0; k < 3; ++k) {
-        if (L)
-          w.col(k).segment(3, m) = L->transpose().triangularView<Eigen::Upper>().solve(y.segment(k * m, m));
-        else
-          w.col(k).segment(3, m) = y.segment(k * m, m);
-      }
+      const ConstBlock3 ys(y.data(), m, 3);
+      if (L)
+        L->solve_upper(ys, w.middleRows(3, m));
+      else
+        w.middleRows(3, m) = ys;
     };
     Eigen::VectorXd y(3 * m);
-    for (int k = 0; k < 3; ++k)
-      y.segment(k * m, m) = L ? Eigen::VectorXd(L->transpose() * q.col(k).segment(3, m))
-                              : Eigen::VectorXd(q.col(k).segment(3, m));
+    if (L)
+      L->multiply_upper(q.middleRows(3, m), Block3(y.data(), m, 3));
+    else
+      Block3(y.data(), m, 3) = q.middleRows(3, m);
     LBFGSpp::LBFGSParam<double> param;
     param.m = o_.lbfgs_memory;
     param.epsilon = 0;  // the test is ours, on grad_x
@@ -358,12 +360,10 @@ class Run {
       to_x(yv, work);
       const double v = f(work, grad);
       g.resize(3 * m);
-      for (int k = 0; k < 3; ++k) {
-        if (L)
-          g.segment(k * m, m) = L->triangularView<Eigen::Lower>().solve(grad.col(k).segment(3, m));
-        else
-          g.segment(k * m, m) = grad.col(k).segment(3, m);
-      }
+      if (L)
+        L->solve_lower(grad.middleRows(3, m), Block3(g.data(), m, 3));
+      else
+        Block3(g.data(), m, 3) = grad.middleRows(3, m);
       if (grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm()))
         throw Converged{};
       return v;
@@ -406,18 +406,18 @@ class Run {
 // the free control points (rows 3 .. N-4; the same for each axis), plus mu times the identity; returns its
 // Cholesky factor L, or nothing when mu is 0 (plain L-BFGS). The smoothness terms are sums of squared k-th
 // differences, so the Hessian is banded and assembled difference by difference.
-std::optional<Eigen::MatrixXd> smoothness_preconditioner(int n, double dt, SmoothnessModel model,
-                                                         double lambda_s, double mu) {
+std::optional<detail::BandedCholesky> smoothness_preconditioner(int n, double dt, SmoothnessModel model,
+                                                                double lambda_s, double mu) {
   if (mu <= 0) return std::nullopt;
   static constexpr double kC[4][4] = {{1, 0, 0, 0}, {-1, 1, 0, 0}, {1, -2, 1, 0}, {-1, 3, -3, 1}};
   const int m = n - 6;
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m, m);
+  detail::BandedCholesky P(m, 3);
   auto add = [&](int k, double weight) {  // weight * sum_i (k-th difference at i)^2
     for (int i = 0; i + k < n; ++i)
       for (int a = 0; a <= k; ++a)
-        for (int b = 0; b <= k; ++b) {
+        for (int b = 0; b <= a; ++b) {
           const int r = i + a - 3, c = i + b - 3;
-          if (r >= 0 && r < m && c >= 0 && c < m) P(r, c) += 2 * weight * kC[k][a] * kC[k][b];
+          if (r >= 0 && r < m && c >= 0 && c < m) P.add(r, c, 2 * weight * kC[k][a] * kC[k][b]);
         }
   };
   if (model == SmoothnessModel::kReference) {
@@ -426,8 +426,9 @@ std::optional<Eigen::MatrixXd> smoothness_preconditioner(int n, double dt, Smoot
     add(2, lambda_s / std::pow(dt, 4));
     add(3, lambda_s / std::pow(dt, 6));
   }
-  P.diagonal().array() += mu;
-  return Eigen::MatrixXd(P.llt().matrixL());
+  for (int i = 0; i < m; ++i) P.add(i, i, mu);
+  if (!P.factor()) return std::nullopt;  // cannot happen: a positive semidefinite matrix plus mu I
+  return P;
 }
 
 struct LimitRatios {
@@ -747,21 +748,13 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
   const double T = b.duration();
   m.duration_s = T;
   const maps::GridGeometry& g = map.geometry();
-  Vec3 lo = b.position(0), hi = lo;
   std::vector<double> ts;
   for (double t = 0; t < T; t += dt_s) ts.push_back(t);
   ts.push_back(T);
   std::vector<Vec3> ps;
-  for (const double t : ts) {
-    const Vec3 p = b.position(t);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    ps.push_back(p);
-  }
-  const double max_d =
-      1.0;  // clearances above 1 m are reported as 1 m (the EDT region grows with this margin)
-  const maps::DistanceField df(g, raw, g.index_of(lo), g.index_of(hi), max_d);
-  m.min_clearance_m = max_d;
+  for (const double t : ts) ps.push_back(b.position(t));
+  m.min_clearance_m = 1.0;  // clearances above 1 m are reported as 1 m
+  Index3 last_voxel = Index3::Constant(-1);
   m.collision_free_full = m.collision_free_two_thirds = true;
   double jerk2 = 0;
   for (std::size_t i = 0; i < ts.size(); ++i) {
@@ -782,7 +775,12 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
         if (ts[i] <= 2.0 * T / 3.0) m.collision_free_two_thirds = false;
       }
     }
-    m.min_clearance_m = std::min(m.min_clearance_m, df.at_point(ps[i]));
+    // Each new voxel is searched only within the clearance found so far (the same minimum as a distance
+    // field over the trajectory's box, at a tenth of its cost and without its memory traffic).
+    if (const Index3 voxel = g.index_of(ps[i]); voxel != last_voxel && g.in_bounds(voxel)) {
+      m.min_clearance_m = maps::nearest_occupied_distance(g, raw, voxel, m.min_clearance_m);
+      last_voxel = voxel;
+    }
   }
   m.integrated_squared_jerk = jerk2;
   m.mean_speed_mps = T > 0 ? m.length_m / T : 0;

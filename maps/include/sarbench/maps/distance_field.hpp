@@ -34,6 +34,13 @@ class DistanceField {
   std::vector<float> sq_;  // squared distance in voxels
 };
 
+/// Distance between the centre of voxel v and the nearest occupied voxel centre in metres if it is below
+/// bound_m, else bound_m: the value DistanceField::at gives (the root of the integer squared distance in
+/// voxels times the resolution), without a field. Searches cubic shells of growing radius and stops when
+/// no farther shell can hold a nearer voxel, so a small bound costs a few hundred voxel reads.
+double nearest_occupied_distance(const GridGeometry& g, const BitGrid& occupied, const Index3& v,
+                                 double bound_m);
+
 /// Distance from p to the nearest occupied voxel centre by brute force over a cube of half-width
 /// max_distance_m (reference implementation for tests and single queries).
 double nearest_occupied_distance_brute(const GridGeometry& g, const BitGrid& occupied, const Vec3& p,
