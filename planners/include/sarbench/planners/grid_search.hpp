@@ -22,11 +22,11 @@
 namespace sarbench::planners {
 
 struct GridSearchOptions {
-  int connectivity = 26;       ///< 6, 18 or 26
-  bool corner_cutting = false; ///< allow diagonal moves past blocked box voxels (off: MovingAI rule)
-  double weight = 1.0;         ///< heuristic weight; > 1 is weighted A* (bounded suboptimal, not optimal)
+  int connectivity = 26;        ///< 6, 18 or 26
+  bool corner_cutting = false;  ///< allow diagonal moves past blocked box voxels (off: MovingAI rule)
+  double weight = 1.0;          ///< heuristic weight; > 1 is weighted A* (bounded suboptimal, not optimal)
   std::string tie_break = "high_g";  ///< among equal f: high_g (deeper first) or low_g
-  double snap_radius_m = 0.0;  ///< overrides the problem's snap radius when > 0
+  double snap_radius_m = 0.0;        ///< overrides the problem's snap radius when > 0
 };
 
 /// A* (heuristic on) or Dijkstra (heuristic off), single-target, stopping when the goal is expanded.
@@ -50,9 +50,9 @@ class AStarPlanner : public Planner {
 
 struct BidirectionalOptions {
   GridSearchOptions grid;
-  /// Which side to expand next: alternate (F, B, F, ...), smaller_open (the side with fewer open entries,
-  /// Pohl's cardinality criterion) or lower_f (the side whose best f is lower).
-  std::string alternation = "alternate";
+  /// Which side to expand next: alternate (F, B, F, ...), smaller_open (default: the side with fewer open
+  /// entries, Pohl's cardinality criterion) or lower_f (the side whose best f is lower).
+  std::string alternation = "smaller_open";
   /// optimal: stop when mu <= max(min f_F, min f_B) (proof in bidirectional_astar.cpp);
   /// first_meet: stop at the first meeting (faster, NOT optimal: what many implementations do).
   std::string stop = "optimal";
