@@ -235,9 +235,7 @@ class Run {
     const int n = static_cast<int>(q.rows());
     auto add = [&](int j, const PvPair& pv) {
       if (j < 3 || j > n - 4) return;  // fixed control points
-      for (const PvPair& e : pairs[j])
-        if (e.v.dot(pv.v) > 0.95 && (e.p - pv.p).norm() < res_) return;  // already known
-      pairs[j].push_back(pv);
+      add_pair(pairs[j], pv);
     };
     if (out_id - in_id < 2) {  // no control point inside the run: use the midpoint
       const Vec3 a = q.row(in_id).transpose(), b = q.row(out_id).transpose();
@@ -262,9 +260,24 @@ class Run {
       for (const int k : got)
         if (std::abs(k - j) < std::abs(nearest - j)) nearest = k;
       for (const PvPair& pv : pairs[nearest]) pairs[j].push_back(pv);
+      pair_changes_ += static_cast<std::int64_t>(pairs[nearest].size());
     }
     return true;
   }
+
+  // Adds pv to a control point's pairs unless it is already known. A known pair that faces pv across one
+  // obstacle (the two directions opposed and pv's point behind the known pair's plane: the two faces of a
+  // thin wall or a hoop) contradicts it, as both half-spaces cannot hold; the newer pair, from the latest
+  // search around the current curve, replaces it.
+  void add_pair(std::vector<PvPair>& list, const PvPair& pv) {
+    for (const PvPair& e : list)
+      if (e.v.dot(pv.v) > 0.95 && (e.p - pv.p).norm() < res_) return;  // already known
+    std::erase_if(list, [&](const PvPair& e) { return e.v.dot(pv.v) < -0.5 && (pv.p - e.p).dot(e.v) < 0; });
+    list.push_back(pv);
+    ++pair_changes_;
+  }
+  /// Pairs added or replaced so far (a rebound or restart needs new pairs to change anything).
+  std::int64_t pair_changes() const { return pair_changes_; }
 
   // The curve collides at time t but its control polygon may not: pairs for the four control points of
   // that span, built around the colliding curve point (a sarbench addition; EGO restarts with the same
@@ -277,7 +290,10 @@ class Run {
     const auto path = search_segment(q.row(in_id).transpose(), q.row(out_id).transpose());
     if (!path) return false;
     if (const auto pv = pair_toward(*path, b.position(t), b.velocity(t)))
-      for (int j = std::max(3, s); j <= std::min(n - 4, s + 3); ++j) pairs[j].push_back(*pv);
+      for (int j = std::max(3, s); j <= std::min(n - 4, s + 3); ++j) {
+        pairs[j].push_back(*pv);
+        ++pair_changes_;
+      }
     return true;
   }
 
@@ -408,6 +424,7 @@ class Run {
   const Termination& term_;
   EgoStats& stats_;
   double res_;
+  std::int64_t pair_changes_ = 0;
 };
 
 // The preconditioner of Run::minimize: the Hessian of lambda_s times the smoothness term with respect to
@@ -631,12 +648,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
                                       : smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr);
           if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough) {
             if (const auto runs = run.new_obstacle_runs(w, pairs); !runs.empty()) {
-              std::size_t before = 0, after = 0;
-              for (const auto& v : pairs) before += v.size();
+              const std::int64_t before = run.pair_changes();
               for (const auto& [a, b] : runs)
                 if (!run.add_pairs(w, a, b, pairs)) throw OutOfBudget{};
-              for (const auto& v : pairs) after += v.size();
-              if (after > before) throw Rebound{};  // restart only when the new obstacle got pairs
+              if (run.pair_changes() > before) throw Rebound{};  // only when the new obstacle got pairs
             }
           }
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
@@ -654,12 +669,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         break;
       }
       if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
-      std::size_t before = 0, after = 0;
-      for (const auto& v : pairs) before += v.size();
+      const std::int64_t before = run.pair_changes();
       if (!run.pairs_for_runs(q, pairs))
         return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
-      for (const auto& v : pairs) after += v.size();
-      if (after == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
+      if (run.pair_changes() == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
         return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
       lambda_c *= 2;
     }
