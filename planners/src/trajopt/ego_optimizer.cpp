@@ -161,12 +161,13 @@ class Run {
 
   // Colliding runs of the control polygon (in_id, out_id): march each edge in half-voxel steps; a run starts
   // at the first occupied sample and ends after more than 2 free samples.
-  std::vector<std::pair<int, int>> colliding_runs(const ControlPoints& q) const {
+  std::vector<std::pair<int, int>> colliding_runs(const ControlPoints& q, double fraction) const {
     std::vector<std::pair<int, int>> runs;
     const int n = static_cast<int>(q.rows());
+    const int last = std::max(3, static_cast<int>(std::ceil((n - 3) * fraction)));
     bool occ = false;
     int in_id = 0, free_count = 0;
-    for (int i = 3; i <= n - 3; ++i) {
+    for (int i = 3; i <= std::min(n - 3, last); ++i) {
       const Vec3 a = q.row(i - 1).transpose(), b = q.row(i).transpose();
       const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_))));
       for (int s = 1; s <= steps; ++s) {
@@ -298,18 +299,16 @@ class Run {
   }
 
   // Adds pairs for every colliding run of q. False if a segment search fails.
-  bool pairs_for_runs(const ControlPoints& q, std::vector<std::vector<PvPair>>& pairs) {
-    for (const auto& [a, b] : colliding_runs(q))
+  bool pairs_for_runs(const ControlPoints& q, double fraction, std::vector<std::vector<PvPair>>& pairs) {
+    for (const auto& [a, b] : colliding_runs(q, fraction))
       if (!add_pairs(q, a, b, pairs)) return false;
     return true;
   }
 
-  // EGO's rebound segments: around each blocked control point that no known pair pushes (a new obstacle),
-  // from the nearest free control point before it to the nearest free one after it. Runs already known are
-  // not searched again (the polygon march of colliding_runs would return them too).
-  std::vector<std::pair<int, int>> new_obstacle_runs(const ControlPoints& q,
-                                                     const std::vector<std::vector<PvPair>>& pairs) const {
-    std::vector<std::pair<int, int>> runs;
+  // A blocked control point that no known pair pushes: a new obstacle (EGO's rebound trigger). The rebound
+  // then searches every colliding run of the polygon again, as the restarts do (the reference searches only
+  // the segment around each new obstacle: measured worse here, see the README).
+  bool has_new_obstacle(const ControlPoints& q, const std::vector<std::vector<PvPair>>& pairs) const {
     const int n = static_cast<int>(q.rows());
     const int last = std::min(n - 4, static_cast<int>(std::ceil((n - 1) * o_.rebound_check_fraction)));
     for (int i = 3; i <= last; ++i) {
@@ -317,14 +316,9 @@ class Run {
       if (!blocked(qi)) continue;
       bool known = false;
       for (const PvPair& pv : pairs[i]) known = known || (qi - pv.p).dot(pv.v) < res_;
-      if (known) continue;
-      int in_id = i - 1, out_id = i + 1;
-      while (in_id > 0 && blocked(q.row(in_id).transpose())) --in_id;
-      while (out_id < n - 1 && blocked(q.row(out_id).transpose())) ++out_id;
-      runs.emplace_back(in_id, out_id);
-      i = out_id;
+      if (!known) return true;
     }
-    return runs;
+    return false;
   }
 
   // First time the curve (sampled about every half voxel, chords traversed exactly) is blocked, or -1.
@@ -626,7 +620,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const auto t_rebound = Clock::now();
   double lambda_c = o.lambda_collision;
   try {
-    if (!run.pairs_for_runs(q, pairs))
+    if (!run.pairs_for_runs(q, 1.0, pairs))
       return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
     bool success = false;
     for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
@@ -646,13 +640,11 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           const double jerk_sum = o.smoothness == SmoothnessModel::kReference
                                       ? js
                                       : smoothness_cost(w, dt, SmoothnessModel::kReference, nullptr);
-          if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough) {
-            if (const auto runs = run.new_obstacle_runs(w, pairs); !runs.empty()) {
-              const std::int64_t before = run.pair_changes();
-              for (const auto& [a, b] : runs)
-                if (!run.add_pairs(w, a, b, pairs)) throw OutOfBudget{};
-              if (run.pair_changes() > before) throw Rebound{};  // only when the new obstacle got pairs
-            }
+          if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough &&
+              run.has_new_obstacle(w, pairs)) {
+            const std::int64_t before = run.pair_changes();
+            if (!run.pairs_for_runs(w, o.rebound_check_fraction, pairs)) throw OutOfBudget{};
+            if (run.pair_changes() > before) throw Rebound{};  // only when the new obstacle got pairs
           }
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
         };
@@ -670,7 +662,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       }
       if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
       const std::int64_t before = run.pair_changes();
-      if (!run.pairs_for_runs(q, pairs))
+      if (!run.pairs_for_runs(q, 1.0, pairs))
         return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
       if (run.pair_changes() == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
         return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
