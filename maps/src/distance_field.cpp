@@ -115,20 +115,13 @@ double nearest_occupied_distance(const GridGeometry& g, const BitGrid& occupied,
                                  double bound_m) {
   std::int64_t best = std::numeric_limits<std::int64_t>::max();  // squared distance in voxels
   const int r_max = static_cast<int>(std::ceil(bound_m / g.resolution));
-  for (int r = 0; r <= r_max && static_cast<std::int64_t>(r) * r < best; ++r) {
-    // The shell of voxels at Chebyshev distance r: whole rows where |dz| or |dy| is r, else its two ends.
-    for (int dz = -r; dz <= r; ++dz)
-      for (int dy = -r; dy <= r; ++dy) {
-        const bool full = std::abs(dz) == r || std::abs(dy) == r;
-        const int step = full ? 1 : std::max(1, 2 * r);
-        for (int dx = -r; dx <= r; dx += step) {
-          const Index3 q(v.x() + dx, v.y() + dy, v.z() + dz);
-          if (!g.in_bounds(q) || !occupied.get(q)) continue;
-          best = std::min<std::int64_t>(
-              best, std::int64_t(dx) * dx + std::int64_t(dy) * dy + std::int64_t(dz) * dz);
-        }
-      }
-  }
+  // Every voxel of shell r is at least r voxels away.
+  for (int r = 0; r <= r_max && static_cast<std::int64_t>(r) * r < best; ++r)
+    for_each_in_shell(v, r, [&](const Index3& q, int dx, int dy, int dz) {
+      if (g.in_bounds(q) && occupied.get(q))
+        best = std::min<std::int64_t>(best,
+                                      std::int64_t(dx) * dx + std::int64_t(dy) * dy + std::int64_t(dz) * dz);
+    });
   if (best == std::numeric_limits<std::int64_t>::max()) return bound_m;
   return std::min(std::sqrt(static_cast<double>(best)) * g.resolution, bound_m);
 }

@@ -36,20 +36,16 @@ std::optional<Index3> nearest_free_voxel(const maps::CollisionMap& map, const Ve
   // voxels from p, so the search stops once the best distance is below that. Ties go to the smallest
   // (z, y, x), as a full scan in that order would give.
   for (int k = 0; k <= r; ++k) {
-    for (int z = c.z() - k; z <= c.z() + k; ++z)
-      for (int y = c.y() - k; y <= c.y() + k; ++y) {
-        const bool face = std::abs(z - c.z()) == k || std::abs(y - c.y()) == k;
-        for (int x = c.x() - k; x <= c.x() + k; x += face || k == 0 ? 1 : 2 * k) {
-          const Index3 q(x, y, z);
-          if (map.blocked(q)) continue;
-          const double d = (g.center(q) - p).norm();
-          const bool tie_first = d == best_d && best && std::tie(z, y, x) < std::tie(best->z(), best->y(), best->x());
-          if (d < best_d || tie_first) {
-            best_d = d;
-            best = q;
-          }
-        }
+    maps::for_each_in_shell(c, k, [&](const Index3& q, int, int, int) {
+      if (map.blocked(q)) return;
+      const double d = (g.center(q) - p).norm();
+      const bool tie_first = d == best_d && best &&
+                             std::tie(q.z(), q.y(), q.x()) < std::tie(best->z(), best->y(), best->x());
+      if (d < best_d || tie_first) {
+        best_d = d;
+        best = q;
       }
+    });
     if (best && best_d < (k + 0.5) * g.resolution * (1 - 1e-9)) break;
   }
   return best;

@@ -17,7 +17,6 @@ class BandedCholesky {
   BandedCholesky(int n, int bandwidth)
       : n_(n), b_(bandwidth), band_(decltype(band_)::Zero(n, bandwidth + 1)) {}
 
-  int size() const { return n_; }
   /// P(r, c) += v for |r - c| <= bandwidth (the lower entry stands for both).
   void add(int r, int c, double v) {
     if (r < c) std::swap(r, c);

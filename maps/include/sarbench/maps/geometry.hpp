@@ -47,4 +47,17 @@ struct GridGeometry {
   }
 };
 
+/// Calls visit(q, dx, dy, dz) for every voxel q = c + (dx, dy, dz) at Chebyshev distance exactly k from c
+/// (whole rows where |dz| or |dy| is k, the two ends of the others), in increasing (z, y, x) order; bounds
+/// are the caller's. Nearest-voxel searches walk these shells outwards and stop once no farther shell can
+/// hold a nearer voxel.
+template <class Visit>
+void for_each_in_shell(const Index3& c, int k, Visit&& visit) {
+  for (int dz = -k; dz <= k; ++dz)
+    for (int dy = -k; dy <= k; ++dy) {
+      const int step = k == 0 || std::abs(dz) == k || std::abs(dy) == k ? 1 : 2 * k;
+      for (int dx = -k; dx <= k; dx += step) visit(Index3(c.x() + dx, c.y() + dy, c.z() + dz), dx, dy, dz);
+    }
+}
+
 }  // namespace sarbench::maps
