@@ -59,8 +59,9 @@ struct LineSearchMoreThuente {
   }
 };
 
-// L-BFGS iterations of this thread's current run, counted as line searches (one per iteration): a run
-// that ends by an exception (convergence, rebound) does not return LBFGSpp's count.
+// L-BFGS iterations of this thread's current run, counted as line searches (one per iteration; LBFGSpp's
+// own count is 1 for a run that stops at its first evaluation, and none is returned after a line-search
+// failure).
 thread_local int t_line_searches = 0;
 template <template <class> class Inner>
 struct Counted {
@@ -75,7 +76,6 @@ struct Counted {
   };
 };
 
-struct Rebound {};      // thrown from the cost function to cancel L-BFGS (EGO's "rebound")
 struct OutOfBudget {};  // evaluations or time exhausted
 
 }  // namespace
@@ -340,13 +340,25 @@ class Run {
     if ((stats_.evaluations & 15) == 0 && term_.check(0) == StopReason::kDeadline) throw OutOfBudget{};
   }
 
+  /// Asks the L-BFGS run in progress to stop at the evaluation being computed (EGO's rebound: new
+  /// obstacles got pairs). Called from the cost function.
+  void request_rebound() { rebound_requested_ = true; }
+
+  /// How an L-BFGS run ended.
+  enum class End { kFinished, kRebound };
+
   // Runs L-BFGS on the free rows (3 .. N-4) of q with cost `f(q, grad) -> value`. With a preconditioner
   // factor L (L L^T = P, see smoothness_preconditioner) it works in the variables y = L^T x per axis (x: the
   // free control points), where the smoothness part of the cost has the identity as Hessian. Converged when
-  // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation.
+  // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation; a convergence or
+  // a rebound request ends the run at that evaluation, and q is its point.
+  //
+  // The stop is not an exception (a throw through LBFGSpp's frames costs about 3 us here, and a median
+  // replan threw 7 to 10 of them): the stopping evaluation returns -infinity with a zero gradient, which
+  // both strong-Wolfe line searches accept at once (sufficient decrease and curvature hold) and which
+  // LBFGSpp's gradient test (epsilon 0) then ends, before any other evaluation.
   template <class F>
-  void minimize(ControlPoints& q, double gtol, const std::optional<detail::BandedCholesky>& precond, F&& f) {
-    struct Converged {};
+  End minimize(ControlPoints& q, double gtol, const std::optional<detail::BandedCholesky>& precond, F&& f) {
     const detail::BandedCholesky* L = precond ? &*precond : nullptr;
     const int n = static_cast<int>(q.rows());
     const int m = n - 6;
@@ -372,19 +384,27 @@ class Run {
     param.max_linesearch = 64;
     param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
     ControlPoints work = q, grad;
+    bool stopped = false;
+    rebound_requested_ = false;
     auto fun = [&](const Eigen::VectorXd& yv, Eigen::VectorXd& g) {
-      check_budget();
-      ++stats_.evaluations;
-      to_x(yv, work);
-      const double v = f(work, grad);
       g.resize(3 * m);
-      if (L)
-        L->solve_lower(grad.middleRows(3, m), Block3(g.data(), m, 3));
-      else
-        Block3(g.data(), m, 3) = grad.middleRows(3, m);
-      if (grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm()))
-        throw Converged{};
-      return v;
+      if (!stopped) {
+        check_budget();
+        ++stats_.evaluations;
+        to_x(yv, work);
+        const double v = f(work, grad);
+        stopped = rebound_requested_ ||
+                  grad.middleRows(3, m).norm() <= gtol * std::max(1.0, work.middleRows(3, m).norm());
+        if (!stopped) {
+          if (L)
+            L->solve_lower(grad.middleRows(3, m), Block3(g.data(), m, 3));
+          else
+            Block3(g.data(), m, 3) = grad.middleRows(3, m);
+          return v;
+        }
+      }
+      g.setZero();
+      return -std::numeric_limits<double>::infinity();
     };
     double fx;
     t_line_searches = 0;
@@ -396,18 +416,16 @@ class Run {
         LBFGSpp::LBFGSSolver<double, Counted<LBFGSpp::LineSearchNocedalWright>::Search> solver(param);
         solver.minimize(fun, y, fx);
       }
-      to_x(y, q);
-    } catch (const Converged&) {
-      q = work;
-    } catch (const Rebound&) {
-      q = work;  // continue from where the rebound was found
-      stats_.iterations += t_line_searches;
-      throw;
+      if (stopped)
+        q = work;  // the point of the stopping evaluation (a rebound continues from there)
+      else
+        to_x(y, q);
     } catch (const std::runtime_error&) {
       // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
       q = work;
     }
     stats_.iterations += t_line_searches;
+    return rebound_requested_ ? End::kRebound : End::kFinished;
   }
 
  private:
@@ -418,6 +436,7 @@ class Run {
   const Termination& term_;
   EgoStats& stats_;
   double res_;
+  bool rebound_requested_ = false;
   std::int64_t pair_changes_ = 0;
 };
 
@@ -644,16 +663,12 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
               run.has_new_obstacle(w, pairs)) {
             const std::int64_t before = run.pair_changes();
             if (!run.pairs_for_runs(w, o.rebound_check_fraction, pairs)) throw OutOfBudget{};
-            if (run.pair_changes() > before) throw Rebound{};  // only when the new obstacle got pairs
+            if (run.pair_changes() > before) run.request_rebound();  // only when the new obstacle got pairs
           }
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
         };
-        try {
-          run.minimize(q, o.gtol_rebound, pre_rebound, cost);
-          break;
-        } catch (const Rebound&) {
-          if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
-        }
+        if (run.minimize(q, o.gtol_rebound, pre_rebound, cost) != Run::End::kRebound) break;
+        if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
       }
       const double hit = run.first_collision(UniformBspline(q, dt));
       if (hit < 0) {
