@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "sarbench/core/rng.hpp"
@@ -79,6 +80,45 @@ TEST(Raycast, NoTunnellingThroughOneVoxelWalls) {
   }
   EXPECT_TRUE(segment_free(map, Vec3(0.05, 0.05, 0.05), Vec3(1.45, 2.95, 2.95)));
   EXPECT_EQ(first_blocked(map, Vec3(0.05, 1.0, 1.0), Vec3(2.5, 1.0, 1.0))->x(), 15);
+}
+
+// segment_free's shortcuts (same voxel; neighbouring voxels with a free 3 x 3 x 3 around the end) against
+// the plain traversal, on short chords of a cluttered map, many of them with ends on or within rounding of
+// a voxel boundary (where the traversal may step one voxel past the end).
+TEST(Raycast, SegmentFreeAgreesWithTheTraversalOnShortChords) {
+  GridGeometry g;
+  g.resolution = 0.1;
+  g.size = Index3(24, 24, 24);
+  VoxelGrid grid(g, VoxelState::kFree);
+  Rng rng(11);
+  for (int k = 0; k < 500; ++k)
+    grid.set_state(Index3(static_cast<int>(rng.uniform(0, 24)), static_cast<int>(rng.uniform(0, 24)),
+                          static_cast<int>(rng.uniform(0, 24))),
+                   VoxelState::kOccupied);
+  const CollisionMap map(grid, {}, UnknownPolicy::kFree);
+  auto snap = [&](double v) {  // a coordinate on, or within rounding of, a voxel boundary, or left as is
+    const double u = rng.uniform();
+    const double on = std::round(v / g.resolution) * g.resolution;
+    return u < 0.2 ? on : u < 0.3 ? std::nextafter(on, -1.0) : u < 0.4 ? on + 1e-12 : v;
+  };
+  int neighbours = 0, free_neighbours = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    Vec3 a = Vec3(rng.uniform(-0.05, 2.45), rng.uniform(-0.05, 2.45), rng.uniform(-0.05, 2.45));
+    Vec3 b = a + Vec3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+    for (int i = 0; i < 3; ++i) {
+      a[i] = snap(a[i]);
+      b[i] = snap(b[i]);
+    }
+    const bool expected = traverse_segment(g, a, b, [&](const Index3& i) { return !map.blocked(i); });
+    ASSERT_EQ(segment_free(map, a, b), expected) << "trial " << trial;
+    if ((g.index_of(b) - g.index_of(a)).cwiseAbs().maxCoeff() == 1) {
+      ++neighbours;
+      free_neighbours += expected;
+    }
+  }
+  EXPECT_GT(neighbours, 50000);  // the shortcut's case is well covered, both ways
+  EXPECT_GT(free_neighbours, 10000);
+  EXPECT_GT(neighbours - free_neighbours, 10000);
 }
 
 }  // namespace
