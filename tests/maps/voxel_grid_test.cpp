@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace sarbench::maps {
 namespace {
 
@@ -25,6 +27,20 @@ TEST(GridGeometry, IndexCentreRoundTrip) {
   EXPECT_FALSE(g.contains(Vec3(1.01, 0, 0)));
   EXPECT_TRUE(g.contains(Vec3(0.99, 0.99, 0.99)));
   EXPECT_FALSE(g.in_bounds(Index3(-1, 0, 0)));
+}
+
+TEST(GridGeometry, FloorIntIsStdFloor) {
+  // Integers, their neighbours one ulp away, halves, and negatives: floor_int must be std::floor's value.
+  for (int k = -1000; k <= 1000; ++k) {
+    for (const double v : {static_cast<double>(k), std::nextafter(static_cast<double>(k), -1e9),
+                           std::nextafter(static_cast<double>(k), 1e9), k + 0.5, k - 1e-12, k + 1e-12}) {
+      ASSERT_EQ(GridGeometry::floor_int(v), static_cast<int>(std::floor(v))) << v;
+    }
+  }
+  EXPECT_EQ(GridGeometry::floor_int(-0.0), 0);
+  EXPECT_EQ(GridGeometry::floor_int(-1e-300), -1);
+  EXPECT_EQ(GridGeometry::floor_int(2147483646.5), 2147483646);
+  EXPECT_EQ(GridGeometry::floor_int(-2147483647.5), -2147483648);
 }
 
 TEST(VoxelGrid, StatesAndCounts) {

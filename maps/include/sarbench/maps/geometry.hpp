@@ -27,8 +27,14 @@ struct GridGeometry {
   /// Voxel containing p (floor); may be out of bounds.
   Index3 index_of(const Vec3& p) const {
     const Vec3 q = (p - origin) / resolution;
-    return Index3(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-                  static_cast<int>(std::floor(q.z())));
+    return Index3(floor_int(q.x()), floor_int(q.y()), floor_int(q.z()));
+  }
+  /// floor(v) as an int (v within the int range): the truncation, one less for negative non-integers. The
+  /// same value as static_cast<int>(std::floor(v)) without std::floor's double result (a call or a longer
+  /// sequence without SSE4.1; every collision query goes through index_of).
+  static int floor_int(double v) {
+    const int i = static_cast<int>(v);
+    return i - (v < static_cast<double>(i));
   }
   /// Metric centre of voxel i.
   Vec3 center(const Index3& i) const { return origin + (i.cast<double>() + Vec3::Constant(0.5)) * resolution; }
