@@ -1,5 +1,6 @@
 #include "sarbench/eval/provenance.hpp"
 
+#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -26,6 +27,11 @@ HostInfo host_info() {
     }
   }
   h.cores = std::thread::hardware_concurrency();
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof(set), &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) h.cpu_affinity.push_back(c);
   return h;
 }
 
@@ -50,7 +56,8 @@ nlohmann::json provenance(const std::vector<std::string>& argv) {
           {"build_type", build_type()},         {"compiler", compiler()},
           {"compiler_flags", compiler_flags()}, {"host", h.hostname},
           {"cpu_model", h.cpu_model},           {"cores", h.cores},
-          {"date", utc_now_iso8601()},          {"argv", argv}};
+          {"cpu_affinity", h.cpu_affinity},     {"date", utc_now_iso8601()},
+          {"argv", argv}};
 }
 
 std::string dump_report(const nlohmann::json& report) {

@@ -14,6 +14,7 @@ struct HostInfo {
   std::string hostname;
   std::string cpu_model;
   unsigned cores = 0;
+  std::vector<int> cpu_affinity;  ///< the CPUs this process may run on (a pinned benchmark shows one)
 };
 HostInfo host_info();
 
@@ -24,7 +25,7 @@ std::string utc_now_iso8601();
 std::int64_t peak_rss_bytes();
 
 /// {"sarbench_version", "git_commit", "build_type", "compiler", "compiler_flags", "host", "cpu_model",
-///  "cores", "date", "argv"}.
+///  "cores", "cpu_affinity", "date", "argv"}.
 nlohmann::json provenance(const std::vector<std::string>& argv);
 
 /// The JSON text of a report: pretty-printed, doubles at full precision (shortest round-trip form),
