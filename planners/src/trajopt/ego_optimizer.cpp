@@ -353,8 +353,8 @@ class Run {
   // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation; a convergence or
   // a rebound request ends the run at that evaluation, and q is its point.
   //
-  // The stop is not an exception (a throw through LBFGSpp's frames costs about 3 us here, and a median
-  // replan threw 7 to 10 of them): the stopping evaluation returns -infinity with a zero gradient, which
+  // The stop is not an exception (a throw through LBFGSpp's frames costs about 3 us here, and the
+  // 400-pillar local replans threw 11.5 per replan, rethrows included): the stopping evaluation returns -infinity with a zero gradient, which
   // both strong-Wolfe line searches accept at once (sufficient decrease and curvature hold) and which
   // LBFGSpp's gradient test (epsilon 0) then ends, before any other evaluation.
   template <class F>
