@@ -52,11 +52,16 @@ std::int64_t peak_rss_bytes() {
 
 nlohmann::json provenance(const std::vector<std::string>& argv) {
   const HostInfo h = host_info();
-  return {{"sarbench_version", version()},      {"git_commit", git_commit()},
-          {"build_type", build_type()},         {"compiler", compiler()},
-          {"compiler_flags", compiler_flags()}, {"host", h.hostname},
-          {"cpu_model", h.cpu_model},           {"cores", h.cores},
-          {"cpu_affinity", h.cpu_affinity},     {"date", utc_now_iso8601()},
+  return {{"sarbench_version", version()},
+          {"git_commit", git_commit()},
+          {"build_type", build_type()},
+          {"compiler", compiler()},
+          {"compiler_flags", compiler_flags()},
+          {"host", h.hostname},
+          {"cpu_model", h.cpu_model},
+          {"cores", h.cores},
+          {"cpu_affinity", h.cpu_affinity},
+          {"date", utc_now_iso8601()},
           {"argv", argv}};
 }
 

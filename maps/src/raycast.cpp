@@ -78,14 +78,16 @@ bool segment_free(const CollisionMap& map, const Vec3& a, const Vec3& b) {
   // Both ends in one voxel (as traverse_segment computes it): that voxel is the whole traversal. Most chords
   // of a finely sampled trajectory are such, and this skips the traversal's setup for them.
   const GridGeometry& g = map.geometry();
-  const Index3 ia = g.index_of(a), ib = g.index_of(b);  // the same floor((p - origin) / resolution) as the traversal's
+  // The same floor((p - origin) / resolution) as the traversal's.
+  const Index3 ia = g.index_of(a), ib = g.index_of(b);
   if (ia == ib) return !map.blocked(ia);
   // Ends in neighbouring voxels (the other common chord): the traversal starts at ia and steps toward ib,
   // at most one voxel past it per axis (a crossing within its tie tolerance after b), so every voxel it
   // visits is in ib's 3 x 3 x 3 neighbourhood; if that is free, so is the segment.
   const Index3& s = g.size;
-  if ((ib - ia).cwiseAbs().maxCoeff() == 1 && ib.x() >= 1 && ib.y() >= 1 && ib.z() >= 1 && ib.x() + 1 < s.x() &&
-      ib.y() + 1 < s.y() && ib.z() + 1 < s.z() && map.bits().get3x3x3(ib.x(), ib.y(), ib.z()) == 0)
+  if ((ib - ia).cwiseAbs().maxCoeff() == 1 && ib.x() >= 1 && ib.y() >= 1 && ib.z() >= 1 &&
+      ib.x() + 1 < s.x() && ib.y() + 1 < s.y() && ib.z() + 1 < s.z() &&
+      map.bits().get3x3x3(ib.x(), ib.y(), ib.z()) == 0)
     return true;
   return traverse_segment(g, a, b, [&](const Index3& i) { return !map.blocked(i); });
 }
