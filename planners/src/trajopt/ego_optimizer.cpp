@@ -424,6 +424,9 @@ class Run {
     } catch (const std::runtime_error&) {
       // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
       q = work;
+    } catch (const OutOfBudget&) {
+      stats_.iterations += t_line_searches;  // the plan ends here; its report counts this run too
+      throw;
     }
     stats_.iterations += t_line_searches;
     return rebound_requested_ ? End::kRebound : End::kFinished;

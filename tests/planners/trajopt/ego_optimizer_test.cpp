@@ -148,6 +148,25 @@ TEST(EgoOptimizer, PreconditionedRunsSolveTheSameProblemWithFewerEvaluations) {
   }
 }
 
+// A plan cut by the evaluation budget in its first L-BFGS run reports that run's iterations (they were
+// dropped when the budget's exception left the run).
+TEST(EgoOptimizer, BudgetExitCountsTheCutRunsIterations) {
+  const maps::VoxelGrid grid = box_world(true);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  EgoOptimizer ego;
+  use_reference_models(ego);
+  ego.params().set("path_fallback", "false", "test");  // one attempt
+  ego.options().max_evaluations = 3;  // below the 4 evaluations a rebound needs: the first run is cut
+  EgoProblem p;
+  p.map = &map;
+  p.start = Vec3(0, 0, 1.5);
+  p.goal = Vec3(7.5, 0, 1.5);
+  const EgoResult r = ego.optimize(p, Termination::after_seconds(1.0));
+  EXPECT_EQ(r.status, EgoStatus::kOptimizerFailed) << r.message;
+  EXPECT_EQ(r.stats.evaluations, 3);
+  EXPECT_GE(r.stats.iterations, 1);
+}
+
 TEST(EgoOptimizer, UnknownParameterIsAnError) {
   EgoOptimizer ego;
   EXPECT_THROW(ego.params().set("bogus", "1", "test"), std::exception);
