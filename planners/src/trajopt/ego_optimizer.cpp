@@ -76,7 +76,10 @@ struct Counted {
   };
 };
 
-struct OutOfBudget {};  // evaluations or time exhausted
+// Exceptions that end a plan from inside an L-BFGS run (rare: a run ends normally by its return value).
+struct PlanEnd {};
+struct OutOfBudget : PlanEnd {};   // evaluations or time exhausted
+struct SearchFailed : PlanEnd {};  // a segment search of a rebound found no path
 
 }  // namespace
 
@@ -424,7 +427,7 @@ class Run {
     } catch (const std::runtime_error&) {
       // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
       q = work;
-    } catch (const OutOfBudget&) {
+    } catch (const PlanEnd&) {
       stats_.iterations += t_line_searches;  // the plan ends here; its report counts this run too
       throw;
     }
@@ -666,7 +669,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           if (st.evaluations > 3 && jerk_sum / std::max(1, n - 6) < o.smooth_enough &&
               run.has_new_obstacle(w, pairs)) {
             const std::int64_t before = run.pair_changes();
-            if (!run.pairs_for_runs(w, o.rebound_check_fraction, pairs)) throw OutOfBudget{};
+            if (!run.pairs_for_runs(w, o.rebound_check_fraction, pairs)) throw SearchFailed{};
             if (run.pair_changes() > before) run.request_rebound();  // only when the new obstacle got pairs
           }
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
@@ -755,6 +758,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
     return done(
         termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
         "evaluation budget or deadline exhausted");
+  } catch (const SearchFailed&) {
+    if (termination.check(0) == StopReason::kDeadline)  // the search was cut by the deadline
+      return done(EgoStatus::kTimeout, "evaluation budget or deadline exhausted");
+    return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
   }
   // A refined curve can still exceed the limits (the fitness term pulls its shape); for rest-to-rest plans a
   // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
