@@ -79,7 +79,7 @@ struct Counted {
 // Exceptions that end a plan from inside an L-BFGS run (rare: a run ends normally by its return value).
 struct PlanEnd {};
 struct OutOfBudget : PlanEnd {};   // evaluations or time exhausted
-struct SearchFailed : PlanEnd {};  // a segment search of a rebound found no path
+struct SearchFailed : PlanEnd {};  // a segment search found no path (or was cut by the deadline)
 
 }  // namespace
 
@@ -646,8 +646,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const auto t_rebound = Clock::now();
   double lambda_c = o.lambda_collision;
   try {
-    if (!run.pairs_for_runs(q, 1.0, pairs))
-      return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+    if (!run.pairs_for_runs(q, 1.0, pairs)) throw SearchFailed{};
     bool success = false;
     for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
       st.restarts = restart;
@@ -684,10 +683,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       }
       if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
       const std::int64_t before = run.pair_changes();
-      if (!run.pairs_for_runs(q, 1.0, pairs))
-        return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+      if (!run.pairs_for_runs(q, 1.0, pairs)) throw SearchFailed{};
       if (run.pair_changes() == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
-        return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+        throw SearchFailed{};
       lambda_c *= 2;
     }
     st.rebound_s = since(t_rebound);
