@@ -107,10 +107,6 @@ double DistanceField::at(const Index3& i) const {
   return std::min(std::sqrt(sq) * g_.resolution, max_distance_m_);
 }
 
-double DistanceField::at_point(const Vec3& p) const {
-  return at(g_.index_of(p));
-}
-
 double nearest_occupied_distance(const GridGeometry& g, const BitGrid& occupied, const Index3& v,
                                  double bound_m) {
   std::int64_t best = std::numeric_limits<std::int64_t>::max();  // squared distance in voxels

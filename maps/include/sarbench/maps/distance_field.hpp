@@ -21,8 +21,6 @@ class DistanceField {
 
   /// Distance at voxel i (must be in the region).
   double at(const Index3& i) const;
-  /// Distance from point p to the nearest occupied voxel centre, using p's voxel (max_distance_m outside).
-  double at_point(const Vec3& p) const;
   bool in_region(const Index3& i) const;
   double max_distance() const { return max_distance_m_; }
 
