@@ -32,6 +32,7 @@ extern "C" void on_stop_signal(int sig) {
 
 struct BenchArgs {
   std::string suite;  // file, or builtin:NAME
+  std::string configs;  // comma-separated labels: run only these configurations of the suite
   bool print_suite = false;
   // One-off runs (one world from flags).
   WorldOptions world;
@@ -226,6 +227,12 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   if (one_off || cmd.count("--budget")) suite.run.expansion_budget = a.budget;
   if (one_off || cmd.count("--snap-radius")) suite.run.snap_radius_m = a.snap_m;
   if (a.save_paths) suite.run.save_paths = true;
+  if (!a.configs.empty()) {
+    if (one_off)
+      throw UsageError("--configs", "selects configurations of a suite; with --world use --planners");
+    suite = eval::select_configs(std::move(suite), split(a.configs), "--configs");
+    suite_text.clear();  // the embedded text no longer describes the suite run
+  }
   if (a.print_suite) {
     write_output(a.output, suite_text.empty() ? eval::dump_report(eval::suite_json(suite)) : suite_text);
     return kExitOk;
@@ -285,6 +292,10 @@ void register_bench_command(CLI::App& app) {
                                      "world from flags; every run is recorded");
   cmd->add_option("suite", a->suite, "Suite file (JSON, comments allowed; docs/suites.md) or builtin:table2");
   cmd->add_flag("--print-suite", a->print_suite, "Print the suite (the built-in one as embedded) and exit");
+  cmd->add_option(
+      "--configs", a->configs,
+      "Run only these configurations of the suite (comma-separated labels; e.g. grid front ends and "
+      "OMPL ones in separate processes)");
   cmd->add_option("--jobs", a->jobs, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

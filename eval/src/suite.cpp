@@ -484,6 +484,30 @@ Suite builtin_suite(const std::string& name) {
   return parse_suite(nlohmann::json::parse(builtin_suite_text(name), nullptr, true, true), "builtin:" + name);
 }
 
+Suite select_configs(Suite s, const std::vector<std::string>& labels, const std::string& where) {
+  if (labels.empty()) throw UsageError(where, "expected at least one configuration label");
+  std::string have;
+  for (const PlannerConfig& c : s.configs) have += (have.empty() ? "" : ", ") + c.label;
+  const auto kept = [&](const std::string& label) {
+    return std::find(labels.begin(), labels.end(), label) != labels.end();
+  };
+  for (const std::string& l : labels)
+    if (std::none_of(s.configs.begin(), s.configs.end(),
+                     [&](const PlannerConfig& c) { return c.label == l; }))
+      throw UsageError(where,
+                       "'" + l + "' is not a configuration of suite '" + s.name + "' (it has: " + have + ")");
+  std::erase_if(s.configs, [&](const PlannerConfig& c) { return !kept(c.label); });
+  std::erase_if(s.worlds, [&](WorldSpec& w) {
+    if (w.planners.empty()) return false;
+    std::erase_if(w.planners, [&](const std::string& l) { return !kept(l); });
+    return w.planners.empty();
+  });
+  std::erase_if(s.ratios, [&](const RatioSpec& r) { return !kept(r.numerator) || !kept(r.denominator); });
+  if (s.worlds.empty())
+    throw UsageError(where, "no world of suite '" + s.name + "' runs these configurations");
+  return s;
+}
+
 nlohmann::json suite_json(const Suite& s) {
   nlohmann::json worlds = nlohmann::json::array();
   for (const WorldSpec& w : s.worlds) {

@@ -110,6 +110,34 @@ TEST(Suite, BuiltinTable2ParsesAndFingerprintsAreStable) {
   EXPECT_THROW(builtin_suite("nope"), UsageError);
 }
 
+TEST(Suite, SelectingConfigurationsKeepsTheirWorldsAndRatios) {
+  const Suite t = builtin_suite("table2");
+  const Suite s = select_configs(t, {"astar mission", "bidir_astar mission"}, "--configs");
+  ASSERT_EQ(s.configs.size(), 2U);
+  EXPECT_EQ(s.configs[0].label, "bidir_astar mission");  // suite order, not the list's
+  EXPECT_EQ(s.configs[1].label, "astar mission");
+  ASSERT_EQ(s.worlds.size(), 2U);  // the two single-plan worlds run none of them
+  EXPECT_EQ(s.worlds[0].name, "forest-3m-missions");
+  EXPECT_EQ(s.worlds[0].planners, (std::vector<std::string>{"bidir_astar mission", "astar mission"}));
+  ASSERT_EQ(s.ratios.size(), 2U);
+  EXPECT_EQ(s.ratios[0].metric, "mission_duration_s");
+  EXPECT_NE(suite_fingerprint(s), suite_fingerprint(t));
+  // A world without its own list runs every kept configuration.
+  const Suite m = select_configs(parse_suite(minimal(), "s.json"), {"b"}, "--configs");
+  ASSERT_EQ(m.worlds.size(), 1U);
+  ASSERT_EQ(m.configs.size(), 1U);
+  EXPECT_EQ(m.configs_of(0), std::vector<int>{0});
+  try {
+    select_configs(t, {"astar", "nope"}, "--configs");
+    ADD_FAILURE() << "an unknown label was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(e.where(), "--configs");
+    EXPECT_NE(std::string(e.what()).find("'nope' is not a configuration of suite 'table2'"),
+              std::string::npos);
+  }
+  EXPECT_THROW(select_configs(t, {}, "--configs"), UsageError);
+}
+
 TEST(Suite, QueryCountsAreKnownBeforeLoading) {
   Suite s = parse_suite(minimal(), "s.json");
   s.worlds[0].queries.count = 10;

@@ -82,6 +82,11 @@ std::vector<std::string> builtin_suite_names();
 std::string builtin_suite_text(const std::string& name);  ///< throws UsageError for an unknown name
 Suite builtin_suite(const std::string& name);
 
+/// The suite restricted to the configurations with these labels (suite order kept): worlds whose own
+/// configuration list keeps none are dropped, and ratios lose any side that was removed. Throws
+/// UsageError naming `where` for a label the suite does not have, or an empty list.
+Suite select_configs(Suite s, const std::vector<std::string>& labels, const std::string& where);
+
 /// The effective suite as JSON (every default written out): recorded in reports and journals.
 nlohmann::json suite_json(const Suite& s);
 
