@@ -260,19 +260,28 @@ std::size_t run_world(const WorldRuns& w, const std::vector<RunKey>& keys, int j
     }
     return s;
   });
+  // Runs of planners that fork (OMPL's isolation) go last: after a fork this process's pages are
+  // copy-on-write and its next writes fault, which would land in the timings of the runs that follow
+  // (0.1 ms A* searches measured at 1 ms). Results are recorded by run index, so only timings depend on
+  // the order.
+  std::vector<char> forks(configs.size());
+  for (std::size_t c = 0; c < configs.size(); ++c) forks[c] = per_thread.local().planners[c]->forks_per_run();
+  std::vector<RunKey> order = keys;
+  std::stable_partition(order.begin(), order.end(),
+                        [&](const RunKey& k) { return !forks[static_cast<std::size_t>(k.config)]; });
   std::mutex mutex;
   std::size_t count = 0;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(std::max(1, jobs)));
   // One run per task (grain 1): runs take from microseconds to seconds.
   tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, keys.size(), 1),
+      tbb::blocked_range<std::size_t>(0, order.size(), 1),
       [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           if (stop && stop->load()) return;
           PlannerSet& set = per_thread.local();
-          const auto c = static_cast<std::size_t>(keys[i].config);
-          nlohmann::json rec = run_one(w, keys[i], *set.planners[c], set.egos[c].get());
+          const auto c = static_cast<std::size_t>(order[i].config);
+          nlohmann::json rec = run_one(w, order[i], *set.planners[c], set.egos[c].get());
           std::lock_guard<std::mutex> lock(mutex);
           ++count;
           done(std::move(rec));

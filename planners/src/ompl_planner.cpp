@@ -363,6 +363,10 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
 
 OmplPlanner::~OmplPlanner() = default;
 
+bool OmplPlanner::forks_per_run() const {
+  return options_.isolate;
+}
+
 PlanResult OmplPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult pre;
@@ -371,7 +375,6 @@ PlanResult OmplPlanner::solve(const PlanningProblem& problem, const Termination&
   const double limit = std::min(termination.seconds_left(), 3600.0);
   const ChildResult c = run_in_child(
       [&] {
-        ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
         ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(problem.seed % 4294967291ULL) + 1);
         return encode(solve_here(problem, termination));
       },
@@ -395,6 +398,8 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   if (!resolve_endpoints(problem, r)) return r;
+  ompl::msg::setLogLevel(
+      ompl::msg::LOG_NONE);  // OMPL's console output (in the child, or here without isolation)
   Setup s = make_setup(*problem.map);
   ob::ScopedState<> start(s.space), goal(s.space);
   for (int k = 0; k < 3; ++k) {

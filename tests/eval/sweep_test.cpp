@@ -68,6 +68,29 @@ TEST(Sweep, ThreadCountDoesNotChangeResults) {
   expect_same(strip_timings(report_of(s, one)), strip_timings(report_of(s, three)));
 }
 
+// OMPL's isolated runs fork; they run after the world's other runs (the journal is in execution order),
+// while the report keeps the run matrix's order.
+TEST(Sweep, RunsThatForkGoLastInTheirWorld) {
+  const Suite s = parse_suite(nlohmann::json::parse(R"({
+    "name": "fork-order", "seed": 3,
+    "worlds": [{"name": "m", "source": "maze:cells_x=3,cells_y=3,cells_z=1,resolution=0.2", "queries": {"random": 3}}],
+    "planners": [{"planner": "ompl:RRTConnect"}, {"planner": "astar"}]
+  })"),
+                              "test");
+  const fs::path dir = temp_dir("fork_order");
+  SweepOptions o;
+  o.journal_path = (dir / "j.jsonl").string();
+  const SweepResult r = run_sweep(s, o);
+  ASSERT_EQ(r.runs.size(), 6U);
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_EQ(r.runs[i]["config"], i % 2 == 0 ? "ompl:RRTConnect" : "astar");
+  const Journal j = read_journal(o.journal_path);
+  ASSERT_EQ(j.runs.size(), 6U);
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_EQ(j.runs[i]["config"], i < 3 ? "astar" : "ompl:RRTConnect") << i;
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, ShardsMergedEqualTheUnshardedRun) {
   const Suite s = small_suite();
   const fs::path dir = temp_dir("shards");

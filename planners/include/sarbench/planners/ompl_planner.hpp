@@ -38,6 +38,7 @@ class OmplPlanner : public Planner {
   const PlannerSpec& spec() const override { return spec_; }
   PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
   bool optimal_with_current_params() const override { return false; }
+  bool forks_per_run() const override;
 
  private:
   PlanResult solve_here(const PlanningProblem& problem, const Termination& termination);

@@ -97,6 +97,9 @@ class Planner {
   virtual PlanResult solve(const PlanningProblem& problem, const Termination& termination) = 0;
   /// Whether the current parameter values keep the planner optimal (weighted A* is not).
   virtual bool optimal_with_current_params() const { return spec().optimal; }
+  /// Whether solve() forks a child process (OMPL's isolation). After a fork the caller's pages are
+  /// copy-on-write, so its next writes fault: benchmarks run such planners after the others.
+  virtual bool forks_per_run() const { return false; }
 
  protected:
   ParamSet params_;
