@@ -122,19 +122,40 @@ def ego_markdown(paths):
 
 
 def frontends_markdown(paths):
+    """One row per world and front end; reports over the same worlds (grid and OMPL front ends run in
+    separate processes) are shown together. A set of several worlds (the forest_gen suite) gets its pooled
+    rows instead, followed by each world's success rate per front end."""
     out = ["# Every front end into the EGO optimizer", "",
-           "Produced by `scripts/bench_ego_frontends ../shared/data` (one job). Success = the optimized trajectory is",
-           "collision-free over its full length and feasible. Times are medians over successful runs: the front",
-           "end's search, the optimizer, and the whole plan.", "",
-           "| world | front end | runs | success | front end ms | optimizer ms | plan ms | duration s | mean speed m/s |",
+           "Produced by `scripts/bench_ego_frontends ../shared/data` (one job; the grid front ends and the OMPL ones",
+           "in separate processes). Success = the optimized trajectory is collision-free over its full length and",
+           "feasible. Times are medians over successful runs: the front end's search, the optimizer, and the",
+           "whole plan. A set of several worlds is shown pooled (`all N worlds`), its per-world success rates below.",
+           "", "| world | front end | runs | success | front end ms | optimizer ms | plan ms | duration s | mean speed m/s |",
            "|---|---|---|---|---|---|---|---|---|"]
+    groups = {}
     for p in paths:
-        for s in per_world(load(p)):
+        r = load(p)
+        g = groups.setdefault(tuple(w["name"] for w in r["worlds"]), {"suite": r["suite"]["name"], "summary": []})
+        g["summary"] += r["summary"]
+    per_world_tables = []
+    for worlds, g in groups.items():
+        rows = [s for s in g["summary"] if s["world"] != "*"]
+        if len(worlds) > 1:
+            rate = {(s["world"], s["config"]): s for s in rows}
+            rows = [dict(s, world="all %d worlds (%s)" % (len(worlds), g["suite"]))
+                    for s in g["summary"] if s["world"] == "*"]
+            configs = [s["config"] for s in rows]
+            per_world_tables += ["", "Success per world, %s:" % g["suite"], "",
+                                 "| world | runs | " + " | ".join(configs) + " |", "|---|---|" + "---|" * len(configs)]
+            for w in worlds:
+                per_world_tables.append("| %s | %d | %s |" % (w, rate[(w, configs[0])]["runs"], " | ".join(
+                    "%.2f" % rate[(w, c)]["success_rate"] for c in configs)))
+        for s in rows:
             out.append("| %s | %s | %d | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f |" % (
                 s["world"], s["config"], s["runs"], s["success_rate"], 1e3 * stat(s, "front_end_time_s"),
                 1e3 * stat(s, "optimizer_time_s"), 1e3 * stat(s, "plan_time_s"), stat(s, "duration_s"),
                 stat(s, "mean_speed_mps")))
-    return "\n".join(out) + "\n"
+    return "\n".join(out + per_world_tables) + "\n"
 
 
 def ompl_markdown(paths):
