@@ -26,6 +26,8 @@ int run_plan_ego(const PlanArgs& a, const maps::LoadedWorld& w, const maps::Coll
   planners::trajopt::EgoOptimizer ego;
   eval::apply_ego_settings(ego, a.params);
   if (!a.segment_search.empty()) ego.params().set("segment_search", a.segment_search, "--segment-search");
+  for (const std::string& s : a.params)  // parameters of the segment search's planner, when it is --planner's
+    if (s.rfind("ego.", 0) != 0) planners::apply_setting(ego.segment_search_planner(), s);
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
   const eval::PipelineResult r = eval::run_pipeline(a.init == "polynomial" ? nullptr : front, ego, map,
                                                     w.grid.occupied_bits(), start, goal, a.time_limit_s);

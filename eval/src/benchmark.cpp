@@ -37,10 +37,13 @@ std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
 std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c) {
   auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
   apply_ego_settings(*e, c.ego_settings);
-  if (c.init == "polynomial")
+  if (c.init == "polynomial") {
+    // The configuration's planner is the segment search, with its parameters.
     e->params().set("segment_search", c.name, c.label + ": planner");
-  else if (!c.segment_search.empty())
+    for (const std::string& s : c.settings) planners::apply_setting(e->segment_search_planner(), s);
+  } else if (!c.segment_search.empty()) {
     e->params().set("segment_search", c.segment_search, c.label + ": segment_search");
+  }
   return e;
 }
 

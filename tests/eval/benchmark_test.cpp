@@ -97,6 +97,27 @@ TEST(Benchmark, EgoPipelineRecordsMissionMetrics) {
   EXPECT_GT(ok, 6);
 }
 
+// With EGO's polynomial initialisation the configuration's planner is the segment search, parameters
+// included.
+TEST(Benchmark, PolynomialInitSegmentSearchTakesThePlannersParameters) {
+  const Fixture f = make();
+  PlannerConfig a = config("bidir_astar");
+  a.optimizer = "ego";
+  a.init = "polynomial";
+  PlannerConfig b = a;
+  b.label = "lower_f";
+  b.settings = {"bidir_astar.alternation=lower_f"};
+  const auto runs = run_all(f, {a, b}, 1);
+  std::int64_t searches[2] = {0, 0}, expansions[2] = {0, 0};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].contains("optimizer")) continue;
+    searches[i % 2] += runs[i]["optimizer"]["counters"]["segment_searches"].get<std::int64_t>();
+    expansions[i % 2] += runs[i]["optimizer"]["counters"]["segment_expansions"].get<std::int64_t>();
+  }
+  EXPECT_GT(searches[0], 12);
+  EXPECT_NE(expansions[0], expansions[1]);  // the alternation rule reached the segment searches
+}
+
 TEST(Benchmark, UnknownPlannerOrParameterFailsBeforeRunning) {
   EXPECT_THROW(validate_config(config("nope")), UsageError);
   EXPECT_THROW(validate_config(config("astar", {"astar.bogus=1"})), UsageError);

@@ -560,16 +560,21 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
 
 }  // namespace
 
+Planner& EgoOptimizer::segment_search_planner() {
+  if (!impl_->search || impl_->search_name != options_.segment_search) {
+    impl_->search = default_registry().create(options_.segment_search);
+    impl_->search_name = options_.segment_search;
+  }
+  return *impl_->search;
+}
+
 EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& termination) {
   const auto t0 = Clock::now();
   EgoOptions o = options_;
   o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
   o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
   if (o.lambda_smooth <= 0) o.lambda_smooth = o.smoothness == SmoothnessModel::kPaper ? 1e-3 : 1.0;
-  if (!impl_->search || impl_->search_name != o.segment_search) {
-    impl_->search = default_registry().create(o.segment_search);
-    impl_->search_name = o.segment_search;
-  }
+  segment_search_planner();
   EgoResult first = attempt(problem, termination, o);
   const bool polynomial = problem.guide.empty() && problem.guide_trajectory.empty();
   const bool retry = first.status == EgoStatus::kOptimizerFailed ||

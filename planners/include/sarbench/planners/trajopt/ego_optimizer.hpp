@@ -113,6 +113,10 @@ class EgoOptimizer {
   EgoOptions& options() { return options_; }
   ParamSet& params() { return params_; }
   EgoResult optimize(const EgoProblem& problem, const Termination& termination);
+  /// The planner that resolves colliding segments (options().segment_search), created on first use: set its
+  /// parameters here (e.g. apply_setting(ego.segment_search_planner(), "bidir_astar.alternation=lower_f")).
+  /// Choosing another segment search replaces it with a default-configured one.
+  Planner& segment_search_planner();
 
  private:
   struct Impl;
