@@ -398,8 +398,8 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   if (!resolve_endpoints(problem, r)) return r;
-  ompl::msg::setLogLevel(
-      ompl::msg::LOG_NONE);  // OMPL's console output (in the child, or here without isolation)
+  // No OMPL console output, in the child or here without isolation.
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   Setup s = make_setup(*problem.map);
   ob::ScopedState<> start(s.space), goal(s.space);
   for (int k = 0; k < 3; ++k) {
