@@ -84,11 +84,7 @@ bool segment_free(const CollisionMap& map, const Vec3& a, const Vec3& b) {
   // Ends in neighbouring voxels (the other common chord): the traversal starts at ia and steps toward ib,
   // at most one voxel past it per axis (a crossing within its tie tolerance after b), so every voxel it
   // visits is in ib's 3 x 3 x 3 neighbourhood; if that is free, so is the segment.
-  const Index3& s = g.size;
-  if ((ib - ia).cwiseAbs().maxCoeff() == 1 && ib.x() >= 1 && ib.y() >= 1 && ib.z() >= 1 &&
-      ib.x() + 1 < s.x() && ib.y() + 1 < s.y() && ib.z() + 1 < s.z() &&
-      map.bits().get3x3x3(ib.x(), ib.y(), ib.z()) == 0)
-    return true;
+  if ((ib - ia).cwiseAbs().maxCoeff() == 1 && map.blocked_around(ib.x(), ib.y(), ib.z()) == 0) return true;
   return traverse_segment(g, a, b, [&](const Index3& i) { return !map.blocked(i); });
 }
 

@@ -63,19 +63,6 @@ class MoveTable {
   double resolution_ = 0;
 };
 
-/// 27-bit mask of blocked cells around (x, y, z); out-of-bounds cells are blocked.
-inline std::uint32_t neighbourhood_mask(const CollisionMap& map, int x, int y, int z) {
-  const Index3& s = map.geometry().size;
-  if (x >= 1 && y >= 1 && z >= 1 && x + 1 < s.x() && y + 1 < s.y() && z + 1 < s.z())
-    return map.bits().get3x3x3(x, y, z);
-  std::uint32_t m = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (map.blocked(x + dx, y + dy, z + dz)) m |= 1U << nbit(dx, dy, dz);
-  return m;
-}
-
 /// A node as the searches see it (a copy; the store keeps its fields in separate arrays).
 struct Node {
   double g;
@@ -527,7 +514,7 @@ class SearchSide {
   void expand(std::uint32_t slot, OnImprove&& on_improve) {
     const Node cur = store_.node(slot);
     const int x = cur.x, y = cur.y, z = cur.z;
-    const std::uint32_t blocked = neighbourhood_mask(*cfg_.map, x, y, z);
+    const std::uint32_t blocked = cfg_.map->blocked_around(x, y, z);
     const Move* const moves = cfg_.moves->data();
     const std::size_t num_moves = cfg_.moves->size();
     const int* const offsets = offsets_.data();

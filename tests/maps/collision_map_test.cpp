@@ -76,5 +76,24 @@ TEST(CollisionMap, UnknownPolicyAndBounds) {
   EXPECT_TRUE(free_map.blocked(Index3(0, 4, 0)));
 }
 
+// The 3 x 3 x 3 mask, inside the grid (the word-level read) and on and past its faces (cell by cell).
+TEST(CollisionMap, BlockedAroundMatchesTheCells) {
+  const VoxelGrid grid = random_grid(4, Index3(70, 5, 4), 0.3);  // rows longer than one 64-bit word
+  const CollisionMap map(grid, {}, UnknownPolicy::kFree);
+  int inside = 0;
+  for (int z = -1; z <= 4; ++z)
+    for (int y = -1; y <= 5; ++y)
+      for (int x = -1; x <= 70; ++x) {
+        std::uint32_t expect = 0;
+        for (int dz = -1, bit = 0; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx, ++bit)
+              if (map.blocked(x + dx, y + dy, z + dz)) expect |= 1U << bit;
+        ASSERT_EQ(map.blocked_around(x, y, z), expect) << x << "," << y << "," << z;
+        inside += x >= 1 && y >= 1 && z >= 1 && x < 69 && y < 4 && z < 3;
+      }
+  EXPECT_GT(inside, 200);
+}
+
 }  // namespace
 }  // namespace sarbench::maps

@@ -2,6 +2,7 @@
 // The planning view of a world: one bit per voxel, "blocked" = occupied after inflation, or unknown
 // when the unknown policy says so. Everything outside the bounds is blocked.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -40,6 +41,19 @@ class CollisionMap {
            z >= geometry_.size.z() || bits_.get(x, y, z);
   }
   bool blocked_at(const Vec3& p) const { return blocked(geometry_.index_of(p)); }
+  /// The 27 cells around (x, y, z) as a mask, bit (dx + 1) + 3 (dy + 1) + 9 (dz + 1) set when that cell is
+  /// blocked (BitGrid::get3x3x3's order; cells out of bounds are blocked).
+  std::uint32_t blocked_around(int x, int y, int z) const {
+    const Index3& s = geometry_.size;
+    if (x >= 1 && y >= 1 && z >= 1 && x + 1 < s.x() && y + 1 < s.y() && z + 1 < s.z())
+      return bits_.get3x3x3(x, y, z);
+    std::uint32_t m = 0;
+    for (int dz = -1, bit = 0; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx, ++bit)
+          if (blocked(x + dx, y + dy, z + dz)) m |= 1U << bit;
+    return m;
+  }
 
   int inflation_voxels() const { return inflation_voxels_; }
   double effective_inflation_m() const { return inflation_voxels_ * geometry_.resolution; }
