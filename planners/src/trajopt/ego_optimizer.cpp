@@ -77,9 +77,16 @@ struct Counted {
 };
 
 // Exceptions that end a plan from inside an L-BFGS run (rare: a run ends normally by its return value).
-struct PlanEnd {};
-struct OutOfBudget : PlanEnd {};   // evaluations or time exhausted
-struct SearchFailed : PlanEnd {};  // a segment search found no path (or was cut by the deadline)
+// A plan ended by the deadline is a timeout whichever of them was thrown; otherwise `why` is its message.
+struct PlanEnd {
+  const char* why;
+};
+struct OutOfBudget : PlanEnd {  // evaluations or time exhausted
+  OutOfBudget() : PlanEnd{"evaluation budget or deadline exhausted"} {}
+};
+struct SearchFailed : PlanEnd {  // a segment search found no path (or was cut by the deadline)
+  SearchFailed() : PlanEnd{"a segment search found no path"} {}
+};
 
 }  // namespace
 
@@ -574,7 +581,6 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
   o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
   if (o.lambda_smooth <= 0) o.lambda_smooth = o.smoothness == SmoothnessModel::kPaper ? 1e-3 : 1.0;
-  segment_search_planner();
   EgoResult first = attempt(problem, termination, o);
   const bool polynomial = problem.guide.empty() && problem.guide_trajectory.empty();
   const bool retry = first.status == EgoStatus::kOptimizerFailed ||
@@ -585,7 +591,7 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   // the initial curve.
   EgoStats& fs = first.stats;
   std::optional<std::vector<Vec3>> path =
-      Run(o, problem, *impl_->search, termination, fs).search_segment(problem.start, problem.goal);
+      Run(o, problem, segment_search_planner(), termination, fs).search_segment(problem.start, problem.goal);
   if (!path || path->size() < 2) {
     fs.total_s = since(t0);
     return first;
@@ -641,7 +647,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const double dt = curve.dt();
   const int n = static_cast<int>(q.rows());
   st.control_points = n;
-  Run run(o, problem, *impl_->search, termination, st);
+  Run run(o, problem, segment_search_planner(), termination, st);
   std::vector<std::vector<PvPair>> pairs(n);
   st.init_s = since(t0);
 
@@ -757,14 +763,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         st.stretch_fallback = true;
       }
     }
-  } catch (const OutOfBudget&) {
-    return done(
-        termination.check(0) == StopReason::kDeadline ? EgoStatus::kTimeout : EgoStatus::kOptimizerFailed,
-        "evaluation budget or deadline exhausted");
-  } catch (const SearchFailed&) {
-    if (termination.check(0) == StopReason::kDeadline)  // the search was cut by the deadline
-      return done(EgoStatus::kTimeout, "evaluation budget or deadline exhausted");
-    return done(EgoStatus::kOptimizerFailed, "a segment search found no path");
+  } catch (const PlanEnd& e) {
+    if (termination.check(0) == StopReason::kDeadline)  // the budget check or a search was cut by it
+      return done(EgoStatus::kTimeout, OutOfBudget{}.why);
+    return done(EgoStatus::kOptimizerFailed, e.why);
   }
   // A refined curve can still exceed the limits (the fitness term pulls its shape); for rest-to-rest plans a
   // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
