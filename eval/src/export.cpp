@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -321,7 +322,7 @@ void export_plannerarena(const nlohmann::json& report, const std::string& path) 
                                                                     {"memory", "REAL"},
                                                                     {"query", "INTEGER"},
                                                                     {"trial", "INTEGER"},
-                                                                    {"seed", "INTEGER"},
+                                                                    {"seed", "TEXT"},
                                                                     {"cost", "REAL"},
                                                                     {"expansions", "INTEGER"},
                                                                     {"front_end_time", "REAL"},
@@ -396,8 +397,13 @@ void export_plannerarena(const nlohmann::json& report, const std::string& path) 
     sqlite3_bind_text(st, 7, host.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 8, cpu.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 9, date.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int64(
-        st, 10, static_cast<sqlite3_int64>(suite["seed"].get<std::uint64_t>() & 0x7fffffffffffffffULL));
+    // OMPL's schema types the suite seed INTEGER (signed 64 bits): a larger one is left NULL rather than
+    // stored with its top bit cleared. Every run's own seed is exact (text).
+    if (const std::uint64_t seed = suite["seed"].get<std::uint64_t>();
+        seed <= static_cast<std::uint64_t>(std::numeric_limits<sqlite3_int64>::max()))
+      sqlite3_bind_int64(st, 10, static_cast<sqlite3_int64>(seed));
+    else
+      sqlite3_bind_null(st, 10);
     sqlite3_bind_text(st, 11, setup.c_str(), -1, SQLITE_TRANSIENT);
     step();
     experiment_id[world] = sqlite3_last_insert_rowid(db);
@@ -437,8 +443,9 @@ void export_plannerarena(const nlohmann::json& report, const std::string& path) 
     ++k;
     sqlite3_bind_int64(st, k++, r["query"].get<sqlite3_int64>());
     sqlite3_bind_int64(st, k++, r["trial"].get<sqlite3_int64>());
-    sqlite3_bind_int64(st, k++,
-                       static_cast<sqlite3_int64>(r["seed"].get<std::uint64_t>() & 0x7fffffffffffffffULL));
+    // Seeds are 64-bit unsigned: stored as text (as OMPL's logs hold them), exact for every value.
+    const std::string seed_text = std::to_string(r["seed"].get<std::uint64_t>());
+    sqlite3_bind_text(st, k++, seed_text.c_str(), -1, SQLITE_TRANSIENT);
     real("cost");
     integer("expansions");
     real("front_end_time_s");
