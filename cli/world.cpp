@@ -22,7 +22,7 @@ struct ConvertArgs {
 };
 struct GenerateArgs {
   std::string generator;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;
   std::vector<std::string> params;
   std::string output;
 };
@@ -59,7 +59,8 @@ void run_convert(const ConvertArgs& a) {
 }
 
 void run_generate(const GenerateArgs& a) {
-  maps::ParamList kv{{"seed", std::to_string(a.seed)}};
+  maps::ParamList kv;  // without --seed the generator's own default seed, as in a spec (perlin: 127)
+  if (a.seed) kv.emplace_back("seed", std::to_string(*a.seed));
   for (const std::string& p : a.params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) throw UsageError("--param", "expected key=value, got '" + p + "'");
@@ -124,7 +125,9 @@ void register_world_commands(CLI::App& app) {
   cg->add_option("generator", gen->generator, "forest | perlin | maze")
       ->required()
       ->check(CLI::IsMember({"forest", "perlin", "maze"}));
-  cg->add_option("--seed", gen->seed, "Seed of the generator's RNG")->capture_default_str();
+  cg->add_option("--seed", gen->seed,
+                 "Seed of the generator's RNG (default: the generator's, as in a spec: forest 1, perlin 127, "
+                 "maze 1)");
   cg->add_option("--param", gen->params,
                  "Generator parameter key=value (repeatable), e.g. pillars=400, resolution=0.1; "
                  "see README 'Generators' for every key and default");
