@@ -20,6 +20,7 @@
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps/distance_field.hpp"
 #include "sarbench/maps/raycast.hpp"
+#include "sarbench/planners/params.hpp"
 #include "sarbench/planners/trajopt/bspline.hpp"
 
 namespace sarbench::eval {
@@ -573,6 +574,55 @@ void validate_mission_options(const MissionOptions& o) {
   one_of("map_update", o.map_update, {"first_hit", "ego", "octomap"});
   one_of("tracking", o.tracking, {"ideal", "pd"});
   one_of("emergency", o.emergency, {"instant", "brake"});
+  const auto range = [](const char* field, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))  // NaN fails too
+      throw UsageError(field, "expected a value in [" + planners::format_double(lo) + ", " +
+                                  planners::format_double(hi) + "], got " + planners::format_double(v));
+  };
+  if (o.step_us < 100 || o.step_us > 1000000)
+    throw UsageError("step_us", "expected 100 to 1000000 microseconds, got " + std::to_string(o.step_us));
+  range("sense_rate_hz", o.sense_rate_hz, 1e-3, 1e6);
+  range("check_rate_hz", o.check_rate_hz, 1e-3, 1e6);
+  range("trace_rate_hz", o.trace_rate_hz, 1e-3, 1e6);
+  // Timers fire on the simulation steps whose time is a multiple of their period: a period that is not a
+  // whole number of steps would silently never fire.
+  for (const auto& [field, hz] : {std::pair<const char*, double>{"sense_rate_hz", o.sense_rate_hz},
+                                  {"check_rate_hz", o.check_rate_hz},
+                                  {"trace_rate_hz", o.trace_rate_hz}}) {
+    const std::int64_t period = micros(1.0 / hz);
+    if (period < o.step_us || period % o.step_us != 0)
+      throw UsageError(field, "its period (" + std::to_string(period) +
+                                  " us) must be a whole multiple of the simulation step (" +
+                                  std::to_string(o.step_us) + " us)");
+  }
+  range("replan_distance_m", o.replan_distance_m, 1e-3, 1e6);
+  range("no_replan_goal_m", o.no_replan_goal_m, 0, 1e6);
+  range("horizon_m", o.horizon_m, 0.1, 1e6);
+  range("target_speed_fraction", o.target_speed_fraction, 0, 1);
+  range("emergency_time_s", o.emergency_time_s, 0, 1e6);
+  range("ceiling_m", o.ceiling_m, -1e6, 1e6);
+  range("inflate_m", o.inflate_m, 0, 100);
+  range("goal_tolerance_m", o.goal_tolerance_m, 1e-3, 1e6);
+  range("radius_m", o.radius_m, 0, 100);
+  range("safety_distance_m", o.safety_distance_m, 0, 1e6);
+  if (o.timeout_s != -1) range("timeout_s", o.timeout_s, 1e-3, 1e9);
+  range("stuck_window_s", o.stuck_window_s, 1e-3, 1e9);
+  range("stuck_progress_m", o.stuck_progress_m, 0, 1e6);
+  range("plan_time_limit_s", o.plan_time_limit_s, 1e-6, 1e6);
+  range("pd_kp", o.pd_kp, 0, 1e6);
+  range("pd_kv", o.pd_kv, 0, 1e6);
+  range("pd_lag_s", o.pd_lag_s, 0, 10);
+  range("wall_factor", o.latency.wall_factor, 0, 1e6);
+  range("budget_s", o.latency.budget_s, 0, 1e6);
+  if (o.max_failed_plans < 1) throw UsageError("max_failed_plans", "expected at least 1");
+  if (o.max_emergency_stops < 0) throw UsageError("max_emergency_stops", "expected at least 0");
+  range("sensor.hfov_deg", o.sensor.hfov_deg, 1e-3, 360);
+  range("sensor.vfov_deg", o.sensor.vfov_deg, 1e-3, 180);
+  range("sensor.min_range_m", o.sensor.min_range_m, 0, 1e6);
+  range("sensor.max_range_m", o.sensor.max_range_m, std::max(1e-3, o.sensor.min_range_m), 1e6);
+  range("sensor.ray_step_deg", o.sensor.ray_step_deg, 1e-3, 90);
+  range("sensor.range_noise_m", o.sensor.range_noise_m, 0, 100);
+  range("sensor.drop_probability", o.sensor.drop_probability, 0, 1);
 }
 
 MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const Vec3& goal,

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include <tbb/global_control.h>
@@ -34,6 +35,39 @@ MissionResult fly(const maps::VoxelGrid& w, const std::string& planner, MissionO
   auto front = planners::default_registry().create(planner);
   planners::trajopt::EgoOptimizer ego;
   return run_mission(w, start, goal, front.get(), ego, o);
+}
+
+// A timer whose period is not a whole number of simulation steps would never fire (timers fire on
+// t % period == 0): such options, and values out of range, are refused with the option named.
+TEST(Mission, OptionsOutOfRangeOrOffTheStepAreRefused) {
+  MissionOptions o;
+  EXPECT_NO_THROW(validate_mission_options(o));
+  const auto refused = [](MissionOptions m, const std::string& field) {
+    try {
+      validate_mission_options(m);
+    } catch (const UsageError& e) {
+      EXPECT_EQ(e.where(), field) << e.what();
+      return true;
+    }
+    return false;
+  };
+  MissionOptions m = o;
+  m.sense_rate_hz = 30;  // 33,333 us: not a multiple of the 10,000 us step
+  EXPECT_TRUE(refused(m, "sense_rate_hz"));
+  m = o;
+  m.check_rate_hz = 200;  // 5,000 us: shorter than the step
+  EXPECT_TRUE(refused(m, "check_rate_hz"));
+  m.step_us = 5000;
+  EXPECT_FALSE(refused(m, "check_rate_hz"));
+  m = o;
+  m.horizon_m = -1;
+  EXPECT_TRUE(refused(m, "horizon_m"));
+  m = o;
+  m.goal_tolerance_m = std::nan("");
+  EXPECT_TRUE(refused(m, "goal_tolerance_m"));
+  m = o;
+  m.sensor.drop_probability = 1.5;
+  EXPECT_TRUE(refused(m, "sensor.drop_probability"));
 }
 
 TEST(Mission, SameSeedSameTraceByteForByte) {
