@@ -41,6 +41,8 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
@@ -322,12 +324,36 @@ std::vector<std::pair<std::string, std::string>> list_params(const std::string& 
   return out;
 }
 
+// Whether OMPL's planner accepts value `v` for parameter `k` (checked in a child, as list_params, and
+// remembered): a bad value is a usage error when it is set, not a failed run.
+bool ompl_accepts(const std::string& name, const std::string& k, const std::string& v) {
+  static std::map<std::string, bool> cache;
+  static std::mutex cache_mutex;
+  const std::string key = name + '\n' + k + '\n' + v;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  const ChildResult c = run_in_child(
+      [&] {
+        ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+        Setup s = make_setup(tiny_map());
+        ob::PlannerPtr p = make_ompl(name, s.si);
+        return std::string(p->params().setParam(k, v) ? "1" : "0");
+      },
+      30.0);
+  const bool ok = c.ok && c.bytes == "1";
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  cache[key] = ok;
+  return ok;
+}
+
 }  // namespace
 
 OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
   spec_.name = "ompl:" + ompl_name;
   spec_.description = "OMPL 1.5 " + ompl_name + " in R^3 over the collision map (exact segment checks)" +
-                      std::string(ompl_name == "SST" ? "; selection/pruning radius default to 5/2 voxels" : "");
+                      std::string(ompl_name == "SST" ? "; selection/pruning radius default to auto: 5/2 voxels" : "");
   spec_.sampling = true;
   spec_.anytime = is_optimizing(ompl_name);
   spec_.bidirectional = ompl_name == "RRTConnect" || ompl_name == "BiEST" || ompl_name == "BFMT" ||
@@ -347,17 +373,27 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
     if (it == cache.end()) it = cache.emplace(ompl_name, list_params(ompl_name)).first;
     listed = it->second;
   }
-  for (const auto& [k, v] : listed) {
+  for (const auto& [k, listed_default] : listed) {
     if (params_.has(k)) continue;
-    params_.declare_string(k, v, "OMPL parameter of " + ompl_name + " (validated by OMPL when planning)",
-                           [this, k](const std::string& text) {
-                             for (auto& [name, val] : ompl_params_)
-                               if (name == k) {
-                                 val = text;
-                                 return;
-                               }
-                             ompl_params_.emplace_back(k, text);
-                           });
+    // SST's radii default to "auto", 5 and 2 voxels of the map (OMPL's 5 m and 3 m prune every route to the
+    // goal in maps of a few metres): what is recorded is what runs.
+    const bool sst_radius = ompl_name == "SST" && (k == "selection_radius" || k == "pruning_radius");
+    const std::string v = sst_radius ? "auto" : listed_default;
+    const std::string doc =
+        sst_radius ? std::string("OMPL parameter of SST, metres; auto = ") +
+                         (k == "selection_radius" ? "5" : "2") + " voxels of the map (OMPL's default: " +
+                         listed_default + ")"
+                   : "OMPL parameter of " + ompl_name + " (OMPL's default " + listed_default + ")";
+    params_.declare_string(k, v, doc, [this, k, sst_radius](const std::string& text) {
+      if (!(sst_radius && text == "auto") && !ompl_accepts(ompl_name_, k, text)) return false;
+      for (auto& [name, val] : ompl_params_)
+        if (name == k) {
+          val = text;
+          return true;
+        }
+      ompl_params_.emplace_back(k, text);
+      return true;
+    });
   }
 }
 
@@ -419,15 +455,15 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   objective->setCostThreshold(options_.mode == "first_solution" ? objective->infiniteCost() : ob::Cost(0.0));
   pdef->setOptimizationObjective(objective);
   ob::PlannerPtr planner = make_ompl(ompl_name_, s.si);
-  if (ompl_name_ == "SST") {
-    // OMPL's SST defaults (selection radius 5 m, pruning radius 3 m) prune every route to the goal in
-    // maps of a few metres; sarbench scales them to the map's resolution unless they are set by name.
+  if (ompl_name_ == "SST") {  // the radii's "auto" (see the constructor), unless set by name below
     const double res = problem.map->geometry().resolution;
-    planner->params().setParam("selection_radius", std::to_string(5 * res));
-    planner->params().setParam("pruning_radius", std::to_string(2 * res));
+    planner->params().setParam("selection_radius", format_double(5 * res));
+    planner->params().setParam("pruning_radius", format_double(2 * res));
   }
-  for (const auto& [k, v] : ompl_params_)
+  for (const auto& [k, v] : ompl_params_) {
+    if (v == "auto" && ompl_name_ == "SST") continue;
     if (!planner->params().setParam(k, v)) throw std::runtime_error("OMPL rejected parameter " + k + "=" + v);
+  }
   planner->setProblemDefinition(pdef);
   planner->setup();
   const double limit = std::min(termination.seconds_left(), 3600.0);

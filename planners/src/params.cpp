@@ -29,16 +29,28 @@ void ParamSet::declare_double(const std::string& name, double* field, const std:
                      [field] { return format_double(*field); }});
 }
 
+namespace {
+template <class Int>
+ParamInfo integer_param(const std::string& name, Int* field, const std::string& doc, Int lo, Int hi) {
+  return {name, doc + " [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(*field),
+          [field, lo, hi](const std::string& s) {
+            Int v;
+            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+            if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) return false;
+            *field = v;
+            return true;
+          },
+          [field] { return std::to_string(*field); }};
+}
+}  // namespace
+
 void ParamSet::declare_int(const std::string& name, int* field, const std::string& doc, int lo, int hi) {
-  params_.push_back({name, doc + " [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(*field),
-                     [field, lo, hi](const std::string& s) {
-                       int v;
-                       const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-                       if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) return false;
-                       *field = v;
-                       return true;
-                     },
-                     [field] { return std::to_string(*field); }});
+  params_.push_back(integer_param(name, field, doc, lo, hi));
+}
+
+void ParamSet::declare_int64(const std::string& name, std::int64_t* field, const std::string& doc,
+                             std::int64_t lo, std::int64_t hi) {
+  params_.push_back(integer_param(name, field, doc, lo, hi));
 }
 
 void ParamSet::declare_bool(const std::string& name, bool* field, const std::string& doc) {
@@ -66,12 +78,12 @@ void ParamSet::declare_choice(const std::string& name, std::string* field, const
 }
 
 void ParamSet::declare_string(const std::string& name, const std::string& default_value, const std::string& doc,
-                              std::function<void(const std::string&)> on_set) {
+                              std::function<bool(const std::string&)> on_set) {
   auto value = std::make_shared<std::string>(default_value);
   params_.push_back({name, doc, default_value,
                      [value, on_set](const std::string& s) {
+                       if (!on_set(s)) return false;
                        *value = s;
-                       on_set(s);
                        return true;
                      },
                      [value] { return *value; }});

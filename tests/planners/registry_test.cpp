@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "sarbench/core/error.hpp"
 
 namespace sarbench::planners {
@@ -31,6 +33,29 @@ TEST(Registry, SettingsByNameAndErrors) {
   EXPECT_THROW(apply_setting(*p, "astar.weight=0.5"), UsageError);  // below the range
   EXPECT_THROW(apply_setting(*p, "astar.tie_break=random"), UsageError);
   EXPECT_THROW(apply_setting(*p, "weight=2"), UsageError);
+}
+
+// A copy of a planner would share the ParamSet's setters with the original (they point into it): copies
+// are refused at compile time, for planners and for the ParamSet itself.
+static_assert(!std::is_copy_constructible_v<Planner> && !std::is_copy_assignable_v<Planner>);
+static_assert(!std::is_copy_constructible_v<ParamSet> && !std::is_move_constructible_v<ParamSet>);
+
+// A bad OMPL parameter value is refused when it is set (a usage error), not when the run plans.
+TEST(Registry, OmplParameterValuesAreCheckedWhenSet) {
+  auto p = default_registry().create("ompl:RRT");
+  EXPECT_TRUE(apply_setting(*p, "ompl:RRT.range=0.5"));
+  EXPECT_EQ(p->params().values().at("range"), "0.5");
+  EXPECT_THROW(apply_setting(*p, "ompl:RRT.range=abc"), UsageError);
+  EXPECT_EQ(p->params().values().at("range"), "0.5");  // unchanged by the refused value
+}
+
+// SST's radii are recorded as what runs: "auto" (5 and 2 voxels), not OMPL's 5 m and 3 m.
+TEST(Registry, SstRecordsTheRadiiItRuns) {
+  auto p = default_registry().create("ompl:SST");
+  EXPECT_EQ(p->params().values().at("selection_radius"), "auto");
+  EXPECT_EQ(p->params().values().at("pruning_radius"), "auto");
+  EXPECT_TRUE(apply_setting(*p, "ompl:SST.pruning_radius=0.2"));
+  EXPECT_TRUE(apply_setting(*p, "ompl:SST.pruning_radius=auto"));
 }
 
 }  // namespace

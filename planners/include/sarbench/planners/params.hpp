@@ -2,6 +2,7 @@
 // Name-addressable planner parameters (after OMPL's ParamSet): each has a documented default and a
 // typed setter that validates its value. Unknown names are an error, never ignored (style lesson 4).
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -17,17 +18,27 @@ struct ParamInfo {
   std::function<std::string()> get;
 };
 
+/// Setters hold pointers into the object that declared the parameters, so a ParamSet is neither copied nor
+/// moved (a copy's set() would write into the original), and neither is its owner.
 class ParamSet {
  public:
+  ParamSet() = default;
+  ParamSet(const ParamSet&) = delete;
+  ParamSet& operator=(const ParamSet&) = delete;
+  ParamSet(ParamSet&&) = delete;
+  ParamSet& operator=(ParamSet&&) = delete;
+
   void declare_double(const std::string& name, double* field, const std::string& doc, double lo, double hi);
   void declare_int(const std::string& name, int* field, const std::string& doc, int lo, int hi);
+  void declare_int64(const std::string& name, std::int64_t* field, const std::string& doc, std::int64_t lo,
+                     std::int64_t hi);
   void declare_bool(const std::string& name, bool* field, const std::string& doc);
   void declare_choice(const std::string& name, std::string* field, const std::string& doc,
                       const std::vector<std::string>& choices);
-  /// A free-form value checked elsewhere (OMPL's own parameters are validated by OMPL at solve time);
-  /// `on_set` receives every accepted value.
+  /// A free-form value checked by `on_set`, which receives every value and returns false to reject it
+  /// (OMPL's own parameters are checked by OMPL).
   void declare_string(const std::string& name, const std::string& default_value, const std::string& doc,
-                      std::function<void(const std::string&)> on_set);
+                      std::function<bool(const std::string&)> on_set);
 
   /// Sets a parameter by name. Throws UsageError(where, ...) for an unknown name or a bad value.
   void set(const std::string& name, const std::string& value, const std::string& where);

@@ -89,6 +89,10 @@ struct PlannerSpec {
 
 class Planner {
  public:
+  Planner() = default;
+  // Not copyable (as OMPL's planners): the ParamSet's setters point into this object.
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
   virtual ~Planner() = default;
   virtual const PlannerSpec& spec() const = 0;
   ParamSet& params() { return params_; }
