@@ -364,7 +364,8 @@ void register_bench_command(CLI::App& app) {
                   "Planner parameter planner.name=value, or ego.name=value (repeatable)")
       ->group(one);
   cmd->add_option("--ratio-baseline", a->ratio_baseline,
-                  "Also summarise every planner's per-query ratios to this one (time, expansions, length)")
+                  "Also summarise every planner's per-query ratios to this one (time, expansions, length); "
+                  "ratios of time and expansions to the first of --planners are always there")
       ->group(one);
   cmd->add_option("--optimizer", a->optimizer, "none, or ego: every front end's path into the EGO optimizer")
       ->capture_default_str()

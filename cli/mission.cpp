@@ -78,11 +78,11 @@ void run_mission_command(MissionArgs& a) {
   c.init = a.init;
   for (const std::string& s : a.params) (s.rfind("ego.", 0) == 0 ? c.ego_settings : c.settings).push_back(s);
   eval::validate_config(c);
-  auto front = planners::default_registry().create(a.planner);
-  for (const std::string& s : c.settings) planners::apply_setting(*front, s);
-  planners::trajopt::EgoOptimizer ego;
-  eval::apply_ego_settings(ego, c.ego_settings);
-  if (a.init == "polynomial") ego.params().set("segment_search", a.planner, "--planner");
+  // The same construction path as bench's mission runs: with --init polynomial the planner is the segment
+  // search, with its --param settings.
+  const auto front = eval::make_planner(c);
+  const auto ego_ptr = eval::make_ego(c);
+  planners::trajopt::EgoOptimizer& ego = *ego_ptr;
   try {
     eval::validate_mission_options(a.o);
   } catch (const UsageError& e) {  // the option's name on the command line
@@ -100,17 +100,17 @@ void run_mission_command(MissionArgs& a) {
   if (!truth.all_known()) truth.mark_all_known();  // the true world: unknown voxels of a file are free
   const eval::MissionResult r =
       eval::run_mission(truth, start, goal, a.init == "polynomial" ? nullptr : front.get(), ego, a.o);
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : ego.params().values()) params[k] = v;
+  nlohmann::json planner_json = eval::config_json(c);
+  const nlohmann::json optimizer_json = planner_json["optimizer"];
   nlohmann::json report = {
       {"schema_version", 1},
       {"kind", "mission"},
       {"provenance", eval::provenance(process_argv())},
       {"world", world_json(w, nullptr, a.world)},
-      {"planner", eval::config_json(c)},
+      {"planner", planner_json},
       {"problem", {{"start", {start.x(), start.y(), start.z()}}, {"goal", {goal.x(), goal.y(), goal.z()}}}},
       {"options", options_json(a.o)},
-      {"optimizer", {{"name", "ego"}, {"params", params}}},
+      {"optimizer", optimizer_json},
       {"result", {{"status", r.status}, {"message", r.message}, {"metrics", r.metrics}}}};
   if (a.o.trace) report["trace"] = r.trace;
   write_json(a.output, report);

@@ -21,37 +21,35 @@ struct PlanArgs {
   double sample_rate_hz = 20.0;
 };
 
-int run_plan_ego(const PlanArgs& a, const maps::LoadedWorld& w, const maps::CollisionMap& map,
-                 planners::Planner* front, const nlohmann::json& base) {
-  planners::trajopt::EgoOptimizer ego;
-  eval::apply_ego_settings(ego, a.params);
-  if (!a.segment_search.empty()) ego.params().set("segment_search", a.segment_search, "--segment-search");
-  for (const std::string& s : a.params)  // parameters of the segment search's planner, when it is --planner's
-    if (s.rfind("ego.", 0) != 0) planners::apply_setting(ego.segment_search_planner(), s);
-  const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
-  const eval::PipelineResult r = eval::run_pipeline(a.init == "polynomial" ? nullptr : front, ego, map,
-                                                    w.grid.occupied_bits(), start, goal, a.time_limit_s);
-  nlohmann::json report = base;
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : ego.params().values()) params[k] = v;
-  report["optimizer"] = {{"name", "ego"}, {"params", params}};
-  report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
-  write_json(a.output, report);
-  if (!r.success)
-    throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
-  return kExitOk;
+// The configuration the flags describe: the same construction path as bench's suites (eval::make_planner,
+// eval::make_ego), so a plan and a one-query bench run the same settings.
+eval::PlannerConfig plan_config(const PlanArgs& a) {
+  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
+  eval::PlannerConfig c;
+  c.name = c.label = a.planner;
+  c.optimizer = a.optimizer;
+  for (const std::string& s : a.params) {
+    const bool ego = s.rfind("ego.", 0) == 0;
+    if (ego && a.optimizer == "none") throw UsageError("--param " + s, "ego.* parameters need --optimizer ego");
+    if (!ego && s.rfind(a.planner + ".", 0) != 0)
+      throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
+    (ego ? c.ego_settings : c.settings).push_back(s);
+  }
+  if (c.ego()) {
+    c.init = a.init;
+    c.segment_search = a.segment_search;
+  } else if (!a.segment_search.empty() || a.init != "frontend") {
+    throw UsageError(!a.segment_search.empty() ? "--segment-search" : "--init", "needs --optimizer ego");
+  }
+  eval::validate_config(c);
+  return c;
 }
 
 int run_plan(const PlanArgs& a) {
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
-  auto planner = planners::default_registry().create(a.planner);
-  for (const std::string& s : a.params)
-    if (s.rfind("ego.", 0) != 0 && !planners::apply_setting(*planner, s))
-      throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
-  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
-  if (a.optimizer == "none" && std::any_of(a.params.begin(), a.params.end(),
-                                           [](const std::string& s) { return s.rfind("ego.", 0) == 0; }))
-    throw UsageError("--param", "ego.* parameters need --optimizer ego");
+  const eval::PlannerConfig config = plan_config(a);
+  const auto planner = eval::make_planner(config);
+  const auto ego = config.ego() ? eval::make_ego(config) : nullptr;
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
   log_warnings(w.report);
   const maps::CollisionMap map(w.grid, a.world.inflation(), a.world.unknown_policy());
@@ -63,11 +61,8 @@ int run_plan(const PlanArgs& a) {
   prob.seed = a.seed;
   planners::Termination term = planners::Termination::after_seconds(a.time_limit_s);
   if (a.budget >= 0) term.set_budget(a.budget);
-  eval::PlannerConfig config;
-  config.name = config.label = a.planner;
-  for (const std::string& s : a.params)
-    if (s.rfind("ego.", 0) != 0) config.settings.push_back(s);
   nlohmann::json planner_json = eval::config_json(config);
+  const nlohmann::json optimizer_json = planner_json["optimizer"];
   planner_json.erase("optimizer");  // recorded with its parameters under "optimizer" below
   nlohmann::json report = {{"schema_version", 1},
                            {"kind", "plan"},
@@ -81,9 +76,17 @@ int run_plan(const PlanArgs& a) {
                              {"time_limit_s", a.time_limit_s},
                              {"expansion_budget", a.budget},
                              {"seed", a.seed}}}};
-  if (a.optimizer == "ego") {
-    report["problem"]["init"] = a.init;
-    return run_plan_ego(a, w, map, planner.get(), report);
+  if (ego) {
+    report["problem"]["init"] = config.init;
+    report["optimizer"] = optimizer_json;
+    const eval::PipelineResult r =
+        eval::run_pipeline(config.init == "polynomial" ? nullptr : planner.get(), *ego, prob,
+                           w.grid.occupied_bits(), term);
+    report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
+    write_json(a.output, report);
+    if (!r.success)
+      throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
+    return kExitOk;
   }
   const planners::PlanResult r = planner->solve(prob, term);
   report["result"] = eval::plan_result_json(r, true);
@@ -116,8 +119,8 @@ void register_plan_command(CLI::App& app) {
          "smoothness/feasibility = paper (default) or reference)")
       ->capture_default_str();
   cmd->add_option("--segment-search", a->segment_search,
-                  "Grid search that resolves colliding segments in EGO: bidir_astar (paper, default), astar "
-                  "(EGO), dijkstra");
+                  "Grid search that resolves colliding segments in EGO with --init frontend: bidir_astar "
+                  "(paper, default), astar (EGO), dijkstra; with --init polynomial it is --planner");
   cmd->add_option("--init", a->init,
                   "EGO initial trajectory: frontend (the planner's path) or polynomial (EGO's own)")
       ->capture_default_str()

@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "sarbench/planners/registry.hpp"
+#include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
 namespace sarbench::cli {
 
@@ -22,6 +23,7 @@ void register_planners_command(CLI::App& app) {
         params.push_back(
             {{"name", name + "." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
       out.push_back({{"name", name},
+                     {"kind", "front_end"},
                      {"description", s.description},
                      {"optimal", s.optimal},
                      {"bidirectional", s.bidirectional},
@@ -30,16 +32,29 @@ void register_planners_command(CLI::App& app) {
                      {"sampling", s.sampling},
                      {"params", params}});
     }
+    // The optimizer's parameters too (--optimizer ego, --param ego.NAME=VALUE).
+    const planners::trajopt::EgoOptimizer ego;
+    nlohmann::json ego_params = nlohmann::json::array();
+    for (const auto& info : ego.params().all())
+      ego_params.push_back({{"name", "ego." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
+    out.push_back({{"name", "ego"},
+                   {"kind", "optimizer"},
+                   {"description",
+                    "EGO-Planner's B-spline optimizer after a front end (--optimizer ego; the seed paper's "
+                    "terms by default)"},
+                   {"params", ego_params}});
     if (*json) {
       write_json("-", out);
       return;
     }
     for (const auto& p : out) {
-      std::cout << p["name"].get<std::string>() << ": " << p["description"].get<std::string>()
-                << "\n  capabilities:";
-      for (const char* cap : {"optimal", "bidirectional", "kinodynamic", "anytime", "sampling"})
-        if (p[cap].get<bool>()) std::cout << " " << cap;
-      std::cout << "\n";
+      std::cout << p["name"].get<std::string>() << ": " << p["description"].get<std::string>() << "\n";
+      if (p["kind"] == "front_end") {
+        std::cout << "  capabilities:";
+        for (const char* cap : {"optimal", "bidirectional", "kinodynamic", "anytime", "sampling"})
+          if (p[cap].get<bool>()) std::cout << " " << cap;
+        std::cout << "\n";
+      }
       for (const auto& q : p["params"])
         std::cout << "  --param " << q["name"].get<std::string>() << "=" << q["default"].get<std::string>()
                   << "    " << q["doc"].get<std::string>() << "\n";

@@ -26,6 +26,29 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
+nlohmann::json vec(const maps::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// One problem and one termination for a run, with or without the optimizer: the run's seed, the suite's
+// snap radius, time limit and expansion budget.
+planners::PlanningProblem run_problem(const WorldRuns& w, const Query& q, std::uint64_t seed) {
+  planners::PlanningProblem prob;
+  prob.map = w.map;
+  prob.start = q.start;
+  prob.goal = q.goal;
+  prob.snap_radius_m = w.options.snap_radius_m;
+  prob.seed = seed;
+  return prob;
+}
+planners::Termination run_termination(const WorldRuns& w) {
+  planners::Termination term = planners::Termination::after_seconds(w.options.time_limit_s);
+  if (w.options.expansion_budget >= 0) term.set_budget(w.options.expansion_budget);
+  return term;
+}
+
+}  // namespace
+
 std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
   auto p = planners::default_registry().create(c.name);
   for (const std::string& s : c.settings)
@@ -39,19 +62,17 @@ std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c
   apply_ego_settings(*e, c.ego_settings);
   if (c.init == "polynomial") {
     // The configuration's planner is the segment search, with its parameters.
-    e->params().set("segment_search", c.name, c.label + ": planner");
+    if (!c.segment_search.empty() && c.segment_search != c.name)
+      throw UsageError(c.label + ": segment_search",
+                       "with init polynomial the planner ('" + c.name + "') is the segment search, not '" +
+                           c.segment_search + "'");
+    e->params().set("segment_search", c.name, c.label + ": planner (the segment search with init polynomial)");
     for (const std::string& s : c.settings) planners::apply_setting(e->segment_search_planner(), s);
   } else if (!c.segment_search.empty()) {
     e->params().set("segment_search", c.segment_search, c.label + ": segment_search");
   }
   return e;
 }
-
-nlohmann::json vec(const maps::Vec3& v) {
-  return {v.x(), v.y(), v.z()};
-}
-
-}  // namespace
 
 void validate_config(const PlannerConfig& c) {
   if (c.optimizer != "none" && c.optimizer != "ego")
@@ -77,7 +98,9 @@ nlohmann::json config_json(const PlannerConfig& c) {
     const auto e = make_ego(c);
     nlohmann::json ep = nlohmann::json::object();
     for (const auto& [k, v] : e->params().values()) ep[k] = v;
-    j["optimizer"] = {{"name", "ego"}, {"init", c.init}, {"params", ep}};
+    nlohmann::json sp = nlohmann::json::object();
+    for (const auto& [k, v] : e->segment_search_planner().params().values()) sp[k] = v;
+    j["optimizer"] = {{"name", "ego"}, {"init", c.init}, {"params", ep}, {"segment_search_params", sp}};
   }
   return j;
 }
@@ -162,8 +185,8 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
     return rec;
   }
   if (ego) {
-    const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego, *w.map,
-                                           *w.raw_occupied, q.start, q.goal, w.options.time_limit_s);
+    const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego,
+                                           run_problem(w, q, seed), *w.raw_occupied, run_termination(w));
     have_front = pr.front.has_value();
     if (have_front) front = *pr.front;
     rec["status"] = pr.status;
@@ -199,15 +222,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
       }
     }
   } else {
-    planners::PlanningProblem prob;
-    prob.map = w.map;
-    prob.start = q.start;
-    prob.goal = q.goal;
-    prob.snap_radius_m = w.options.snap_radius_m;
-    prob.seed = seed;
-    planners::Termination term = planners::Termination::after_seconds(w.options.time_limit_s);
-    if (w.options.expansion_budget >= 0) term.set_budget(w.options.expansion_budget);
-    front = planner.solve(prob, term);
+    front = planner.solve(run_problem(w, q, seed), run_termination(w));
     rec["status"] = planners::to_string(front.status);
     rec["success"] = front.solved();
     rec["message"] = front.message;

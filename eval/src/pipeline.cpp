@@ -11,52 +11,64 @@ using planners::trajopt::EgoProblem;
 using planners::trajopt::EgoStatus;
 
 PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
-                            const maps::CollisionMap& map, const maps::BitGrid& raw, const maps::Vec3& start,
-                            const maps::Vec3& goal, double time_limit_s, double verify_dt_s) {
+                            const planners::PlanningProblem& problem, const maps::BitGrid& raw,
+                            const planners::Termination& term, double verify_dt_s) {
   const auto t0 = std::chrono::steady_clock::now();
   PipelineResult out;
   out.polynomial_init = front == nullptr;
-  const planners::Termination term = planners::Termination::after_seconds(time_limit_s);
+  const maps::CollisionMap& map = *problem.map;
   EgoProblem prob;
   prob.map = &map;
-  prob.start = start;
-  prob.goal = goal;
+  prob.start = problem.start;
+  prob.goal = problem.goal;
+  auto fail_front = [&](const std::string& message) {
+    out.status = "front_end_failed";
+    out.ego.status = EgoStatus::kFrontEndFailed;
+    out.ego.message = message;
+    out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
   if (front) {
-    planners::PlanningProblem pp;
-    pp.map = &map;
-    pp.start = start;
-    pp.goal = goal;
-    out.front = front->solve(pp, term);
+    // The whole problem reaches the front end: seed, snap radius, and the termination with its budget.
+    out.front = front->solve(problem, term);
     out.front_s = out.front->wall_seconds;
-    if (!out.front->solved()) {
-      out.status = "front_end_failed";
-      out.ego.status = EgoStatus::kFrontEndFailed;
-      out.ego.message = out.front->message;
-      out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return out;
-    }
+    if (!out.front->solved()) return fail_front(out.front->message);
+    // A snapped endpoint is where the plan starts or ends (the front end's result says it moved).
+    prob.start = out.front->start_used;
+    prob.goal = out.front->goal_used;
     if (!out.front->trajectory.empty()) {
       prob.guide_trajectory = out.front->trajectory;
     } else {
       prob.guide = out.front->waypoints;
-      prob.guide.front() = start;  // grid paths join voxel centres: keep the exact endpoints
-      prob.guide.back() = goal;
+      prob.guide.front() = prob.start;  // grid paths join voxel centres: keep the exact endpoints
+      prob.guide.back() = prob.goal;
     }
+  } else if (problem.snap_radius_m > 0) {
+    planners::PlanResult ends;
+    if (!planners::resolve_endpoints(problem, ends)) return fail_front(ends.message);
+    prob.start = ends.start_used;
+    prob.goal = ends.goal_used;
+    out.start_snapped = ends.start_snapped;
+    out.goal_snapped = ends.goal_snapped;
   }
+  out.start_used = prob.start;
+  out.goal_used = prob.goal;
   out.ran_optimizer = true;
   out.ego = ego.optimize(prob, term);
   out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.status = planners::trajopt::to_string(out.ego.status);
   const auto tv = std::chrono::steady_clock::now();
   if (out.ego.trajectory.size() >= 4) {
-    out.metrics =
-        planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(), verify_dt_s);
+    out.metrics = planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(),
+                                                         verify_dt_s, prob.start, prob.goal);
     if (out.ego.ok()) {
       if (!out.metrics.collision_free_full)
         out.status = "collides";
       else if (!out.metrics.feasible)
         out.status = "infeasible";
-      out.success = out.metrics.collision_free_full && out.metrics.feasible;
+      else if (!out.metrics.endpoints_exact)
+        out.status = "endpoint_offset";
+      out.success = out.metrics.collision_free_full && out.metrics.feasible && out.metrics.endpoints_exact;
     }
   }
   out.verification_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
@@ -126,6 +138,9 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
                     {"max_jerk_axis", v3(m.max_jerk_axis)},
                     {"integrated_squared_jerk", m.integrated_squared_jerk},
                     {"min_clearance_m", m.min_clearance_m},
+                    {"start_offset_m", m.start_offset_m},
+                    {"goal_offset_m", m.goal_offset_m},
+                    {"endpoints_exact", m.endpoints_exact},
                     {"collision_free_full", m.collision_free_full},
                     {"collision_free_first_two_thirds", m.collision_free_two_thirds},
                     {"feasible", m.feasible}};

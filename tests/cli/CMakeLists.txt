@@ -179,3 +179,17 @@ else()
   add_test(NAME cli.detection_fixtures_skipped COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: SARBENCH_DATA_DIR/detection is absent")
   set_tests_properties(cli.detection_fixtures_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
+
+# Settings that reach the run (issue: every setting a report records is the setting that ran).
+sarbench_cli_test(planners_lists_ego_params EXIT 0 STDOUT "ego:.*--param ego.max_evaluations=20000.*--param ego.segment_snap=0.5"
+  ARGS planners)
+sarbench_cli_test(plan_bad_ompl_value_is_usage EXIT 2 STDERR "ompl:RRT.range" NO_FILE ${OUT}/bad_ompl.json
+  ARGS plan --world ${SMALL} --start -4,0,1 --goal 4,0,1 --planner ompl:RRT --param ompl:RRT.range=abc -o ${OUT}/bad_ompl.json)
+sarbench_cli_test(world_generate_perlin_default_seed EXIT 0 STDOUT "\"seed\": 127"
+  ARGS world generate perlin --param size_x=4 --param size_y=4 --param size_z=1 -o ${OUT}/perlin.bt)
+sarbench_cli_test(plan_ego_snap_radius EXIT 0 STDOUT "\"start_snapped\": true.*\"status\": \"success\""
+  ARGS plan --world ${SMALL} --inflate 0.3 --start -1,0,1 --goal 3,0.5,1 --planner astar --optimizer ego --snap-radius 1)
+sarbench_cli_test(plan_ego_budget EXIT 1 STDERR "front_end_failed"
+  ARGS plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 3,0.5,1 --planner astar --optimizer ego --budget 5)
+sarbench_cli_test(plan_polynomial_segment_search_is_the_planner EXIT 2 STDERR "segment search"
+  ARGS plan --world ${SMALL} --start -4,0,1 --goal 3,0.5,1 --planner astar --optimizer ego --init polynomial --segment-search dijkstra)

@@ -28,8 +28,10 @@ Fixture make() {
   return f;
 }
 
-std::vector<nlohmann::json> run_all(const Fixture& f, const std::vector<PlannerConfig>& configs, int jobs) {
+std::vector<nlohmann::json> run_all(const Fixture& f, const std::vector<PlannerConfig>& configs, int jobs,
+                                    const RunOptions& options = {}) {
   WorldRuns w;
+  w.options = options;
   w.world = "maze";
   w.map = &f.map;
   w.raw_occupied = &f.grid.occupied_bits();
@@ -116,6 +118,125 @@ TEST(Benchmark, PolynomialInitSegmentSearchTakesThePlannersParameters) {
   }
   EXPECT_GT(searches[0], 12);
   EXPECT_NE(expansions[0], expansions[1]);  // the alternation rule reached the segment searches
+}
+
+PlannerConfig ego_config(const std::string& name, std::vector<std::string> settings = {}) {
+  PlannerConfig c = config(name, std::move(settings));
+  c.optimizer = "ego";
+  return c;
+}
+
+// The run's settings reach the front end before the optimizer as they do without it: the expansion budget,
+// the snap radius and the seed (each changed, and the outcome seen to change).
+TEST(Benchmark, EgoPipelineFrontEndGetsTheBudgetSnapRadiusAndSeed) {
+  const Fixture f = make();
+  RunOptions budget;
+  budget.expansion_budget = 5;
+  for (const auto& r : run_all(f, {ego_config("astar")}, 1, budget)) {
+    EXPECT_FALSE(r["success"].get<bool>());
+    if (r["query"] == 12) continue;  // the invalid start
+    EXPECT_EQ(r["status"], "front_end_failed");
+    EXPECT_EQ(r["result"]["status"], "budget_exhausted");
+    EXPECT_LE(r["metrics"]["expansions"].get<std::int64_t>(), 5);
+  }
+  // A start inside a wall: refused without snapping, moved to a free voxel (and planned from) with it.
+  Fixture g = make();
+  maps::Vec3 blocked = maps::Vec3::Zero();
+  for (int x = 0; x < g.grid.geometry().size.x(); ++x)
+    if (g.map.blocked(maps::Index3(x, 5, 2)) && !g.map.blocked(maps::Index3(x + 2, 5, 2))) {
+      blocked = g.grid.geometry().center(maps::Index3(x, 5, 2));
+      break;
+    }
+  ASSERT_TRUE(g.map.blocked_at(blocked));
+  g.queries = {Query{blocked, g.queries[0].goal, std::nullopt, 0}};
+  EXPECT_EQ(run_all(g, {ego_config("astar")}, 1)[0]["status"], "front_end_failed");
+  RunOptions snap;
+  snap.snap_radius_m = 1.0;
+  const auto snapped = run_all(g, {ego_config("astar")}, 1, snap)[0];
+  EXPECT_TRUE(snapped["success"].get<bool>()) << snapped.dump().substr(0, 400);
+  EXPECT_TRUE(snapped["result"]["start_snapped"].get<bool>());
+  // The seed: a sampling front end into EGO finds another path with another seed.
+  planners::PlanningProblem prob;
+  prob.map = &f.map;
+  prob.start = f.queries[0].start;
+  prob.goal = f.queries[0].goal;
+  std::vector<std::vector<maps::Vec3>> paths;
+  for (const std::uint64_t seed : {1, 7, 1}) {
+    prob.seed = seed;
+    auto front = make_planner(ego_config("ompl:RRT"));
+    auto ego = make_ego(ego_config("ompl:RRT"));
+    const PipelineResult r =
+        run_pipeline(front.get(), *ego, prob, f.grid.occupied_bits(), planners::Termination::after_seconds(5));
+    ASSERT_TRUE(r.front && r.front->solved());
+    paths.push_back(r.front->waypoints);
+  }
+  EXPECT_NE(paths[0], paths[1]);
+  EXPECT_EQ(paths[0], paths[2]);
+}
+
+// A trajectory planned from a front end's path starts exactly at the start and ends exactly at the goal
+// (the clamped fit), and the verification says so.
+TEST(Benchmark, EgoTrajectoriesStartAndEndExactlyAtTheQuery) {
+  const Fixture f = make();
+  int checked = 0;
+  for (const auto& r : run_all(f, {ego_config("astar"), ego_config("kino_astar")}, 1)) {
+    if (!r["optimizer"].contains("metrics")) continue;
+    const auto& m = r["optimizer"]["metrics"];
+    EXPECT_LT(m["start_offset_m"].get<double>(), 1e-9) << r["config"] << " query " << r["query"];
+    EXPECT_LT(m["goal_offset_m"].get<double>(), 1e-9) << r["config"] << " query " << r["query"];
+    EXPECT_TRUE(m["endpoints_exact"].get<bool>());
+    ++checked;
+  }
+  EXPECT_GT(checked, 16);
+}
+
+// bench, plan and mission build a configured optimizer one way: with init polynomial the planner is the
+// segment search (with its settings); with init frontend the segment search is bidir_astar unless chosen.
+TEST(Benchmark, OneConstructionPathForTheConfiguredOptimizer) {
+  PlannerConfig c = ego_config("astar", {"astar.tie_break=low_g"});
+  c.init = "polynomial";
+  auto e = make_ego(c);
+  EXPECT_EQ(e->options().segment_search, "astar");
+  EXPECT_EQ(e->segment_search_planner().params().values().at("tie_break"), "low_g");
+  const nlohmann::json j = config_json(c);
+  EXPECT_EQ(j["optimizer"]["params"]["segment_search"], "astar");
+  EXPECT_EQ(j["optimizer"]["segment_search_params"]["tie_break"], "low_g");
+  c.segment_search = "dijkstra";
+  EXPECT_THROW(validate_config(c), UsageError);  // with init polynomial the planner is the segment search
+  PlannerConfig f = ego_config("astar", {"astar.tie_break=low_g"});
+  EXPECT_EQ(make_ego(f)->options().segment_search, "bidir_astar");
+  EXPECT_EQ(make_ego(f)->segment_search_planner().params().values().at("tie_break"), "high_g");
+  f.segment_search = "astar";
+  EXPECT_EQ(make_ego(f)->options().segment_search, "astar");
+}
+
+// SST runs with the radii it records: "auto" is 5 and 2 voxels, so setting those values by hand gives the
+// same plan, and OMPL's own defaults (5 m, 3 m) give another.
+TEST(Benchmark, SstRunsWithTheRecordedRadii) {
+  maps::GridGeometry g;
+  g.resolution = 0.1;
+  g.size = maps::Index3(40, 40, 10);  // an open 4 x 4 x 1 m box: auto = 0.5 m and 0.2 m
+  Fixture f{maps::VoxelGrid(g, maps::VoxelState::kFree), {}, {}};
+  f.map = maps::CollisionMap(f.grid, {}, maps::UnknownPolicy::kFree);
+  for (int i = 0; i < 3; ++i)
+    f.queries.push_back(Query{maps::Vec3(0.25, 0.25 + i, 0.5), maps::Vec3(3.75, 3.75 - i, 0.5), std::nullopt, 0});
+  const auto base = run_all(f, {config("ompl:SST")}, 1);
+  const auto same =
+      run_all(f, {config("ompl:SST", {"ompl:SST.selection_radius=0.5", "ompl:SST.pruning_radius=0.2"})}, 1);
+  RunOptions short_limit;  // OMPL's radii may not find the goal region at all: stop those runs early
+  short_limit.time_limit_s = 0.5;
+  const auto ompl = run_all(
+      f, {config("ompl:SST", {"ompl:SST.selection_radius=5", "ompl:SST.pruning_radius=3"})}, 1, short_limit);
+  int differ = 0;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    ASSERT_EQ(base[i]["status"], "solved");
+    EXPECT_EQ(base[i]["status"], same[i]["status"]);
+    EXPECT_EQ(base[i]["metrics"]["expansions"], same[i]["metrics"]["expansions"]);
+    EXPECT_EQ(base[i]["metrics"]["length_m"], same[i]["metrics"]["length_m"]);
+    differ += base[i]["metrics"]["expansions"] != ompl[i]["metrics"]["expansions"];
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_EQ(config_json(config("ompl:SST"))["params"]["selection_radius"], "auto");
 }
 
 TEST(Benchmark, UnknownPlannerOrParameterFailsBeforeRunning) {

@@ -89,6 +89,51 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, 
   return UniformBspline(std::move(x), dt);
 }
 
+UniformBspline UniformBspline::fit_clamped(const std::vector<Vec3>& samples, double dt, const Vec3& v0,
+                                           const Vec3& a0, const Vec3& v1, const Vec3& a1) {
+  // The first three control points are fixed by (p, v, a) at t = 0, the last three by those at the end:
+  //   p = (q0 + 4 q1 + q2) / 6, v = (q2 - q0) / (2 dt), a = (q0 - 2 q1 + q2) / dt^2
+  // give q1 = p - a dt^2 / 6, q0 = p + a dt^2 / 3 - v dt, q2 = p + a dt^2 / 3 + v dt. The interior
+  // control points are the least-squares fit of the other samples with those six held fixed, so the curve
+  // starts and ends exactly at the boundary states. Same band structure as fit().
+  const int K = static_cast<int>(samples.size());
+  const int n = K + 2;
+  ControlPoints x = ControlPoints::Zero(n, 3);
+  auto clamp_end = [&](int first, const Vec3& p, const Vec3& v, const Vec3& a) {
+    const double d2 = dt * dt;
+    x.row(first + 1) = (p - a * d2 / 6).transpose();
+    x.row(first) = (p + a * d2 / 3 - v * dt).transpose();
+    x.row(first + 2) = (p + a * d2 / 3 + v * dt).transpose();
+  };
+  clamp_end(0, samples.front(), v0, a0);
+  clamp_end(n - 3, samples.back(), v1, a1);
+  const int m = n - 6;  // free control points 3 .. n - 4
+  if (m <= 0) return UniformBspline(std::move(x), dt);
+  detail::BandedCholesky N(m, 2);
+  ControlPoints rhs = ControlPoints::Zero(m, 3);
+  for (int i = 1; i + 1 < K; ++i) {  // sample i weighs control points i, i + 1, i + 2
+    const double w[3] = {1.0 / 6, 4.0 / 6, 1.0 / 6};
+    Eigen::RowVector3d r = samples[i].transpose();
+    for (int a = 0; a < 3; ++a) {
+      const int c = i + a;
+      if (c < 3 || c > n - 4) r -= w[a] * x.row(c);
+    }
+    for (int a = 0; a < 3; ++a) {
+      const int c = i + a - 3;
+      if (c < 0 || c >= m) continue;
+      for (int b = 0; b <= a; ++b) {
+        const int d = i + b - 3;
+        if (d >= 0) N.add(c, d, w[a] * w[b]);
+      }
+      rhs.row(c) += w[a] * r;
+    }
+  }
+  N.factor();  // positive definite: free control point c has weight 4/6 in sample c - 1's row
+  N.solve(rhs, rhs);
+  x.middleRows(3, m) = rhs;
+  return UniformBspline(std::move(x), dt);
+}
+
 QuinticSegment::QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1, const Vec3& v1,
                                const Vec3& a1, double T)
     : T_(T) {

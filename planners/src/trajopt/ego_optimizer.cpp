@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "banded_cholesky.hpp"
+#include "sarbench/core/error.hpp"
 #include "sarbench/maps/distance_field.hpp"
 #include "sarbench/maps/raycast.hpp"
 #include "sarbench/planners/registry.hpp"
@@ -147,6 +148,24 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
                          0, 10);
   params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance,
                          "verification tolerance on limits", 0, 10);
+  params_.declare_bool("clamped_fit", &o.clamped_fit,
+                       "initial and refined curves meet the start and goal states exactly (sarbench; false: "
+                       "EGO's least-squares fit, whose ends may miss them)");
+  params_.declare_double("endpoint_tolerance", &o.endpoint_tolerance_m,
+                         "verification: largest distance of the trajectory's ends from start and goal, m", 0,
+                         10);
+  params_.declare_int64("max_evaluations", &o.max_evaluations, "cost evaluations per plan (budget)", 1,
+                        1000000000);
+  params_.declare_double("smooth_enough", &o.smooth_enough,
+                         "rebound checks start when the reference jerk cost per free control point is below "
+                         "this",
+                         0, 1e12);
+  params_.declare_double("fitness_a2", &o.fitness_a2, "refinement fitness: weight along the tangent (eq. 12)",
+                         0, 1e6);
+  params_.declare_double("fitness_b2", &o.fitness_b2, "refinement fitness: weight across the tangent (eq. 12)",
+                         0, 1e6);
+  params_.declare_double("segment_snap", &o.segment_snap_m,
+                         "blocked segment-search endpoints snap to free voxels within this, m", 0, 10);
   params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
                          {"bidir_astar", "astar", "dijkstra"});
 }
@@ -431,6 +450,10 @@ class Run {
         q = work;  // the point of the stopping evaluation (a rebound continues from there)
       else
         to_x(y, q);
+    } catch (const InputError&) {
+      throw;  // sarbench's own errors are never a line-search failure
+    } catch (const UsageError&) {
+      throw;
     } catch (const std::runtime_error&) {
       // Line-search failures (rounding near the optimum): keep the last evaluated point, as EGO does.
       q = work;
@@ -514,7 +537,8 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
     a0 = tr.front().a;
     v1 = tr.back().v;
     a1 = Vec3::Zero();
-  } else if (!p.guide.empty()) {
+  } else if (!p.guide.empty() && !o.clamped_fit) {
+    // sarbench before the clamped fit: the path at constant speed max_vel / 1.2 from t = 0, least squares.
     std::vector<double> cum{0};
     for (std::size_t i = 1; i < p.guide.size(); ++i)
       cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
@@ -525,6 +549,56 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
     std::size_t k = 0;
     for (int i = 0; i < K; ++i) {
       const double s = i * step;
+      while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
+      const double seg = cum[k + 1] - cum[k];
+      const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
+      pts.push_back(p.guide[k] + u * (p.guide[k + 1] - p.guide[k]));
+    }
+  } else if (!p.guide.empty()) {
+    // The path is timed with a trapezoidal speed profile from the start speed to the end speed (rest to rest
+    // for a plan; a replan starts at the vehicle's speed), cruising at max_vel / 1.2 and accelerating at
+    // max_acc / 1.2, so the samples agree with the boundary velocities and the clamped fit below keeps the
+    // path's shape up to its ends.
+    std::vector<double> cum{0};
+    for (std::size_t i = 1; i < p.guide.size(); ++i)
+      cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
+    const double L = cum.back();
+    if (L < 1e-6) {
+      why = "start and goal coincide";
+      return false;
+    }
+    const double vc = o.max_vel / 1.2, ac = o.max_acc / 1.2;
+    const double vs = std::min(p.start_vel.norm(), vc), ve = std::min(p.goal_vel.norm(), vc);
+    // Peak speed: cruise, or the meeting point of the two ramps; a path too short for the ramps is flown at
+    // constant acceleration from vs to ve.
+    const double vp = std::min(vc, std::sqrt(ac * L + 0.5 * (vs * vs + ve * ve)));
+    double t1, t2, T, acc1, acc2;  // ramp ends, duration, ramp accelerations
+    if (vp >= std::max(vs, ve)) {
+      acc1 = ac;
+      acc2 = ac;
+      t1 = (vp - vs) / ac;
+      const double d1 = 0.5 * (vs + vp) * t1, d3 = 0.5 * (vp + ve) * (vp - ve) / ac;
+      t2 = t1 + (L - d1 - d3) / vp;
+      T = t2 + (vp - ve) / ac;
+    } else {
+      T = 2 * L / std::max(vs + ve, 1e-9);
+      acc1 = (ve - vs) / T;
+      acc2 = -acc1;
+      t1 = T;
+      t2 = T;
+    }
+    auto arc = [&](double t) {  // distance along the path at time t
+      if (t <= t1) return vs * t + 0.5 * acc1 * t * t;
+      const double d1 = vs * t1 + 0.5 * acc1 * t1 * t1;
+      if (t <= t2) return d1 + vp * (t - t1);
+      const double u = t - t2;
+      return d1 + vp * (t2 - t1) + vp * u - 0.5 * acc2 * u * u;
+    };
+    const int K = std::max(7, static_cast<int>(std::ceil(T / (o.ctrl_pt_dist_m / vc))) + 1);
+    ts = T / (K - 1);
+    std::size_t k = 0;
+    for (int i = 0; i < K; ++i) {
+      const double s = i + 1 == K ? L : std::clamp(arc(i * ts), 0.0, L);
       while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
       const double seg = cum[k + 1] - cum[k];
       const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
@@ -559,9 +633,23 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
       }
       t_last = t - ts;
     } while (too_far || pts.size() < 7);
-    a1 = poly.derivative(t_last, 2);
+    if (!o.clamped_fit) {  // EGO's own: least squares, the last sample the one before the duration
+      a1 = poly.derivative(t_last, 2);
+      out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+      return true;
+    }
+    // EGO samples t = 0, ts, ... below the duration, so its last sample falls short of the goal; the span is
+    // shortened to the nearest one that divides the duration, so the last sample is the goal itself (closer
+    // samples keep EGO's spacing rule) and the clamped fit ends there.
+    const double T = poly.duration();
+    const int K = std::max(7, static_cast<int>(std::ceil(T / ts - 1e-9)) + 1);
+    ts = T / (K - 1);
+    pts.clear();
+    for (int i = 0; i < K; ++i) pts.push_back(poly.derivative(i + 1 == K ? T : i * ts, 0));
+    a1 = poly.derivative(T, 2);
   }
-  out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+  out = o.clamped_fit ? UniformBspline::fit_clamped(pts, ts, v0, a0, v1, a1)
+                      : UniformBspline::fit(pts, ts, v0, a0, v1, a1);
   return true;
 }
 
@@ -627,9 +715,13 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const auto t0 = Clock::now();
   EgoResult r;
   EgoStats& st = r.stats;
+  // The phase running when the plan ends is timed too (a failed plan reports its rebound time).
+  std::optional<Clock::time_point> rebound_open, refine_open;
   auto done = [&](EgoStatus s, const std::string& msg) {
     r.status = s;
     r.message = msg;
+    if (rebound_open) st.rebound_s = since(*rebound_open);
+    if (refine_open) st.refine_s = since(*refine_open);
     st.total_s = since(t0);
     return r;
   };
@@ -654,7 +746,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
   const FeasibilityLimits lim{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda};
   const auto pre_rebound = smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition);
   // ---- Rebound phase: f = l_s J_s + l_c J_c + l_d J_d.
-  const auto t_rebound = Clock::now();
+  rebound_open = Clock::now();
   double lambda_c = o.lambda_collision;
   try {
     if (!run.pairs_for_runs(q, 1.0, pairs)) throw SearchFailed{};
@@ -699,11 +791,12 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         throw SearchFailed{};
       lambda_c *= 2;
     }
-    st.rebound_s = since(t_rebound);
     if (!success) return done(EgoStatus::kOptimizerFailed, "collision restarts exhausted");
+    st.rebound_s = since(*rebound_open);
+    rebound_open.reset();
 
     // ---- Refinement: time reallocation (eq. 11) and anisotropic fitting (eq. 12).
-    const auto t_refine = Clock::now();
+    refine_open = Clock::now();
     UniformBspline safe(q, dt);
     const auto [rv, ra, rj] = limit_ratios(safe, o);
     const double ratio = std::max({rv, std::sqrt(ra), o.time_ratio_jerk ? std::cbrt(rj) : 0.0, 1.0});
@@ -726,8 +819,12 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       // The stretched knot span, the fit to it and the preconditioner are the same for every retry; only the
       // fitness weight changes.
       const double ndt = ratio * dt;
-      const UniformBspline fitted = UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
-                                                        safe.velocity(T), problem.goal_acc);
+      const UniformBspline fitted =
+          o.clamped_fit
+              ? UniformBspline::fit_clamped(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T),
+                                            problem.goal_acc)
+              : UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T),
+                                    problem.goal_acc);
       const auto pre_refine =
           smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
       double lambda_f = o.lambda_fitness;
@@ -753,7 +850,6 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           lambda_f *= 2;
         }
       }
-      st.refine_s = since(t_refine);
       if (!refined_ok) {
         // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry
         // exactly and divides velocity by the ratio and acceleration by its square, so the limits hold.
@@ -763,6 +859,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         st.stretch_fallback = true;
       }
     }
+    if (refine_open) st.refine_s = since(*refine_open);
+    refine_open.reset();
   } catch (const PlanEnd& e) {
     if (termination.check(0) == StopReason::kDeadline)  // the budget check or a search was cut by it
       return done(EgoStatus::kTimeout, OutOfBudget{}.why);
@@ -789,7 +887,8 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
 }
 
 TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::CollisionMap& map,
-                                      const maps::BitGrid& raw, const EgoOptions& o, double dt_s) {
+                                      const maps::BitGrid& raw, const EgoOptions& o, double dt_s,
+                                      const std::optional<Vec3>& start, const std::optional<Vec3>& goal) {
   TrajectoryMetrics m;
   const double T = b.duration();
   m.duration_s = T;
@@ -833,6 +932,9 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
   m.mean_speed_mps = T > 0 ? m.length_m / T : 0;
   const double tol = 1 + o.feasibility_tolerance;
   m.feasible = m.max_vel_axis.maxCoeff() <= o.max_vel * tol && m.max_acc_axis.maxCoeff() <= o.max_acc * tol;
+  if (start) m.start_offset_m = (b.position(0) - *start).norm();
+  if (goal) m.goal_offset_m = (b.position(T) - *goal).norm();
+  m.endpoints_exact = m.start_offset_m <= o.endpoint_tolerance_m && m.goal_offset_m <= o.endpoint_tolerance_m;
   return m;
 }
 

@@ -74,6 +74,41 @@ TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
   }
 }
 
+// The clamped fit meets the boundary states exactly and is the least-squares fit of the other samples with
+// the six boundary control points held (a dense QR solve of that reduced system).
+TEST(UniformBspline, ClampedFitMeetsBoundaryStatesAndMatchesAConstrainedQrSolve) {
+  for (const int K : {7, 12, 40}) {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < K; ++i) pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
+    const double dt = 0.24;
+    const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
+    const UniformBspline got = UniformBspline::fit_clamped(pts, dt, v0, a0, v1, a1);
+    const double T = got.duration();
+    EXPECT_LT((got.position(0) - pts.front()).norm(), 1e-12);
+    EXPECT_LT((got.velocity(0) - v0).norm(), 1e-12);
+    EXPECT_LT((got.acceleration(0) - a0).norm(), 1e-11);
+    EXPECT_LT((got.position(T) - pts.back()).norm(), 1e-12);
+    EXPECT_LT((got.velocity(T) - v1).norm(), 1e-11);
+    EXPECT_LT((got.acceleration(T) - a1).norm(), 1e-10);
+    const int n = K + 2, m = n - 6;
+    const ControlPoints& q = got.control_points();
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K - 2, m), b(K - 2, 3);
+    for (int i = 1; i + 1 < K; ++i) {
+      b.row(i - 1) = pts[i].transpose();
+      const double w[3] = {1.0 / 6, 4.0 / 6, 1.0 / 6};
+      for (int a = 0; a < 3; ++a) {
+        const int c = i + a;
+        if (c >= 3 && c <= n - 4)
+          A(i - 1, c - 3) = w[a];
+        else
+          b.row(i - 1) -= w[a] * q.row(c);
+      }
+    }
+    const Eigen::MatrixXd want = A.colPivHouseholderQr().solve(b);
+    EXPECT_LT((q.middleRows(3, m) - want).cwiseAbs().maxCoeff(), 1e-11) << "K = " << K;
+  }
+}
+
 TEST(QuinticSegment, MeetsBoundaryConditions) {
   const QuinticSegment q(Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(5, 2, 1), Vec3(0, 0, 0), Vec3(0, 0, 0), 4.0);
   EXPECT_LT((q.derivative(0, 0) - Vec3(0, 0, 1)).norm(), 1e-12);

@@ -156,7 +156,8 @@ TEST(EgoOptimizer, BudgetExitCountsTheCutRunsIterations) {
   EgoOptimizer ego;
   use_reference_models(ego);
   ego.params().set("path_fallback", "false", "test");  // one attempt
-  ego.options().max_evaluations = 3;  // below the 4 evaluations a rebound needs: the first run is cut
+  // Below the 4 evaluations a rebound needs: the first run is cut. Set by name, as a report records it.
+  ego.params().set("max_evaluations", "3", "test");
   EgoProblem p;
   p.map = &map;
   p.start = Vec3(0, 0, 1.5);
@@ -165,6 +166,20 @@ TEST(EgoOptimizer, BudgetExitCountsTheCutRunsIterations) {
   EXPECT_EQ(r.status, EgoStatus::kOptimizerFailed) << r.message;
   EXPECT_EQ(r.stats.evaluations, 3);
   EXPECT_GE(r.stats.iterations, 1);
+  EXPECT_GT(r.stats.rebound_s, 0.0);  // the phase the plan ended in is timed
+  EXPECT_EQ(ego.params().values().at("max_evaluations"), "3");
+}
+
+// Every EgoOptions field that changes a plan is a parameter (settable by name, hence recorded).
+TEST(EgoOptimizer, EveryOptionIsAParameter) {
+  EgoOptimizer ego;
+  for (const char* name : {"max_evaluations", "smooth_enough", "fitness_a2", "fitness_b2", "segment_snap",
+                           "endpoint_tolerance"})
+    EXPECT_TRUE(ego.params().has(name)) << name;
+  ego.params().set("fitness_a2", "12.5", "test");
+  EXPECT_EQ(ego.options().fitness_a2, 12.5);
+  ego.params().set("segment_snap", "0.25", "test");
+  EXPECT_EQ(ego.options().segment_snap_m, 0.25);
 }
 
 TEST(EgoOptimizer, UnknownParameterIsAnError) {

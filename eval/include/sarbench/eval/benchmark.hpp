@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,14 @@ struct RunKey {
   int config = 0;
   int trial = 0;
 };
+
+/// The one construction path of a configuration's parts, used by bench, plan and mission alike.
+/// The front end with its settings; UsageError for bad ones.
+std::unique_ptr<planners::Planner> make_planner(const PlannerConfig& c);
+/// The optimizer with its ego.* settings. With init polynomial the configuration's planner is the segment
+/// search, with the planner's settings (a different segment_search is a UsageError); with init frontend the
+/// segment search is `segment_search` (default bidir_astar) with its default parameters.
+std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c);
 
 /// Validates a configuration (planner name, parameters, optimizer settings); throws UsageError.
 void validate_config(const PlannerConfig& c);

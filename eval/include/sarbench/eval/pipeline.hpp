@@ -18,18 +18,36 @@ struct PipelineResult {
   bool ran_optimizer = false;
   /// Collision-free over the full length (inflated map, fine sampling) and feasible within tolerance.
   bool success = false;
-  std::string status;  ///< front_end_failed, an EgoStatus name, or collides / infeasible after verification
+  /// front_end_failed, an EgoStatus name, or after verification: collides, infeasible, or endpoint_offset
+  /// (the trajectory starts or ends farther than ego.endpoint_tolerance from the start or goal used).
+  std::string status;
+  /// Where the plan starts and ends: the problem's start and goal, or the voxels they were snapped to.
+  maps::Vec3 start_used = maps::Vec3::Zero(), goal_used = maps::Vec3::Zero();
+  bool start_snapped = false, goal_snapped = false;  ///< (polynomial initialisation; else see `front`)
   double front_s = 0;
   double total_s = 0;         ///< planning: front end + optimizer (verification excluded)
   double verification_s = 0;  ///< evaluate_trajectory
 };
 
-/// Runs `front` (nullptr: EGO's polynomial initialisation) and the optimizer from start to goal at rest,
-/// then verifies the trajectory every `verify_dt_s` seconds.
+/// Runs `front` (nullptr: EGO's polynomial initialisation) on `problem` (its map, endpoints, snap radius
+/// and seed) under `termination` (deadline and expansion budget), then the optimizer from start to goal at
+/// rest under the same deadline, then verifies the trajectory every `verify_dt_s` seconds.
 PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
-                            const maps::CollisionMap& map, const maps::BitGrid& raw_occupied,
-                            const maps::Vec3& start, const maps::Vec3& goal, double time_limit_s,
-                            double verify_dt_s = 0.01);
+                            const planners::PlanningProblem& problem, const maps::BitGrid& raw_occupied,
+                            const planners::Termination& termination, double verify_dt_s = 0.01);
+
+/// The same with a default problem (seed 1, no snapping) and only a time limit.
+inline PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
+                                   const maps::CollisionMap& map, const maps::BitGrid& raw_occupied,
+                                   const maps::Vec3& start, const maps::Vec3& goal, double time_limit_s,
+                                   double verify_dt_s = 0.01) {
+  planners::PlanningProblem p;
+  p.map = &map;
+  p.start = start;
+  p.goal = goal;
+  return run_pipeline(front, ego, p, raw_occupied, planners::Termination::after_seconds(time_limit_s),
+                      verify_dt_s);
+}
 
 /// Applies the "ego.name=value" entries of `settings` (others are skipped); UsageError for bad ones.
 void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& settings);

@@ -39,6 +39,11 @@ class UniformBspline {
   /// for velocities, (1, -2, 1)/dt^2 for accelerations.
   static UniformBspline fit(const std::vector<Vec3>& samples, double dt, const Vec3& v0, const Vec3& a0,
                             const Vec3& v1, const Vec3& a1);
+  /// The same fit with the boundary states met exactly: the curve starts at samples.front() with (v0, a0)
+  /// and ends at samples.back() with (v1, a1); the interior control points are the least-squares fit of
+  /// the other samples. At least 4 samples.
+  static UniformBspline fit_clamped(const std::vector<Vec3>& samples, double dt, const Vec3& v0,
+                                    const Vec3& a0, const Vec3& v1, const Vec3& a1);
 
  private:
   ControlPoints ctrl_;

@@ -4,6 +4,7 @@
 // any registered grid front end. Specification: ego-planner-reference.md section 1.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,12 @@ struct EgoOptions {
   double refine_tolerance = 0.05;  ///< refine only when a limit is exceeded by more than this share
   double fitness_a2 = 25.0, fitness_b2 = 1.0;
   double feasibility_tolerance = 0.05;  ///< verification: sampled |v|, |a| per axis within (1 + this) x limit
+  /// Initial and refined curves meet the boundary states exactly (UniformBspline::fit_clamped; a path is timed
+  /// from the start speed to the end speed). false: EGO's least-squares fit, whose ends may miss them, and
+  /// EGO's polynomial sampling, whose last sample falls short of the goal. (sarbench addition, default on)
+  bool clamped_fit = true;
+  /// Verification: the trajectory's first and last positions within this of the start and goal, m.
+  double endpoint_tolerance_m = 0.01;
   std::string segment_search = "bidir_astar";  ///< grid front end that resolves colliding segments
   double segment_snap_m = 0.5;     ///< blocked segment endpoints snap to free voxels within this radius
 };
@@ -110,8 +117,12 @@ class EgoOptimizer {
  public:
   EgoOptimizer();
   ~EgoOptimizer();
+  EgoOptimizer(const EgoOptimizer&) = delete;  // the ParamSet's setters point into this object
+  EgoOptimizer& operator=(const EgoOptimizer&) = delete;
   EgoOptions& options() { return options_; }
+  const EgoOptions& options() const { return options_; }
   ParamSet& params() { return params_; }
+  const ParamSet& params() const { return params_; }
   EgoResult optimize(const EgoProblem& problem, const Termination& termination);
   /// The planner that resolves colliding segments (options().segment_search), created on first use: set its
   /// parameters here (e.g. apply_setting(ego.segment_search_planner(), "bidir_astar.alternation=lower_f")).
@@ -138,11 +149,17 @@ struct TrajectoryMetrics {
   bool collision_free_two_thirds = false;  ///< EGO's own criterion: the first 2/3 of the duration
   bool feasible = false;
   double first_collision_s = -1;
+  /// Distance of the trajectory's first / last position from the start / goal it was planned for, m.
+  double start_offset_m = 0, goal_offset_m = 0;
+  bool endpoints_exact = true;  ///< both offsets within EgoOptions::endpoint_tolerance_m
 };
 
 /// Samples the trajectory every `dt_s` and checks it against `map` (inflated; chords through the exact
-/// voxel traversal) and `raw_occupied` (clearance, exact EDT).
+/// voxel traversal) and `raw_occupied` (clearance, exact EDT), and its ends against `start` and `goal`
+/// (when given).
 TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::CollisionMap& map,
-                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits, double dt_s);
+                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits, double dt_s,
+                                      const std::optional<Vec3>& start = std::nullopt,
+                                      const std::optional<Vec3>& goal = std::nullopt);
 
 }  // namespace sarbench::planners::trajopt
