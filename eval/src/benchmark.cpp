@@ -41,9 +41,10 @@ planners::PlanningProblem run_problem(const WorldRuns& w, const Query& q, std::u
   prob.seed = seed;
   return prob;
 }
-planners::Termination run_termination(const WorldRuns& w) {
+planners::Termination run_termination(const WorldRuns& w, const PlannerConfig& c) {
   planners::Termination term = planners::Termination::after_seconds(w.options.time_limit_s);
-  if (w.options.expansion_budget >= 0) term.set_budget(w.options.expansion_budget);
+  const std::int64_t budget = c.expansion_budget >= 0 ? c.expansion_budget : w.options.expansion_budget;
+  if (budget >= 0) term.set_budget(budget);
   return term;
 }
 
@@ -94,6 +95,7 @@ nlohmann::json config_json(const PlannerConfig& c) {
   for (const auto& [k, v] : p->params().values()) params[k] = v;
   nlohmann::json j = {{"label", c.label}, {"planner", c.name}, {"optimal", p->optimal_with_current_params()},
                       {"params", params}, {"mode", c.mode},    {"optimizer", nullptr}};
+  if (c.expansion_budget >= 0) j["expansion_budget"] = c.expansion_budget;
   if (c.ego()) {
     const auto e = make_ego(c);
     nlohmann::json ep = nlohmann::json::object();
@@ -186,7 +188,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
   }
   if (ego) {
     const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego,
-                                           run_problem(w, q, seed), *w.raw_occupied, run_termination(w));
+                                           run_problem(w, q, seed), *w.raw_occupied, run_termination(w, cfg));
     have_front = pr.front.has_value();
     if (have_front) front = *pr.front;
     rec["status"] = pr.status;
@@ -222,7 +224,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
       }
     }
   } else {
-    front = planner.solve(run_problem(w, q, seed), run_termination(w));
+    front = planner.solve(run_problem(w, q, seed), run_termination(w, cfg));
     rec["status"] = planners::to_string(front.status);
     rec["success"] = front.solved();
     rec["message"] = front.message;

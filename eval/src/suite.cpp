@@ -217,6 +217,8 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where) {
   c.init = f.str("init", "frontend");
   c.segment_search = f.str("segment_search", "");
   c.mode = f.str("mode", "plan");
+  c.expansion_budget = f.integer("expansion_budget", -1);
+  if (c.expansion_budget < -1) throw InputError(f.path("expansion_budget"), "expected -1 (the suite's) or >= 0");
   if (f.has("params")) {
     const auto& p = f.raw("params");
     if (!p.is_object()) throw InputError(f.path("params"), "expected an object of parameter values");
@@ -508,6 +510,76 @@ Suite select_configs(Suite s, const std::vector<std::string>& labels, const std:
   return s;
 }
 
+nlohmann::json suite_input_json(const Suite& s) {
+  nlohmann::json worlds = nlohmann::json::array();
+  for (const WorldSpec& w : s.worlds) {
+    nlohmann::json j = {{"name", w.name},
+                        {"source", w.source},
+                        {"margin_m", w.margin_m},
+                        {"inflate_m", w.inflate_m},
+                        {"kernel", w.kernel},
+                        {"unknown", w.unknown},
+                        {"memory_budget_mib", w.memory_budget_mib},
+                        {"queries", queries_json(w.queries, s.seed)}};
+    if (w.resolution_m) j["resolution_m"] = *w.resolution_m;
+    if (!w.planners.empty()) j["planners"] = w.planners;
+    worlds.push_back(j);
+  }
+  // "prefix.name=value" settings as the suite's {name: value} objects.
+  const auto settings_object = [](const std::vector<std::string>& settings) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const std::string& t : settings) {
+      const auto eq = t.find('='), dot = t.rfind('.', eq);
+      o[t.substr(dot + 1, eq - dot - 1)] = t.substr(eq + 1);
+    }
+    return o;
+  };
+  nlohmann::json configs = nlohmann::json::array();
+  for (const PlannerConfig& c : s.configs) {
+    nlohmann::json j = {{"label", c.label}, {"planner", c.name}, {"optimizer", c.optimizer},
+                        {"init", c.init},   {"mode", c.mode},    {"params", settings_object(c.settings)},
+                        {"ego", settings_object(c.ego_settings)}};
+    if (!c.segment_search.empty()) j["segment_search"] = c.segment_search;
+    if (c.expansion_budget >= 0) j["expansion_budget"] = c.expansion_budget;
+    configs.push_back(j);
+  }
+  nlohmann::json ratios = nlohmann::json::array();
+  for (const RatioSpec& r : s.ratios)
+    ratios.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
+  const MissionOptions& m = s.mission;
+  return {{"name", s.name},
+          {"description", s.description},
+          {"seed", s.seed},
+          {"trials", s.trials},
+          {"time_limit_s", s.run.time_limit_s},
+          {"expansion_budget", s.run.expansion_budget},
+          {"snap_radius_m", s.run.snap_radius_m},
+          {"optimal_tolerance", s.run.optimal_tolerance},
+          {"save_paths", s.run.save_paths},
+          {"worlds", worlds},
+          {"planners", configs},
+          {"ratios", ratios},
+          {"mission",
+           {{"sensor", m.sensor.preset},
+            {"ray_step_deg", m.sensor.ray_step_deg},
+            {"range_noise_m", m.sensor.range_noise_m},
+            {"drop_probability", m.sensor.drop_probability},
+            {"latency", m.latency.mode},
+            {"wall_factor", m.latency.wall_factor},
+            {"budget_s", m.latency.budget_s},
+            {"profile", m.latency.profile.is_null() ? default_work_profile() : m.latency.profile},
+            {"guide", m.guide},
+            {"horizon_m", m.horizon_m},
+            {"replan_distance_m", m.replan_distance_m},
+            {"timeout_s", m.timeout_s},
+            {"radius_m", m.radius_m},
+            {"ceiling_m", m.ceiling_m},
+            {"unknown_free", m.unknown_free},
+            {"map_update", m.map_update},
+            {"tracking", m.tracking},
+            {"emergency", m.emergency}}}};
+}
+
 nlohmann::json suite_json(const Suite& s) {
   nlohmann::json worlds = nlohmann::json::array();
   for (const WorldSpec& w : s.worlds) {
@@ -529,6 +601,7 @@ nlohmann::json suite_json(const Suite& s) {
   for (const RatioSpec& r : s.ratios)
     ratios.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
   return {
+      {"input", suite_input_json(s)},
       {"name", s.name},
       {"description", s.description},
       {"seed", s.seed},

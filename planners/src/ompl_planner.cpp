@@ -467,9 +467,20 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   planner->setProblemDefinition(pdef);
   planner->setup();
   const double limit = std::min(termination.seconds_left(), 3600.0);
-  const ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(limit));
   const auto* mv = static_cast<const DdaMotionValidator*>(s.si->getMotionValidator().get());
-  r.counters.generated = static_cast<std::int64_t>(mv->getValidMotionCount() + mv->getInvalidMotionCount());
+  const auto motion_checks = [mv] {
+    return static_cast<std::int64_t>(mv->getValidMotionCount() + mv->getInvalidMotionCount());
+  };
+  // The work budget counts motion checks (the unit reported as expansions): a run bounded by it ends the
+  // same way on an idle and on a loaded machine; the deadline stays as a safety net.
+  bool out_of_budget = false;
+  const ob::PlannerTerminationCondition budget_ptc([&] {
+    out_of_budget = out_of_budget || motion_checks() >= termination.budget();
+    return out_of_budget;
+  });
+  const ob::PlannerStatus st =
+      planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(limit), budget_ptc));
+  r.counters.generated = motion_checks();
   r.counters.expansions = r.counters.generated;  // motion checks: the sampling planners' unit of work
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
@@ -487,6 +498,9 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
     r.length_m = polyline_length(r.waypoints);
     r.cost = r.length_m;
     r.status = PlanStatus::kSolved;
+  } else if (out_of_budget) {  // before an approximate solution: the budget is what ended the run
+    r.status = PlanStatus::kBudgetExhausted;
+    r.message = "motion-check budget exhausted after " + std::to_string(r.counters.expansions) + " checks";
   } else if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     r.status = PlanStatus::kApproximate;
     r.message = "only an approximate solution (distance to goal " + std::to_string(pdef->getSolutionDifference()) + " m)";

@@ -57,6 +57,25 @@ TEST_P(Conformance, ValidPathTimeBudgetAndStatuses) {
   EXPECT_EQ(p->solve(prob, Termination::after_seconds(1.0)).status, PlanStatus::kGoalInvalid);
 }
 
+// Every planner honours a work budget (its expansions counter: grid expansions, OMPL motion checks), and a
+// run it ends is the same run every time: a budget-bound outcome does not depend on the machine's load.
+TEST_P(Conformance, WorkBudgetEndsTheRunTheSameWayEveryTime) {
+  const maps::CollisionMap& map = small_world();
+  auto p = default_registry().create(GetParam());
+  PlanningProblem prob{&map, Vec3(0.55, 1.25, 1.05), Vec3(5.45, 1.25, 1.05)};  // a pillar on the line
+  prob.seed = 5;
+  const Termination budget = Termination::after_seconds(30.0).set_budget(3);
+  const PlanResult a = p->solve(prob, budget), b = p->solve(prob, budget);
+  // OMPL tests its termination between iterations, so a lazy planner (SBL) may still connect in the
+  // iteration that crosses the budget.
+  if (!(GetParam() == "ompl:SBL" && a.status == PlanStatus::kSolved)) {
+    EXPECT_EQ(a.status, PlanStatus::kBudgetExhausted) << a.message;
+  }
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.counters.expansions, b.counters.expansions);
+  EXPECT_EQ(a.waypoints, b.waypoints);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllPlanners, Conformance, ::testing::ValuesIn(default_registry().names()),
                          [](const auto& param_info) {
                            std::string n = param_info.param;

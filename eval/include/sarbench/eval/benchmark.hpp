@@ -35,6 +35,9 @@ struct PlannerConfig {
   /// plan (one query, front end then optimizer) or mission (a closed-loop flight from the query's start to
   /// its goal through the unknown world, replanning; needs the optimizer).
   std::string mode = "plan";
+  /// Work budget of this configuration's front end (its expansions counter: grid expansions, OMPL motion
+  /// checks); -1: the suite's. A run bounded by work ends the same way on an idle and a loaded machine.
+  std::int64_t expansion_budget = -1;
 
   bool ego() const { return optimizer == "ego"; }
   bool mission() const { return mode == "mission"; }
