@@ -76,5 +76,6 @@ void register_gate_command(CLI::App& app);
 void register_plot_command(CLI::App& app);
 void register_mission_command(CLI::App& app);
 void register_calibrate_command(CLI::App& app);
+void register_replay_command(CLI::App& app);
 
 }  // namespace sarbench::cli

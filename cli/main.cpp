@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   register_plot_command(app);
   register_mission_command(app);
   register_calibrate_command(app);
+  register_replay_command(app);
 
   try {
     app.parse(argc, argv);

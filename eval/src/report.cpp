@@ -214,9 +214,13 @@ bool is_journal(const std::string& path) {
 void check_report(const nlohmann::json& r, const std::string& path) {
   if (!r.is_object() || r.value("kind", "") != "benchmark")
     throw InputError(path, "expected a benchmark report (kind benchmark) or a journal");
-  if (r.value("schema_version", 0) != kReportSchemaVersion)
+  // Schema 3 only added keys (suite.input, endpoint offsets): schema 2 reports read as before.
+  const int version = r.contains("schema_version") && r["schema_version"].is_number_integer()
+                          ? r["schema_version"].get<int>()
+                          : 0;
+  if (version != kReportSchemaVersion && version != 2)
     throw InputError(path, "schema_version " + r.value("schema_version", nlohmann::json(0)).dump() +
-                               " (expected " + std::to_string(kReportSchemaVersion) + ")");
+                               " (expected 2 or " + std::to_string(kReportSchemaVersion) + ")");
   for (const char* k : {"suite", "matrix", "worlds", "runs", "summary"})
     if (!r.contains(k)) throw InputError(path, std::string("not a complete benchmark report (no ") + k + ")");
 }

@@ -139,7 +139,8 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
   const std::vector<std::size_t> offsets = world_offsets(suite, &out.runs_total);
   const std::string fingerprint = suite_fingerprint(suite);
   const auto in_shard = [&](std::size_t index) {
-    return index % static_cast<std::size_t>(o.shard.count) == static_cast<std::size_t>(o.shard.index);
+    return index % static_cast<std::size_t>(o.shard.count) == static_cast<std::size_t>(o.shard.index) &&
+           (o.only_runs.empty() || std::binary_search(o.only_runs.begin(), o.only_runs.end(), index));
   };
   for (std::size_t i = 0; i < out.runs_total; ++i) out.runs_in_shard += in_shard(i);
 

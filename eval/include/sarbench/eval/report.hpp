@@ -12,7 +12,7 @@
 
 namespace sarbench::eval {
 
-inline constexpr int kReportSchemaVersion = 2;
+inline constexpr int kReportSchemaVersion = 3;  // 3: suite.input (replay), endpoint offsets
 
 /// Everything a report is built from.
 struct ReportInputs {

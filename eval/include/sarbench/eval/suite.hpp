@@ -70,6 +70,11 @@ struct Suite {
   std::vector<int> configs_of(std::size_t w) const;
 };
 
+/// The suite as a suite file says it (parse_suite's input): every setting, the CLI's overrides applied.
+/// Parsing it gives the same suite (same fingerprint); reports carry it as suite.input, which is how
+/// `sarbench replay` reruns a report from the report alone.
+nlohmann::json suite_input_json(const Suite& s);
+
 /// Parses a suite; `where` prefixes errors (the file name). Relative world and query paths are resolved
 /// against `base_dir`, and ${VAR} is replaced by the environment variable VAR. Throws InputError.
 Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir = "");

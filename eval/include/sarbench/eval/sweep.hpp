@@ -44,6 +44,7 @@ struct SweepOptions {
   bool resume = false;       ///< continue the journal (it must belong to the same suite and shard)
   std::function<void(const SweepProgress&)> progress;
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): no new runs start
+  std::vector<std::size_t> only_runs;  ///< run only these run indices (sorted; empty: every run of the shard)
 };
 
 struct SweepResult {
