@@ -15,7 +15,8 @@
 namespace sarbench::cli {
 
 /// Exit codes (README "Exit codes").
-enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitUsage = 2, kExitInput = 3 };
+/// 4: `gate` failed on timing ratios only (every deterministic metric held): worth a repetition.
+enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitUsage = 2, kExitInput = 3, kExitTimingOnly = 4 };
 
 /// Thrown by a subcommand to end with a code and a one-line message.
 struct Failure {
@@ -77,5 +78,6 @@ void register_plot_command(CLI::App& app);
 void register_mission_command(CLI::App& app);
 void register_calibrate_command(CLI::App& app);
 void register_replay_command(CLI::App& app);
+void register_verify_command(CLI::App& app);
 
 }  // namespace sarbench::cli

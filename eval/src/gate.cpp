@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <vector>
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
@@ -99,7 +100,14 @@ GateRules parse_gate_rules(const nlohmann::json& j, const std::string& where) {
 }
 
 GateOutcome run_gate(const nlohmann::json& baseline, const nlohmann::json& current, const GateRules& rules) {
+  return run_gate(baseline, std::vector<nlohmann::json>{current}, rules);
+}
+
+GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann::json>& currents,
+                     const GateRules& rules) {
   GateOutcome out;
+  if (currents.empty()) throw UsageError("gate", "no current report");
+  const nlohmann::json& current = currents.front();
   std::map<std::pair<std::string, std::string>, const nlohmann::json*> cur;
   for (const auto& s : current["summary"])
     cur[{s["world"].get<std::string>(), s["config"].get<std::string>()}] = &s;
@@ -124,12 +132,24 @@ GateOutcome run_gate(const nlohmann::json& baseline, const nlohmann::json& curre
         else if (-worse > tol)
           c.verdict = "improved";
       }
+      out.metrics_passed = out.metrics_passed && (c.verdict == "ok" || c.verdict == "improved");
       out.passed = out.passed && (c.verdict == "ok" || c.verdict == "improved");
       out.checks.push_back(c);
     }
   }
+  // A timing ratio: the median of the per-query ratios (both configurations timed on the same query, close
+  // together, so a change of machine load between them is rare), as the report's `ratios` give it; the
+  // ratio of the two medians where the report has no such entry.
   const auto ratio_of = [](const nlohmann::json& report, const GateRatioRule& r, bool* found) {
     *found = false;
+    if (report.contains("ratios") && report["ratios"].is_array())
+      for (const auto& x : report["ratios"])
+        if (x.value("world", "") == r.world && x.value("numerator", "") == r.numerator &&
+            x.value("denominator", "") == r.denominator && x.value("metric", "") == r.metric &&
+            x.contains("median") && x["median"].is_number()) {
+          *found = true;
+          return x["median"].get<double>();
+        }
     const nlohmann::json *num = nullptr, *den = nullptr;
     for (const auto& s : report["summary"]) {
       if (s["world"] != r.world) continue;
@@ -144,15 +164,26 @@ GateOutcome run_gate(const nlohmann::json& baseline, const nlohmann::json& curre
   };
   for (const GateRatioRule& rule : rules.ratios) {
     GateCheck c{rule.world, rule.numerator + "/" + rule.denominator, rule.metric + " ratio", 0, 0, "ok"};
-    bool fb = false, fc = false;
+    bool fb = false;
     c.baseline = ratio_of(baseline, rule, &fb);
-    c.current = ratio_of(current, rule, &fc);
+    // Repetitions (several current reports of one build): the best of them counts, so a load spike during
+    // one repetition does not fail the gate, while a real slowdown shows in every repetition.
+    bool fc = false;
+    c.current = std::nan("");
+    for (const nlohmann::json& rep : currents) {
+      bool f = false;
+      const double v = ratio_of(rep, rule, &f);
+      if (f && (!fc || v < c.current)) c.current = v;
+      fc = fc || f;
+    }
+    c.repetitions = static_cast<int>(currents.size());
     if (!fb || !fc)
       c.verdict = "missing";
     else if (c.current > c.baseline * (1.0 + rule.relative_tolerance))
       c.verdict = "regressed";
     else if (c.current * (1.0 + rule.relative_tolerance) < c.baseline)
       c.verdict = "improved";
+    out.timing_passed = out.timing_passed && (c.verdict == "ok" || c.verdict == "improved");
     out.passed = out.passed && (c.verdict == "ok" || c.verdict == "improved");
     out.checks.push_back(c);
   }

@@ -30,12 +30,16 @@ constexpr const char* kTable2Suite =
 //  - forest-crossing: 36 m crossings of the forest at 1 m height flown as missions (EGO's classic experiment).
 // The depth camera casts a ray every 1 degree here (the mission command's default is 0.5) to keep this job
 // about three minutes long.
+// Every run is bounded by work, not by the clock, so every column but the timings is the same on an idle and
+// on a loaded machine: the OMPL front ends stop after a budget of motion checks, state checks and
+// iterations (each reached within about 2 s here); the optimizer after 20,000 cost evaluations; the
+// 60 s time limit is only a safety net.
 {
   "name": "table2",
   "description": "Seed paper Table II: bidirectional A*, kinodynamic A*, Dijkstra (plus A*, OMPL RRT* and BIT*) into the EGO optimizer on seeded forests, as single plans and as closed-loop missions",
   "seed": 1,
   "trials": 1,
-  "time_limit_s": 10,
+  "time_limit_s": 60,
   "worlds": [
     {"name": "forest-local", "source": "forest:seed=1", "inflate_m": 0.099,
      "planners": ["bidir_astar", "kino_astar", "dijkstra", "astar", "ompl_rrtstar", "ompl_bitstar"],
@@ -55,8 +59,10 @@ constexpr const char* kTable2Suite =
     {"label": "kino_astar", "planner": "kino_astar", "optimizer": "ego"},
     {"label": "dijkstra", "planner": "dijkstra", "optimizer": "ego"},
     {"label": "astar", "planner": "astar", "optimizer": "ego"},
-    {"label": "ompl_rrtstar", "planner": "ompl:RRTstar", "optimizer": "ego"},
-    {"label": "ompl_bitstar", "planner": "ompl:BITstar", "optimizer": "ego"},
+    {"label": "ompl_rrtstar", "planner": "ompl:RRTstar", "optimizer": "ego", "expansion_budget": 2000000,
+     "params": {"max_iterations": 200000, "max_states": 200000}},
+    {"label": "ompl_bitstar", "planner": "ompl:BITstar", "optimizer": "ego", "expansion_budget": 1000000,
+     "params": {"max_iterations": 200000, "max_states": 50000}},
     {"label": "bidir_astar mission", "planner": "bidir_astar", "optimizer": "ego", "mode": "mission"},
     {"label": "kino_astar mission", "planner": "kino_astar", "optimizer": "ego", "mode": "mission"},
     {"label": "dijkstra mission", "planner": "dijkstra", "optimizer": "ego", "mode": "mission"},

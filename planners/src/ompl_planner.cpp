@@ -41,6 +41,7 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -215,6 +216,7 @@ ChildResult run_in_child(const std::function<std::string()>& fn, double timeout_
 struct Setup {
   std::shared_ptr<ob::RealVectorStateSpace> space;
   ob::SpaceInformationPtr si;
+  std::shared_ptr<std::int64_t> state_checks = std::make_shared<std::int64_t>(0);  ///< validity checks
 };
 
 Setup make_setup(const maps::CollisionMap& map) {
@@ -231,7 +233,10 @@ Setup make_setup(const maps::CollisionMap& map) {
   s.space->registerDefaultProjection(
       std::make_shared<ob::RealVectorOrthogonalProjectionEvaluator>(s.space, std::vector<unsigned int>{0, 1, 2}));
   s.si = std::make_shared<ob::SpaceInformation>(s.space);
-  s.si->setStateValidityChecker([&map](const ob::State* st) { return !map.blocked_at(DdaMotionValidator::point(st)); });
+  s.si->setStateValidityChecker([&map, n = s.state_checks](const ob::State* st) {
+    ++*n;
+    return !map.blocked_at(DdaMotionValidator::point(st));
+  });
   s.si->setMotionValidator(std::make_shared<DdaMotionValidator>(s.si, map));
   s.si->setup();
   return s;
@@ -364,6 +369,14 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
                          {"first_solution", "anytime"});
   params_.declare_bool("simplify", &options_.simplify, "OMPL path simplification (raw and simplified length reported)");
   params_.declare_bool("isolate", &options_.isolate, "plan in a forked child (per-run seeding, crash isolation)");
+  params_.declare_int64("max_iterations", &options_.max_iterations,
+                        "stop as budget_exhausted after this many iterations (OMPL's termination checks; -1: "
+                        "none): a work bound independent of the machine's load",
+                        -1, std::numeric_limits<std::int64_t>::max());
+  params_.declare_int64("max_states", &options_.max_states,
+                        "stop as budget_exhausted after this many state validity checks (-1: none): a work "
+                        "bound independent of the machine's load",
+                        -1, std::numeric_limits<std::int64_t>::max());
   static std::map<std::string, std::vector<std::pair<std::string, std::string>>> cache;
   static std::mutex cache_mutex;
   std::vector<std::pair<std::string, std::string>> listed;
@@ -474,14 +487,22 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   // The work budget counts motion checks (the unit reported as expansions): a run bounded by it ends the
   // same way on an idle and on a loaded machine; the deadline stays as a safety net.
   bool out_of_budget = false;
+  std::int64_t iterations = 0;
+  const std::int64_t max_iterations =
+      options_.max_iterations < 0 ? std::numeric_limits<std::int64_t>::max() : options_.max_iterations;
+  const std::int64_t max_states =
+      options_.max_states < 0 ? std::numeric_limits<std::int64_t>::max() : options_.max_states;
   const ob::PlannerTerminationCondition budget_ptc([&] {
-    out_of_budget = out_of_budget || motion_checks() >= termination.budget();
+    ++iterations;
+    out_of_budget = out_of_budget || motion_checks() >= termination.budget() || iterations > max_iterations ||
+                    *s.state_checks > max_states;
     return out_of_budget;
   });
   const ob::PlannerStatus st =
       planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(limit), budget_ptc));
-  r.counters.generated = motion_checks();
-  r.counters.expansions = r.counters.generated;  // motion checks: the sampling planners' unit of work
+  r.counters.generated = *s.state_checks;  // states checked: the samples drawn and tested
+  r.counters.expansions = motion_checks();  // motion checks: the sampling planners' unit of work
+  r.counters.iterations = iterations;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
     auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
@@ -500,7 +521,9 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
     r.status = PlanStatus::kSolved;
   } else if (out_of_budget) {  // before an approximate solution: the budget is what ended the run
     r.status = PlanStatus::kBudgetExhausted;
-    r.message = "motion-check budget exhausted after " + std::to_string(r.counters.expansions) + " checks";
+    r.message = "work budget exhausted after " + std::to_string(r.counters.expansions) + " motion checks, " +
+                std::to_string(r.counters.generated) + " state checks, " + std::to_string(iterations) +
+                " iterations";
   } else if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     r.status = PlanStatus::kApproximate;
     r.message = "only an approximate solution (distance to goal " + std::to_string(pdef->getSolutionDifference()) + " m)";

@@ -133,16 +133,28 @@ TEST(Gate, TimingsOnlyAsRatiosWithATolerance) {
       {"numerator": "bidir_astar", "denominator": "astar", "metric": "time_s", "relative_tolerance": 0.5, "world": "maze"}]})"),
                                            "rules.json");
   const nlohmann::json base = make_report(golden_suite());
-  nlohmann::json cur = base;
-  const auto scale = [&](nlohmann::json& r, double f) {
-    for (auto& s : r["summary"])
-      if (s["config"] == "bidir_astar")
-        s["metrics"]["time_s"]["median"] = s["metrics"]["time_s"]["median"].get<double>() * f;
+  // An injected slowdown: every bidir_astar run's time multiplied by f, the report rebuilt from its runs
+  // (summaries and per-query ratios as sarbench makes them).
+  const auto slowed = [&](double f) {
+    ReportInputs in;
+    in.suite = base["suite"];
+    in.fingerprint = base["suite_fingerprint"].get<std::string>();
+    in.worlds = base["worlds"];
+    in.runs_total = base["matrix"]["runs_total"].get<std::size_t>();
+    for (nlohmann::json r : base["runs"]) {
+      if (r["config"] == "bidir_astar") r["metrics"]["time_s"] = r["metrics"]["time_s"].get<double>() * f;
+      in.runs.push_back(r);
+    }
+    return build_report(std::move(in));
   };
-  scale(cur, 1.4);
-  EXPECT_TRUE(run_gate(base, cur, rules).passed);
-  scale(cur, 1.2);  // 1.68 x the baseline ratio
-  EXPECT_FALSE(run_gate(base, cur, rules).passed);
+  EXPECT_TRUE(run_gate(base, slowed(1.4), rules).passed);
+  const GateOutcome twice = run_gate(base, slowed(2.0), rules);
+  EXPECT_FALSE(twice.passed);
+  EXPECT_TRUE(twice.metrics_passed);  // timing only: worth a repetition (sarbench gate exits 4)
+  EXPECT_FALSE(twice.timing_passed);
+  // Repetitions: each ratio counts its best, so one slow repetition passes, a slowdown in every one fails.
+  EXPECT_TRUE(run_gate(base, std::vector<nlohmann::json>{slowed(2.0), slowed(1.0)}, rules).passed);
+  EXPECT_FALSE(run_gate(base, std::vector<nlohmann::json>{slowed(2.0), slowed(2.1), slowed(1.9)}, rules).passed);
 }
 
 TEST(Export, PlannerArenaDatabaseHasOmplsTablesAndEveryRun) {

@@ -42,14 +42,22 @@ struct GateCheck {
   std::string world, config, what;  ///< what: the metric, or "num/den metric" for ratios
   double baseline = 0, current = 0;
   std::string verdict;  ///< ok, improved, regressed, missing
+  int repetitions = 1;  ///< timing ratios: the current reports the best value was taken from
 };
 
 struct GateOutcome {
   std::vector<GateCheck> checks;
   bool passed = true;
+  bool metrics_passed = true;  ///< the deterministic metrics
+  bool timing_passed = true;   ///< the timing ratios (a failure there alone is worth a repetition)
 };
 
 GateOutcome run_gate(const nlohmann::json& baseline, const nlohmann::json& current, const GateRules& rules);
+/// With repetitions of the current report (the same build, run again): deterministic metrics from the first,
+/// each timing ratio the best over all of them. A ratio is the median of the per-query ratios (the report's
+/// `ratios`), or the ratio of the medians where the report has none.
+GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann::json>& currents,
+                     const GateRules& rules);
 
 /// A Markdown table of the checks (all of them, or only the failing ones with `failures_only`).
 std::string gate_table(const GateOutcome& outcome, bool failures_only);

@@ -29,6 +29,12 @@ struct OmplOptions {
   std::string mode = "first_solution";
   bool simplify = false;          ///< OMPL's path simplification (raw and simplified length are reported)
   bool isolate = true;            ///< plan in a forked child (seeding, crash isolation)
+  /// Stop (budget_exhausted) after this many termination checks, which OMPL's planners make once per
+  /// iteration (-1: none): a work bound for planners whose time is not in motion checks (BIT*).
+  std::int64_t max_iterations = -1;
+  /// Stop (budget_exhausted) after this many state validity checks (-1: none): a work bound for planners
+  /// whose time goes into sampling and its nearest-neighbour queries.
+  std::int64_t max_states = -1;
 };
 
 class OmplPlanner : public Planner {

@@ -49,6 +49,7 @@ struct SearchCounters {
   std::int64_t reexpansions = 0;   ///< expansions of a node already expanded (weighted A* only)
   std::int64_t peak_open = 0;      ///< largest open-list size (sum of both lists when bidirectional)
   std::int64_t peak_memory_bytes = 0;  ///< node storage and open lists of the search
+  std::int64_t iterations = 0;  ///< sampling planners: termination checks (OMPL: one per iteration)
 };
 
 /// Time-parameterised samples (kinodynamic planners).
