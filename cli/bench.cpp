@@ -53,7 +53,7 @@ struct BenchArgs {
   double time_limit_s = 10.0;
   std::int64_t budget = -1;
   double snap_m = 0.0;
-  bool save_paths = false;
+  bool save_paths = false, save_trajectories = false;
   int jobs = 1;
   std::string shard, journal, output, table2;
   bool resume = false, no_progress = false;
@@ -227,6 +227,7 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   if (one_off || cmd.count("--budget")) suite.run.expansion_budget = a.budget;
   if (one_off || cmd.count("--snap-radius")) suite.run.snap_radius_m = a.snap_m;
   if (a.save_paths) suite.run.save_paths = true;
+  if (a.save_trajectories) suite.run.save_trajectories = true;
   if (!a.configs.empty()) {
     if (one_off)
       throw UsageError("--configs", "selects configurations of a suite; with --world use --planners");
@@ -324,6 +325,8 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--snap-radius", a->snap_m, "Snap blocked endpoints within this radius, metres")
       ->capture_default_str();
   cmd->add_flag("--save-paths", a->save_paths, "Keep every path in the report");
+  cmd->add_flag("--save-trajectories", a->save_trajectories,
+                "Keep every optimized trajectory (control points, knot span) in the report, for sarbench verify");
   auto* one = "One-off runs (instead of a suite)";
   cmd->add_option("--world", a->world.world,
                   "World file or generator spec: run this one world with the flags below")

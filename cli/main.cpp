@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   register_mission_command(app);
   register_calibrate_command(app);
   register_replay_command(app);
+  register_verify_command(app);
 
   try {
     app.parse(argc, argv);

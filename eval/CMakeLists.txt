@@ -13,6 +13,7 @@ sarbench_library(eval
     src/figures.cpp
     src/mission.cpp
     src/replay.cpp
+    src/verify.cpp
     ${CMAKE_BINARY_DIR}/generated/version_info.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb SQLite::SQLite3)

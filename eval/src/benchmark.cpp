@@ -195,7 +195,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
     rec["status"] = pr.status;
     rec["success"] = pr.success;
     rec["message"] = pr.ego.message;
-    rec["optimizer"] = pipeline_json(pr, 0.0);
+    rec["optimizer"] = pipeline_json(pr, 0.0, w.options.save_trajectories);
     metrics["time_s"] = pr.total_s;
     metrics["plan_time_s"] = pr.total_s;
     if (have_front) metrics["front_end_time_s"] = pr.front_s;

@@ -90,7 +90,32 @@ nlohmann::json v3(const maps::Vec3& v) {
 }
 }  // namespace
 
-nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
+nlohmann::json trajectory_json(const planners::trajopt::UniformBspline& b) {
+  nlohmann::json cps = nlohmann::json::array();
+  for (int i = 0; i < b.size(); ++i) cps.push_back(v3(b.control_points().row(i).transpose()));
+  return {{"degree", 3}, {"knot_span_s", b.dt()}, {"duration_s", b.duration()}, {"control_points", cps}};
+}
+
+planners::trajopt::UniformBspline trajectory_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || j.value("degree", 0) != 3 || !j.contains("knot_span_s") || !j["knot_span_s"].is_number() ||
+      !(j["knot_span_s"].get<double>() > 0) || !j.contains("control_points") || !j["control_points"].is_array() ||
+      j["control_points"].size() < 4)
+    throw InputError(where, "expected a trajectory {degree 3, knot_span_s > 0, control_points: 4 or more [x, y, z]}");
+  const auto& cps = j["control_points"];
+  planners::trajopt::ControlPoints q(static_cast<Eigen::Index>(cps.size()), 3);
+  for (std::size_t i = 0; i < cps.size(); ++i) {
+    if (!cps[i].is_array() || cps[i].size() != 3)
+      throw InputError(where + ".control_points[" + std::to_string(i) + "]", "expected [x, y, z]");
+    for (int k = 0; k < 3; ++k) {
+      if (!cps[i][static_cast<std::size_t>(k)].is_number())
+        throw InputError(where + ".control_points[" + std::to_string(i) + "]", "expected numbers");
+      q(static_cast<Eigen::Index>(i), k) = cps[i][static_cast<std::size_t>(k)].get<double>();
+    }
+  }
+  return planners::trajopt::UniformBspline(std::move(q), j["knot_span_s"].get<double>());
+}
+
+nlohmann::json pipeline_json(const PipelineResult& r, double rate, bool with_trajectory) {
   const auto& st = r.ego.stats;
   const auto& m = r.metrics;
   nlohmann::json j = {
@@ -98,6 +123,8 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
       {"success", r.success},
       {"message", r.ego.message},
       {"init", r.polynomial_init ? "polynomial" : "frontend"},
+      {"start_used", v3(r.start_used)},
+      {"goal_used", v3(r.goal_used)},
       {"times_s",
        {{"front_end", r.front_s},
         {"init", st.init_s},
@@ -145,23 +172,20 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate) {
                     {"collision_free_first_two_thirds", m.collision_free_two_thirds},
                     {"feasible", m.feasible}};
   }
-  if (rate > 0 && r.ego.trajectory.size() >= 4) {
+  if ((rate > 0 || with_trajectory) && r.ego.trajectory.size() >= 4) {
     const auto& b = r.ego.trajectory;
-    nlohmann::json cps = nlohmann::json::array();
-    for (int i = 0; i < b.size(); ++i) cps.push_back(v3(b.control_points().row(i).transpose()));
-    nlohmann::json samples = nlohmann::json::array();
-    const double T = b.duration();
-    for (double t = 0; t <= T + 1e-12; t += 1.0 / rate)
-      samples.push_back({{"t", t},
-                         {"p", v3(b.position(t))},
-                         {"v", v3(b.velocity(t))},
-                         {"a", v3(b.acceleration(t))},
-                         {"j", v3(b.jerk(t))}});
-    j["trajectory"] = {{"degree", 3},
-                       {"knot_span_s", b.dt()},
-                       {"duration_s", T},
-                       {"control_points", cps},
-                       {"samples", samples}};
+    j["trajectory"] = trajectory_json(b);
+    if (rate > 0) {
+      nlohmann::json samples = nlohmann::json::array();
+      const double T = b.duration();
+      for (double t = 0; t <= T + 1e-12; t += 1.0 / rate)
+        samples.push_back({{"t", t},
+                           {"p", v3(b.position(t))},
+                           {"v", v3(b.velocity(t))},
+                           {"a", v3(b.acceleration(t))},
+                           {"j", v3(b.jerk(t))}});
+      j["trajectory"]["samples"] = samples;
+    }
   }
   return j;
 }

@@ -325,6 +325,7 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
   s.run.snap_radius_m = f.num("snap_radius_m", 0.0);
   s.run.optimal_tolerance = f.num("optimal_tolerance", 1e-9);
   s.run.save_paths = f.boolean("save_paths", false);
+  s.run.save_trajectories = f.boolean("save_trajectories", false);
   std::optional<QuerySpec> default_queries;
   if (f.has("queries"))
     default_queries = parse_queries(f.raw("queries"), f.path("queries"), base_dir);
@@ -562,6 +563,8 @@ nlohmann::json suite_input_json(const Suite& s) {
           {"snap_radius_m", s.run.snap_radius_m},
           {"optimal_tolerance", s.run.optimal_tolerance},
           {"save_paths", s.run.save_paths},
+      {"save_trajectories", s.run.save_trajectories},
+          {"save_trajectories", s.run.save_trajectories},
           {"worlds", worlds},
           {"planners", configs},
           {"ratios", ratios},
@@ -617,6 +620,7 @@ nlohmann::json suite_json(const Suite& s) {
       {"snap_radius_m", s.run.snap_radius_m},
       {"optimal_tolerance", s.run.optimal_tolerance},
       {"save_paths", s.run.save_paths},
+      {"save_trajectories", s.run.save_trajectories},
       {"worlds", worlds},
       {"planners", configs},
       {"ratios", ratios},

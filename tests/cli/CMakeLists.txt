@@ -199,3 +199,16 @@ sarbench_cli_test(replay_gate_baseline EXIT 0 STDOUT "\"compared\": 195.*\"diffe
   ARGS replay ${CMAKE_SOURCE_DIR}/results/gate/baseline.json --jobs 2)
 sarbench_cli_test(replay_bad_runs EXIT 2 STDERR "--runs: expected run indices"
   ARGS replay ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json --runs 1,x)
+# The gate under load: two busy loops per core, and the gate still passes (load-independent verdicts).
+add_test(NAME cli.gate_under_load
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gate_under_load.sh ${SB} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.gate_under_load PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+# Stored trajectories, re-checked against the world.
+sarbench_cli_test(bench_save_trajectories EXIT 0 FILE ${OUT}/traj.json STDOUT ""
+  ARGS bench --world ${SMALL} --inflate 0.099 --local-queries 4 --query-length 3 --planners astar --optimizer ego
+       --save-trajectories --no-progress -o ${OUT}/traj.json)
+sarbench_cli_test(verify_needs_trajectories EXIT 3 STDERR "stores no trajectory"
+  ARGS verify ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json)
+sarbench_cli_test(verify_saved_trajectories EXIT 0 STDOUT "\"disagreements\": 0" ARGS verify ${OUT}/traj.json)
+set_tests_properties(cli.bench_save_trajectories PROPERTIES FIXTURES_SETUP saved_trajectories)
+set_tests_properties(cli.verify_saved_trajectories PROPERTIES FIXTURES_REQUIRED saved_trajectories)

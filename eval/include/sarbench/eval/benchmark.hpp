@@ -52,6 +52,9 @@ struct RunOptions {
   /// rounding, whichever is larger).
   double optimal_tolerance = 1e-9;
   bool save_paths = false;
+  /// Keep each optimized trajectory (degree, knot span, control points) in its run record, for `sarbench
+  /// verify` to re-check against the world.
+  bool save_trajectories = false;
 };
 
 /// Where a run sits in the run matrix.

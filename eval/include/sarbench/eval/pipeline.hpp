@@ -52,7 +52,13 @@ inline PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::
 /// Applies the "ego.name=value" entries of `settings` (others are skipped); UsageError for bad ones.
 void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<std::string>& settings);
 
-/// JSON of a pipeline run; with `sample_rate_hz` > 0 the trajectory's control points and samples.
-nlohmann::json pipeline_json(const PipelineResult& r, double sample_rate_hz);
+/// JSON of a pipeline run; with `sample_rate_hz` > 0 the trajectory's control points and samples, with
+/// `with_trajectory` its control points only.
+nlohmann::json pipeline_json(const PipelineResult& r, double sample_rate_hz, bool with_trajectory = false);
+
+/// {degree 3, knot_span_s, duration_s, control_points [[x, y, z], ...]}: what a uniform B-spline needs.
+nlohmann::json trajectory_json(const planners::trajopt::UniformBspline& b);
+/// The B-spline of trajectory_json; InputError naming `where` for a malformed one.
+planners::trajopt::UniformBspline trajectory_from_json(const nlohmann::json& j, const std::string& where);
 
 }  // namespace sarbench::eval
