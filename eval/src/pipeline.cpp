@@ -16,6 +16,8 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   const auto t0 = std::chrono::steady_clock::now();
   PipelineResult out;
   out.polynomial_init = front == nullptr;
+  out.start_used = problem.start;
+  out.goal_used = problem.goal;
   const maps::CollisionMap& map = *problem.map;
   EgoProblem prob;
   prob.map = &map;
@@ -33,9 +35,10 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
     out.front = front->solve(problem, term);
     out.front_s = out.front->wall_seconds;
     if (!out.front->solved()) return fail_front(out.front->message);
-    // A snapped endpoint is where the plan starts or ends (the front end's result says it moved).
-    prob.start = out.front->start_used;
-    prob.goal = out.front->goal_used;
+    // A snapped endpoint is where the plan starts or ends (the front end's result says it moved); otherwise
+    // the query's own point (a grid front end's start_used is its voxel's centre).
+    if (out.front->start_snapped) prob.start = out.front->start_used;
+    if (out.front->goal_snapped) prob.goal = out.front->goal_used;
     if (!out.front->trajectory.empty()) {
       prob.guide_trajectory = out.front->trajectory;
     } else {

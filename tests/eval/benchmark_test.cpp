@@ -177,7 +177,16 @@ TEST(Benchmark, EgoPipelineFrontEndGetsTheBudgetSnapRadiusAndSeed) {
 // A trajectory planned from a front end's path starts exactly at the start and ends exactly at the goal
 // (the clamped fit), and the verification says so.
 TEST(Benchmark, EgoTrajectoriesStartAndEndExactlyAtTheQuery) {
-  const Fixture f = make();
+  Fixture f = make();
+  // Off the voxel centres (a grid front end's path joins centres), inside the same free voxels.
+  const maps::Vec3 off(0.03, -0.02, 0.01);
+  for (Query& q : f.queries)
+    if (!f.map.blocked_at(q.start) && !f.map.blocked_at(q.goal) &&
+        f.map.geometry().index_of(q.start + off) == f.map.geometry().index_of(q.start) &&
+        f.map.geometry().index_of(q.goal + off) == f.map.geometry().index_of(q.goal)) {
+      q.start += off;
+      q.goal += off;
+    }
   int checked = 0;
   for (const auto& r : run_all(f, {ego_config("astar"), ego_config("kino_astar")}, 1)) {
     if (!r["optimizer"].contains("metrics")) continue;
@@ -185,6 +194,9 @@ TEST(Benchmark, EgoTrajectoriesStartAndEndExactlyAtTheQuery) {
     EXPECT_LT(m["start_offset_m"].get<double>(), 1e-9) << r["config"] << " query " << r["query"];
     EXPECT_LT(m["goal_offset_m"].get<double>(), 1e-9) << r["config"] << " query " << r["query"];
     EXPECT_TRUE(m["endpoints_exact"].get<bool>());
+    // ... at the query's own start and goal, not at their voxels' centres.
+    EXPECT_EQ(r["optimizer"]["start_used"], r["start"]);
+    EXPECT_EQ(r["optimizer"]["goal_used"], r["goal"]);
     ++checked;
   }
   EXPECT_GT(checked, 16);
