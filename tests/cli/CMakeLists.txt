@@ -195,7 +195,7 @@ sarbench_cli_test(plan_polynomial_segment_search_is_the_planner EXIT 2 STDERR "s
   ARGS plan --world ${SMALL} --start -4,0,1 --goal 3,0.5,1 --planner astar --optimizer ego --init polynomial --segment-search dijkstra)
 # Replay: committed reports rerun from the report alone, every deterministic field equal.
 sarbench_cli_test(replay_golden EXIT 0 STDOUT "\"differences\": \\[\\]" ARGS replay ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json)
-sarbench_cli_test(replay_gate_baseline EXIT 0 STDOUT "\"compared\": 195.*\"differences\": \\[\\]"
+sarbench_cli_test(replay_gate_baseline EXIT 0 STDOUT "\"compared\": 211.*\"differences\": \\[\\]"
   ARGS replay ${CMAKE_SOURCE_DIR}/results/gate/baseline.json --jobs 2)
 sarbench_cli_test(replay_bad_runs EXIT 2 STDERR "--runs: expected run indices"
   ARGS replay ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json --runs 1,x)

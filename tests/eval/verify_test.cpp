@@ -33,7 +33,7 @@ TEST(Verify, StoredTrajectoriesAgreeWithTheirRecords) {
     EXPECT_GT(c.samples, 100U);
     if (c.recorded_success) {
       EXPECT_TRUE(c.free_inflated && c.free_raw && c.within_limits && c.endpoints_ok) << c.run;
-      EXPECT_LT(c.start_offset_m, 1e-9);
+      EXPECT_LE(std::max(c.start_offset_m, c.goal_offset_m), 0.01);  // EGO's polynomial: within millimetres
     }
   }
   EXPECT_THROW(verify_report(report_with_trajectories(false), "report"), InputError);  // none stored

@@ -149,8 +149,8 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
   params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance,
                          "verification tolerance on limits", 0, 10);
   params_.declare_bool("clamped_fit", &o.clamped_fit,
-                       "initial and refined curves meet the start and goal states exactly (sarbench; false: "
-                       "EGO's least-squares fit, whose ends may miss them)");
+                       "curves from a front end's path and refined curves meet the start and goal states "
+                       "exactly (sarbench; false: EGO's least-squares fit, whose ends may miss them)");
   params_.declare_double("endpoint_tolerance", &o.endpoint_tolerance_m,
                          "verification: largest distance of the trajectory's ends from start and goal, m", 0,
                          10);
@@ -633,20 +633,12 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
       }
       t_last = t - ts;
     } while (too_far || pts.size() < 7);
-    if (!o.clamped_fit) {  // EGO's own: least squares, the last sample the one before the duration
-      a1 = poly.derivative(t_last, 2);
-      out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
-      return true;
-    }
-    // EGO samples t = 0, ts, ... below the duration, so its last sample falls short of the goal; the span is
-    // shortened to the nearest one that divides the duration, so the last sample is the goal itself (closer
-    // samples keep EGO's spacing rule) and the clamped fit ends there.
-    const double T = poly.duration();
-    const int K = std::max(7, static_cast<int>(std::ceil(T / ts - 1e-9)) + 1);
-    ts = T / (K - 1);
-    pts.clear();
-    for (int i = 0; i < K; ++i) pts.push_back(poly.derivative(i + 1 == K ? T : i * ts, 0));
-    a1 = poly.derivative(T, 2);
+    // EGO's own fit, whatever clamped_fit says: the polynomial's samples agree with its boundary states, so
+    // the least-squares curve ends within millimetres of them (2.9 mm at most on the 300 local replans of
+    // 400 pillars), and holding them exactly cost 16 % more evaluations there (the quintic's initial jerk).
+    a1 = poly.derivative(t_last, 2);
+    out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+    return true;
   }
   out = o.clamped_fit ? UniformBspline::fit_clamped(pts, ts, v0, a0, v1, a1)
                       : UniformBspline::fit(pts, ts, v0, a0, v1, a1);

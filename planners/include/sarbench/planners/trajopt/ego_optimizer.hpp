@@ -59,9 +59,11 @@ struct EgoOptions {
   double refine_tolerance = 0.05;  ///< refine only when a limit is exceeded by more than this share
   double fitness_a2 = 25.0, fitness_b2 = 1.0;
   double feasibility_tolerance = 0.05;  ///< verification: sampled |v|, |a| per axis within (1 + this) x limit
-  /// Initial and refined curves meet the boundary states exactly (UniformBspline::fit_clamped; a path is timed
-  /// from the start speed to the end speed). false: EGO's least-squares fit, whose ends may miss them, and
-  /// EGO's polynomial sampling, whose last sample falls short of the goal. (sarbench addition, default on)
+  /// Curves fitted to a front end's path or trajectory, and the refined curve, meet the boundary states
+  /// exactly (UniformBspline::fit_clamped; a path is timed from the start speed to the end speed). EGO's
+  /// polynomial initialisation keeps its least-squares fit, whose samples agree with the boundary states
+  /// (its ends land within millimetres). false: EGO's least-squares fit everywhere, whose ends missed a
+  /// front end's path by 0.10-0.13 m. (sarbench addition, default on)
   bool clamped_fit = true;
   /// Verification: the trajectory's first and last positions within this of the start and goal, m.
   double endpoint_tolerance_m = 0.01;
