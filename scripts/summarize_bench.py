@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Compact summaries of sarbench benchmark reports (schema_version 2, docs/reports.md).
+"""Compact summaries of sarbench benchmark reports (schema_version 2 or 3, docs/reports.md).
 
 summarize_bench.py REPORT.json            -> the report without its per-run rows, plus per-summary figures
                                              that need the runs (stdout)
@@ -29,8 +29,8 @@ def relative_paths(x):
 def compact(path):
     with open(path) as f:
         r = json.load(f)
-    if r.get("schema_version") != 2:
-        sys.exit("%s: expected a benchmark report with schema_version 2" % path)
+    if r.get("schema_version") not in (2, 3):
+        sys.exit("%s: expected a benchmark report with schema_version 2 or 3" % path)
     # Figures that need the runs: EGO's own check (first 2/3 collision-free among optimizer successes),
     # refinements, and the peak search memory.
     extra = {}
