@@ -49,8 +49,8 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   } else if (problem.snap_radius_m > 0) {
     planners::PlanResult ends;
     if (!planners::resolve_endpoints(problem, ends)) return fail_front(ends.message);
-    prob.start = ends.start_used;
-    prob.goal = ends.goal_used;
+    if (ends.start_snapped) prob.start = ends.start_used;
+    if (ends.goal_snapped) prob.goal = ends.goal_used;
     out.start_snapped = ends.start_snapped;
     out.goal_snapped = ends.goal_snapped;
   }

@@ -155,6 +155,14 @@ TEST(Benchmark, EgoPipelineFrontEndGetsTheBudgetSnapRadiusAndSeed) {
   const auto snapped = run_all(g, {ego_config("astar")}, 1, snap)[0];
   EXPECT_TRUE(snapped["success"].get<bool>()) << snapped.dump().substr(0, 400);
   EXPECT_TRUE(snapped["result"]["start_snapped"].get<bool>());
+  // With EGO's polynomial initialisation the snap radius applies too, and an endpoint that needs no snap
+  // stays the query's own point.
+  PlannerConfig poly = ego_config("astar");
+  poly.init = "polynomial";
+  const auto poly_snapped = run_all(g, {poly}, 1, snap)[0];
+  EXPECT_NE(poly_snapped["status"], "front_end_failed") << poly_snapped["message"];
+  EXPECT_NE(poly_snapped["optimizer"]["start_used"], poly_snapped["start"]);
+  EXPECT_EQ(poly_snapped["optimizer"]["goal_used"], poly_snapped["goal"]);
   // The seed: a sampling front end into EGO finds another path with another seed.
   planners::PlanningProblem prob;
   prob.map = &f.map;
