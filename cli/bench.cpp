@@ -251,7 +251,21 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   so.stop = &g_stop;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  const eval::SweepResult r = eval::run_sweep(suite, so);
+  // A journal this run starts is removed again when the run ends in an input or usage error (a world that
+  // does not load, a bad query file): left behind, it would make the corrected rerun refuse to start.
+  const bool new_journal = !so.journal_path.empty() && !std::filesystem::exists(so.journal_path);
+  const auto sweep = [&] {
+    try {
+      return eval::run_sweep(suite, so);
+    } catch (const InputError&) {
+      if (new_journal) std::filesystem::remove(so.journal_path);
+      throw;
+    } catch (const UsageError&) {
+      if (new_journal) std::filesystem::remove(so.journal_path);
+      throw;
+    }
+  };
+  const eval::SweepResult r = sweep();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (r.interrupted) {

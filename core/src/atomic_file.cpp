@@ -24,8 +24,10 @@ void commit(const std::string& tmp, const std::string& path) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, "cannot move the output into place: " + ec.message());
+    const std::string why = std::filesystem::is_directory(path) ? "it is a folder" : ec.message();
+    std::error_code ignored;  // the cleanup's own result must not replace the rename's error
+    std::filesystem::remove(tmp, ignored);
+    throw InputError(path, "cannot move the output into place: " + why);
   }
 }
 

@@ -212,3 +212,9 @@ sarbench_cli_test(verify_needs_trajectories EXIT 3 STDERR "stores no trajectory"
 sarbench_cli_test(verify_saved_trajectories EXIT 0 STDOUT "\"disagreements\": 0" ARGS verify ${OUT}/traj.json)
 set_tests_properties(cli.bench_save_trajectories PROPERTIES FIXTURES_SETUP saved_trajectories)
 set_tests_properties(cli.verify_saved_trajectories PROPERTIES FIXTURES_REQUIRED saved_trajectories)
+# Outputs: a folder as -o names the reason; an input error leaves no journal behind.
+sarbench_cli_test(output_is_a_folder EXIT 3 STDERR "cannot move the output into place: it is a folder"
+  ARGS world info maze -o ${OUT})
+file(WRITE ${OUT}/bad_world_suite.json "{\"name\": \"bad\", \"worlds\": [{\"source\": \"${OUT}/no_such.bt\", \"queries\": {\"random\": 2}}], \"planners\": [{\"planner\": \"astar\"}]}")
+sarbench_cli_test(bench_input_error_leaves_no_journal EXIT 3 STDERR "no_such\\.bt" NO_FILE ${OUT}/bad_world.json.journal.jsonl
+  ARGS bench ${OUT}/bad_world_suite.json --no-progress -o ${OUT}/bad_world.json)
