@@ -325,6 +325,13 @@ json ultralytics_block(const datasets::CocoGroundTruth& gt, const std::vector<da
 
 void run_detect_eval(const DetectEvalArgs& a) {
   if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
+  for (const int m : a.max_dets)
+    if (m < 1) throw UsageError("--max-dets", "expected positive counts, got " + std::to_string(m));
+  for (const double t : a.iou_thresholds)  // NaN fails too (it made AP 1.0)
+    if (!(t > 0 && t <= 1))
+      throw UsageError("--iou-thresholds", "expected IoU thresholds in (0, 1], got " + std::to_string(t));
+  if (!(a.iou > 0 && a.iou <= 1)) throw UsageError("--iou", "expected an IoU threshold in (0, 1]");
+  if (!(a.conf >= 0 && a.conf <= 1)) throw UsageError("--conf", "expected a confidence in [0, 1]");
   const bool voc = a.metric == "voc07" || a.metric == "voc";
   const auto t0 = std::chrono::steady_clock::now();
   datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes, a.txt_boxes, a.relative};

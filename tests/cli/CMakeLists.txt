@@ -218,3 +218,10 @@ sarbench_cli_test(output_is_a_folder EXIT 3 STDERR "cannot move the output into 
 file(WRITE ${OUT}/bad_world_suite.json "{\"name\": \"bad\", \"worlds\": [{\"source\": \"${OUT}/no_such.bt\", \"queries\": {\"random\": 2}}], \"planners\": [{\"planner\": \"astar\"}]}")
 sarbench_cli_test(bench_input_error_leaves_no_journal EXIT 3 STDERR "no_such\\.bt" NO_FILE ${OUT}/bad_world.json.journal.jsonl
   ARGS bench ${OUT}/bad_world_suite.json --no-progress -o ${OUT}/bad_world.json)
+# detect-eval options out of range are usage errors (NaN thresholds gave AP 1.0; --max-dets -5 crashed).
+sarbench_cli_test(detect_eval_nan_iou EXIT 2 STDERR "--iou-thresholds: expected IoU thresholds in .0, 1., got nan"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --iou-thresholds nan)
+sarbench_cli_test(detect_eval_iou_above_one EXIT 2 STDERR "--iou-thresholds"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --iou-thresholds 0.5,1.5)
+sarbench_cli_test(detect_eval_negative_max_dets EXIT 2 STDERR "--max-dets: expected positive counts"
+  ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --max-dets -5)
