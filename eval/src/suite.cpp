@@ -517,6 +517,57 @@ Suite select_configs(Suite s, const std::vector<std::string>& labels, const std:
   return s;
 }
 
+namespace {
+
+// The blocks suite_json and suite_input_json share (the same keys in both).
+nlohmann::json mission_json(const MissionOptions& m) {
+  return {{"sensor", m.sensor.preset},
+          {"ray_step_deg", m.sensor.ray_step_deg},
+          {"range_noise_m", m.sensor.range_noise_m},
+          {"drop_probability", m.sensor.drop_probability},
+          {"latency", m.latency.mode},
+          {"wall_factor", m.latency.wall_factor},
+          {"budget_s", m.latency.budget_s},
+          {"profile", m.latency.profile.is_null() ? default_work_profile() : m.latency.profile},
+          {"guide", m.guide},
+          {"horizon_m", m.horizon_m},
+          {"replan_distance_m", m.replan_distance_m},
+          {"timeout_s", m.timeout_s},
+          {"radius_m", m.radius_m},
+          {"ceiling_m", m.ceiling_m},
+          {"unknown_free", m.unknown_free},
+          {"map_update", m.map_update},
+          {"tracking", m.tracking},
+          {"emergency", m.emergency}};
+}
+
+nlohmann::json ratios_json(const std::vector<RatioSpec>& ratios) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RatioSpec& r : ratios)
+    out.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
+  return out;
+}
+
+// name, description, seed, trials and the run options, with `worlds`, `planners` and the shared blocks.
+nlohmann::json suite_fields(const Suite& s, nlohmann::json worlds, nlohmann::json configs) {
+  return {{"name", s.name},
+          {"description", s.description},
+          {"seed", s.seed},
+          {"trials", s.trials},
+          {"time_limit_s", s.run.time_limit_s},
+          {"expansion_budget", s.run.expansion_budget},
+          {"snap_radius_m", s.run.snap_radius_m},
+          {"optimal_tolerance", s.run.optimal_tolerance},
+          {"save_paths", s.run.save_paths},
+          {"save_trajectories", s.run.save_trajectories},
+          {"worlds", std::move(worlds)},
+          {"planners", std::move(configs)},
+          {"ratios", ratios_json(s.ratios)},
+          {"mission", mission_json(s.mission)}};
+}
+
+}  // namespace
+
 nlohmann::json suite_input_json(const Suite& s) {
   nlohmann::json worlds = nlohmann::json::array();
   for (const WorldSpec& w : s.worlds) {
@@ -550,43 +601,7 @@ nlohmann::json suite_input_json(const Suite& s) {
     if (c.expansion_budget >= 0) j["expansion_budget"] = c.expansion_budget;
     configs.push_back(j);
   }
-  nlohmann::json ratios = nlohmann::json::array();
-  for (const RatioSpec& r : s.ratios)
-    ratios.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
-  const MissionOptions& m = s.mission;
-  return {{"name", s.name},
-          {"description", s.description},
-          {"seed", s.seed},
-          {"trials", s.trials},
-          {"time_limit_s", s.run.time_limit_s},
-          {"expansion_budget", s.run.expansion_budget},
-          {"snap_radius_m", s.run.snap_radius_m},
-          {"optimal_tolerance", s.run.optimal_tolerance},
-          {"save_paths", s.run.save_paths},
-      {"save_trajectories", s.run.save_trajectories},
-          {"save_trajectories", s.run.save_trajectories},
-          {"worlds", worlds},
-          {"planners", configs},
-          {"ratios", ratios},
-          {"mission",
-           {{"sensor", m.sensor.preset},
-            {"ray_step_deg", m.sensor.ray_step_deg},
-            {"range_noise_m", m.sensor.range_noise_m},
-            {"drop_probability", m.sensor.drop_probability},
-            {"latency", m.latency.mode},
-            {"wall_factor", m.latency.wall_factor},
-            {"budget_s", m.latency.budget_s},
-            {"profile", m.latency.profile.is_null() ? default_work_profile() : m.latency.profile},
-            {"guide", m.guide},
-            {"horizon_m", m.horizon_m},
-            {"replan_distance_m", m.replan_distance_m},
-            {"timeout_s", m.timeout_s},
-            {"radius_m", m.radius_m},
-            {"ceiling_m", m.ceiling_m},
-            {"unknown_free", m.unknown_free},
-            {"map_update", m.map_update},
-            {"tracking", m.tracking},
-            {"emergency", m.emergency}}}};
+  return suite_fields(s, worlds, configs);
 }
 
 nlohmann::json suite_json(const Suite& s) {
@@ -606,43 +621,9 @@ nlohmann::json suite_json(const Suite& s) {
   }
   nlohmann::json configs = nlohmann::json::array();
   for (const PlannerConfig& c : s.configs) configs.push_back(config_json(c));
-  nlohmann::json ratios = nlohmann::json::array();
-  for (const RatioSpec& r : s.ratios)
-    ratios.push_back({{"numerator", r.numerator}, {"denominator", r.denominator}, {"metric", r.metric}});
-  return {
-      {"input", suite_input_json(s)},
-      {"name", s.name},
-      {"description", s.description},
-      {"seed", s.seed},
-      {"trials", s.trials},
-      {"time_limit_s", s.run.time_limit_s},
-      {"expansion_budget", s.run.expansion_budget},
-      {"snap_radius_m", s.run.snap_radius_m},
-      {"optimal_tolerance", s.run.optimal_tolerance},
-      {"save_paths", s.run.save_paths},
-      {"save_trajectories", s.run.save_trajectories},
-      {"worlds", worlds},
-      {"planners", configs},
-      {"ratios", ratios},
-      {"mission",
-       {{"sensor", s.mission.sensor.preset},
-        {"ray_step_deg", s.mission.sensor.ray_step_deg},
-        {"range_noise_m", s.mission.sensor.range_noise_m},
-        {"drop_probability", s.mission.sensor.drop_probability},
-        {"latency", s.mission.latency.mode},
-        {"wall_factor", s.mission.latency.wall_factor},
-        {"budget_s", s.mission.latency.budget_s},
-        {"profile", s.mission.latency.profile.is_null() ? default_work_profile() : s.mission.latency.profile},
-        {"guide", s.mission.guide},
-        {"horizon_m", s.mission.horizon_m},
-        {"replan_distance_m", s.mission.replan_distance_m},
-        {"timeout_s", s.mission.timeout_s},
-        {"radius_m", s.mission.radius_m},
-        {"ceiling_m", s.mission.ceiling_m},
-        {"unknown_free", s.mission.unknown_free},
-        {"map_update", s.mission.map_update},
-        {"tracking", s.mission.tracking},
-        {"emergency", s.mission.emergency}}}};
+  nlohmann::json j = suite_fields(s, worlds, configs);
+  j["input"] = suite_input_json(s);
+  return j;
 }
 
 std::vector<int> Suite::configs_of(std::size_t w) const {
