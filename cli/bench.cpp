@@ -31,7 +31,7 @@ extern "C" void on_stop_signal(int sig) {
 }
 
 struct BenchArgs {
-  std::string suite;  // file, or builtin:NAME
+  std::string suite;    // file, or builtin:NAME
   std::string configs;  // comma-separated labels: run only these configurations of the suite
   bool print_suite = false;
   // One-off runs (one world from flags).
@@ -339,8 +339,9 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--snap-radius", a->snap_m, "Snap blocked endpoints within this radius, metres")
       ->capture_default_str();
   cmd->add_flag("--save-paths", a->save_paths, "Keep every path in the report");
-  cmd->add_flag("--save-trajectories", a->save_trajectories,
-                "Keep every optimized trajectory (control points, knot span) in the report, for sarbench verify");
+  cmd->add_flag(
+      "--save-trajectories", a->save_trajectories,
+      "Keep every optimized trajectory (control points, knot span) in the report, for sarbench verify");
   auto* one = "One-off runs (instead of a suite)";
   cmd->add_option("--world", a->world.world,
                   "World file or generator spec: run this one world with the flags below")

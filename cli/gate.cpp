@@ -42,7 +42,8 @@ void register_gate_command(CLI::App& app) {
                    b.value("suite_fingerprint", "?"), c.value("suite_fingerprint", "?"));
     for (std::size_t i = 1; i < currents.size(); ++i)
       if (currents[i].value("suite_fingerprint", "") != c.value("suite_fingerprint", ""))
-        throw UsageError("--current " + a->current[i], "a repetition of another suite than the first --current");
+        throw UsageError("--current " + a->current[i],
+                         "a repetition of another suite than the first --current");
     const eval::GateOutcome o = eval::run_gate(b, currents, rules);
     std::size_t bad = 0;
     for (const auto& ch : o.checks) bad += ch.verdict == "regressed" || ch.verdict == "missing";

@@ -30,7 +30,8 @@ eval::PlannerConfig plan_config(const PlanArgs& a) {
   c.optimizer = a.optimizer;
   for (const std::string& s : a.params) {
     const bool ego = s.rfind("ego.", 0) == 0;
-    if (ego && a.optimizer == "none") throw UsageError("--param " + s, "ego.* parameters need --optimizer ego");
+    if (ego && a.optimizer == "none")
+      throw UsageError("--param " + s, "ego.* parameters need --optimizer ego");
     if (!ego && s.rfind(a.planner + ".", 0) != 0)
       throw UsageError("--param " + s, "the prefix names another planner than '" + a.planner + "'");
     (ego ? c.ego_settings : c.settings).push_back(s);
@@ -79,9 +80,8 @@ int run_plan(const PlanArgs& a) {
   if (ego) {
     report["problem"]["init"] = config.init;
     report["optimizer"] = optimizer_json;
-    const eval::PipelineResult r =
-        eval::run_pipeline(config.init == "polynomial" ? nullptr : planner.get(), *ego, prob,
-                           w.grid.occupied_bits(), term);
+    const eval::PipelineResult r = eval::run_pipeline(config.init == "polynomial" ? nullptr : planner.get(),
+                                                      *ego, prob, w.grid.occupied_bits(), term);
     report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
     write_json(a.output, report);
     if (!r.success)

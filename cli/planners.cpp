@@ -36,7 +36,8 @@ void register_planners_command(CLI::App& app) {
     const planners::trajopt::EgoOptimizer ego;
     nlohmann::json ego_params = nlohmann::json::array();
     for (const auto& info : ego.params().all())
-      ego_params.push_back({{"name", "ego." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
+      ego_params.push_back(
+          {{"name", "ego." + info.name}, {"default", info.default_value}, {"doc", info.doc}});
     out.push_back({{"name", "ego"},
                    {"kind", "optimizer"},
                    {"description",

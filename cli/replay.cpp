@@ -65,13 +65,15 @@ void register_replay_command(CLI::App& app) {
     o.jobs = a->jobs;
     const eval::ReplayResult r = eval::replay_report(report, a->report, runs, o);
     if (!r.fingerprint_matches)
-      spdlog::warn("{}: the recorded suite parses to fingerprint {}, the report says {}: this sarbench's "
-                   "defaults differ from the one that made the report",
-                   a->report, r.fingerprint, report.value("suite_fingerprint", "?"));
+      spdlog::warn(
+          "{}: the recorded suite parses to fingerprint {}, the report says {}: this sarbench's "
+          "defaults differ from the one that made the report",
+          a->report, r.fingerprint, report.value("suite_fingerprint", "?"));
     write_json(a->output, eval::replay_json(r));
     for (const auto& d : r.differences)
-      spdlog::error("run {} ({} / {}) differs: {}{}", d.run, d.world, d.config, d.first,
-                    d.fields.size() > 1 ? " (and " + std::to_string(d.fields.size() - 1) + " more fields)" : "");
+      spdlog::error(
+          "run {} ({} / {}) differs: {}{}", d.run, d.world, d.config, d.first,
+          d.fields.size() > 1 ? " (and " + std::to_string(d.fields.size() - 1) + " more fields)" : "");
     if (!r.differences.empty())
       throw Failure{kExitFailed, "replay",
                     std::to_string(r.differences.size()) + " of " + std::to_string(r.compared) +

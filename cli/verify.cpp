@@ -29,10 +29,11 @@ void register_verify_command(CLI::App& app) {
     for (const auto& c : r.checks) {
       compared += c.compared;
       if (!c.agrees)
-        spdlog::error("run {} ({} / {}): recorded {}, re-checked {} (inflated map {}, limits {}, ends {} / {} m)",
-                      c.run, c.world, c.config, c.recorded_status, c.verified_success ? "success" : "failure",
-                      c.free_inflated ? "free" : "hit", c.within_limits ? "met" : "exceeded", c.start_offset_m,
-                      c.goal_offset_m);
+        spdlog::error(
+            "run {} ({} / {}): recorded {}, re-checked {} (inflated map {}, limits {}, ends {} / {} m)",
+            c.run, c.world, c.config, c.recorded_status, c.verified_success ? "success" : "failure",
+            c.free_inflated ? "free" : "hit", c.within_limits ? "met" : "exceeded", c.start_offset_m,
+            c.goal_offset_m);
     }
     if (r.disagreements)
       throw Failure{kExitFailed, "verify",

@@ -16,7 +16,8 @@ std::string temporary_name(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  const std::string name = "." + p.stem().string() + ".tmp." + std::to_string(::getpid()) + p.extension().string();
+  const std::string name =
+      "." + p.stem().string() + ".tmp." + std::to_string(::getpid()) + p.extension().string();
   return (dir / name).string();
 }
 
@@ -34,7 +35,9 @@ void commit(const std::string& tmp, const std::string& path) {
 }  // namespace
 
 void write_file_atomic(const std::string& path, std::string_view content) {
-  write_file_atomic(path, [&](std::ostream& os) { os.write(content.data(), static_cast<std::streamsize>(content.size())); });
+  write_file_atomic(path, [&](std::ostream& os) {
+    os.write(content.data(), static_cast<std::streamsize>(content.size()));
+  });
 }
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
@@ -47,7 +50,8 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
   });
 }
 
-void write_file_atomic_via_path(const std::string& path, const std::function<void(const std::string&)>& writer) {
+void write_file_atomic_via_path(const std::string& path,
+                                const std::function<void(const std::string&)>& writer) {
   const std::string tmp = temporary_name(path);
   try {
     writer(tmp);

@@ -64,10 +64,11 @@ std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c
   if (c.init == "polynomial") {
     // The configuration's planner is the segment search, with its parameters.
     if (!c.segment_search.empty() && c.segment_search != c.name)
-      throw UsageError(c.label + ": segment_search",
-                       "with init polynomial the planner ('" + c.name + "') is the segment search, not '" +
-                           c.segment_search + "'");
-    e->params().set("segment_search", c.name, c.label + ": planner (the segment search with init polynomial)");
+      throw UsageError(c.label + ": segment_search", "with init polynomial the planner ('" + c.name +
+                                                         "') is the segment search, not '" +
+                                                         c.segment_search + "'");
+    e->params().set("segment_search", c.name,
+                    c.label + ": planner (the segment search with init polynomial)");
     for (const std::string& s : c.settings) planners::apply_setting(e->segment_search_planner(), s);
   } else if (!c.segment_search.empty()) {
     e->params().set("segment_search", c.segment_search, c.label + ": segment_search");

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/report.hpp"

@@ -100,10 +100,11 @@ nlohmann::json trajectory_json(const planners::trajopt::UniformBspline& b) {
 }
 
 planners::trajopt::UniformBspline trajectory_from_json(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_object() || j.value("degree", 0) != 3 || !j.contains("knot_span_s") || !j["knot_span_s"].is_number() ||
-      !(j["knot_span_s"].get<double>() > 0) || !j.contains("control_points") || !j["control_points"].is_array() ||
-      j["control_points"].size() < 4)
-    throw InputError(where, "expected a trajectory {degree 3, knot_span_s > 0, control_points: 4 or more [x, y, z]}");
+  if (!j.is_object() || j.value("degree", 0) != 3 || !j.contains("knot_span_s") ||
+      !j["knot_span_s"].is_number() || !(j["knot_span_s"].get<double>() > 0) ||
+      !j.contains("control_points") || !j["control_points"].is_array() || j["control_points"].size() < 4)
+    throw InputError(
+        where, "expected a trajectory {degree 3, knot_span_s > 0, control_points: 4 or more [x, y, z]}");
   const auto& cps = j["control_points"];
   planners::trajopt::ControlPoints q(static_cast<Eigen::Index>(cps.size()), 3);
   for (std::size_t i = 0; i < cps.size(); ++i) {

@@ -21,8 +21,8 @@ Suite replay_suite(const nlohmann::json& report, const std::string& where) {
   }
 }
 
-ReplayResult replay_report(const nlohmann::json& report, const std::string& where, std::vector<std::size_t> runs,
-                           SweepOptions options, const std::string& option) {
+ReplayResult replay_report(const nlohmann::json& report, const std::string& where,
+                           std::vector<std::size_t> runs, SweepOptions options, const std::string& option) {
   const Suite suite = replay_suite(report, where);
   ReplayResult out;
   out.fingerprint = suite_fingerprint(suite);
@@ -81,7 +81,8 @@ ReplayResult replay_report(const nlohmann::json& report, const std::string& wher
 nlohmann::json replay_json(const ReplayResult& r) {
   nlohmann::json diffs = nlohmann::json::array();
   for (const RunDifference& d : r.differences)
-    diffs.push_back({{"run", d.run}, {"world", d.world}, {"config", d.config}, {"fields", d.fields}, {"first", d.first}});
+    diffs.push_back(
+        {{"run", d.run}, {"world", d.world}, {"config", d.config}, {"fields", d.fields}, {"first", d.first}});
   return {{"kind", "replay"},
           {"compared", r.compared},
           {"identical", r.compared - r.differences.size()},

@@ -224,7 +224,8 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where) {
   c.segment_search = f.str("segment_search", "");
   c.mode = f.str("mode", "plan");
   c.expansion_budget = f.integer("expansion_budget", -1);
-  if (c.expansion_budget < -1) throw InputError(f.path("expansion_budget"), "expected -1 (the suite's) or >= 0");
+  if (c.expansion_budget < -1)
+    throw InputError(f.path("expansion_budget"), "expected -1 (the suite's) or >= 0");
   if (f.has("params")) {
     const auto& p = f.raw("params");
     if (!p.is_object()) throw InputError(f.path("params"), "expected an object of parameter values");
@@ -594,8 +595,12 @@ nlohmann::json suite_input_json(const Suite& s) {
   };
   nlohmann::json configs = nlohmann::json::array();
   for (const PlannerConfig& c : s.configs) {
-    nlohmann::json j = {{"label", c.label}, {"planner", c.name}, {"optimizer", c.optimizer},
-                        {"init", c.init},   {"mode", c.mode},    {"params", settings_object(c.settings)},
+    nlohmann::json j = {{"label", c.label},
+                        {"planner", c.name},
+                        {"optimizer", c.optimizer},
+                        {"init", c.init},
+                        {"mode", c.mode},
+                        {"params", settings_object(c.settings)},
                         {"ego", settings_object(c.ego_settings)}};
     if (!c.segment_search.empty()) j["segment_search"] = c.segment_search;
     if (c.expansion_budget >= 0) j["expansion_budget"] = c.expansion_budget;

@@ -71,7 +71,8 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
       c.compared = c.recorded_status == "success" || c.recorded_status == "collides" ||
                    c.recorded_status == "infeasible" || c.recorded_status == "endpoint_offset";
       const auto cit = configs.find(c.config);
-      if (cit == configs.end()) throw InputError(rw, "its configuration '" + c.config + "' is not in the suite");
+      if (cit == configs.end())
+        throw InputError(rw, "its configuration '" + c.config + "' is not in the suite");
       const std::string cw = where + ": suite.planners[" + c.config + "]";
       const double vmax = param_of(*cit->second, "max_vel", cw), amax = param_of(*cit->second, "max_acc", cw),
                    tol = param_of(*cit->second, "feasibility_tolerance", cw),
@@ -100,7 +101,8 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
         c.max_acc_axis = c.max_acc_axis.cwiseMax(b.acceleration(t).cwiseAbs());
       }
       c.samples = n + 1;
-      c.within_limits = c.max_vel_axis.maxCoeff() <= vmax * (1 + tol) && c.max_acc_axis.maxCoeff() <= amax * (1 + tol);
+      c.within_limits =
+          c.max_vel_axis.maxCoeff() <= vmax * (1 + tol) && c.max_acc_axis.maxCoeff() <= amax * (1 + tol);
       c.start_offset_m = (b.position(0) - start).norm();
       c.goal_offset_m = (b.position(T) - goal).norm();
       c.endpoints_ok = c.start_offset_m <= end_tol && c.goal_offset_m <= end_tol;

@@ -57,9 +57,10 @@ namespace sarbench::planners {
 
 const std::vector<std::string>& ompl_planner_names() {
   static const std::vector<std::string> names = {
-      "RRT",   "RRTConnect", "RRTstar", "InformedRRTstar", "RRTsharp", "BITstar",  "ABITstar", "AITstar",
-      "PRM",   "PRMstar",    "LazyPRMstar", "FMT",         "BFMT",     "KPIECE1",  "BKPIECE1", "LBKPIECE1",
-      "EST",   "BiEST",      "SBL",     "SST",             "LBTRRT",   "TRRT",     "STRIDE",   "PDST"};
+      "RRT",      "RRTConnect", "RRTstar", "InformedRRTstar", "RRTsharp", "BITstar", "ABITstar",
+      "AITstar",  "PRM",        "PRMstar", "LazyPRMstar",     "FMT",      "BFMT",    "KPIECE1",
+      "BKPIECE1", "LBKPIECE1",  "EST",     "BiEST",           "SBL",      "SST",     "LBTRRT",
+      "TRRT",     "STRIDE",     "PDST"};
   return names;
 }
 
@@ -102,13 +103,15 @@ ob::PlannerPtr make_ompl(const std::string& n, const ob::SpaceInformationPtr& si
 // Motion validator: every voxel the segment touches must be free (exact traversal).
 class DdaMotionValidator : public ob::MotionValidator {
  public:
-  DdaMotionValidator(const ob::SpaceInformationPtr& si, const maps::CollisionMap& map) : ob::MotionValidator(si), map_(map) {}
+  DdaMotionValidator(const ob::SpaceInformationPtr& si, const maps::CollisionMap& map)
+      : ob::MotionValidator(si), map_(map) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = maps::segment_free(map_, point(s1), point(s2));
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
     const Vec3 a = point(s1), b = point(s2);
     if (maps::segment_free(map_, a, b)) {
       ++valid_;
@@ -230,8 +233,8 @@ Setup make_setup(const maps::CollisionMap& map) {
   }
   s.space->setBounds(b);
   // KPIECE, STRIDE and PDST need a projection; the identity projection crashes in OMPL 1.5.
-  s.space->registerDefaultProjection(
-      std::make_shared<ob::RealVectorOrthogonalProjectionEvaluator>(s.space, std::vector<unsigned int>{0, 1, 2}));
+  s.space->registerDefaultProjection(std::make_shared<ob::RealVectorOrthogonalProjectionEvaluator>(
+      s.space, std::vector<unsigned int>{0, 1, 2}));
   s.si = std::make_shared<ob::SpaceInformation>(s.space);
   s.si->setStateValidityChecker([&map, n = s.state_checks](const ob::State* st) {
     ++*n;
@@ -253,9 +256,13 @@ const maps::CollisionMap& tiny_map() {
 }
 
 // Serialization of the parts of a PlanResult the child returns.
-void put(std::string& s, const void* p, std::size_t n) { s.append(static_cast<const char*>(p), n); }
+void put(std::string& s, const void* p, std::size_t n) {
+  s.append(static_cast<const char*>(p), n);
+}
 template <class T>
-void put(std::string& s, const T& v) { put(s, &v, sizeof(T)); }
+void put(std::string& s, const T& v) {
+  put(s, &v, sizeof(T));
+}
 template <class T>
 T get(const std::string& s, std::size_t& off) {
   T v{};
@@ -357,18 +364,22 @@ bool ompl_accepts(const std::string& name, const std::string& k, const std::stri
 
 OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
   spec_.name = "ompl:" + ompl_name;
-  spec_.description = "OMPL 1.5 " + ompl_name + " in R^3 over the collision map (exact segment checks)" +
-                      std::string(ompl_name == "SST" ? "; selection/pruning radius default to auto: 5/2 voxels" : "");
+  spec_.description =
+      "OMPL 1.5 " + ompl_name + " in R^3 over the collision map (exact segment checks)" +
+      std::string(ompl_name == "SST" ? "; selection/pruning radius default to auto: 5/2 voxels" : "");
   spec_.sampling = true;
   spec_.anytime = is_optimizing(ompl_name);
   spec_.bidirectional = ompl_name == "RRTConnect" || ompl_name == "BiEST" || ompl_name == "BFMT" ||
                         ompl_name == "BKPIECE1" || ompl_name == "LBKPIECE1" || ompl_name == "SBL";
-  params_.declare_choice("mode", &options_.mode,
-                         "first_solution: optimizing planners stop at their first exact solution; anytime: run the "
-                         "whole time budget",
-                         {"first_solution", "anytime"});
-  params_.declare_bool("simplify", &options_.simplify, "OMPL path simplification (raw and simplified length reported)");
-  params_.declare_bool("isolate", &options_.isolate, "plan in a forked child (per-run seeding, crash isolation)");
+  params_.declare_choice(
+      "mode", &options_.mode,
+      "first_solution: optimizing planners stop at their first exact solution; anytime: run the "
+      "whole time budget",
+      {"first_solution", "anytime"});
+  params_.declare_bool("simplify", &options_.simplify,
+                       "OMPL path simplification (raw and simplified length reported)");
+  params_.declare_bool("isolate", &options_.isolate,
+                       "plan in a forked child (per-run seeding, crash isolation)");
   params_.declare_int64("max_iterations", &options_.max_iterations,
                         "stop as budget_exhausted after this many iterations (OMPL's termination checks; -1: "
                         "none): a work bound independent of the machine's load",
@@ -393,10 +404,10 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
     const bool sst_radius = ompl_name == "SST" && (k == "selection_radius" || k == "pruning_radius");
     const std::string v = sst_radius ? "auto" : listed_default;
     const std::string doc =
-        sst_radius ? std::string("OMPL parameter of SST, metres; auto = ") +
-                         (k == "selection_radius" ? "5" : "2") + " voxels of the map (OMPL's default: " +
-                         listed_default + ")"
-                   : "OMPL parameter of " + ompl_name + " (OMPL's default " + listed_default + ")";
+        sst_radius
+            ? std::string("OMPL parameter of SST, metres; auto = ") + (k == "selection_radius" ? "5" : "2") +
+                  " voxels of the map (OMPL's default: " + listed_default + ")"
+            : "OMPL parameter of " + ompl_name + " (OMPL's default " + listed_default + ")";
     params_.declare_string(k, v, doc, [this, k, sst_radius](const std::string& text) {
       if (!(sst_radius && text == "auto") && !ompl_accepts(ompl_name_, k, text)) return false;
       for (auto& [name, val] : ompl_params_)
@@ -498,9 +509,9 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
                     *s.state_checks > max_states;
     return out_of_budget;
   });
-  const ob::PlannerStatus st =
-      planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(limit), budget_ptc));
-  r.counters.generated = *s.state_checks;  // states checked: the samples drawn and tested
+  const ob::PlannerStatus st = planner->solve(
+      ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(limit), budget_ptc));
+  r.counters.generated = *s.state_checks;   // states checked: the samples drawn and tested
   r.counters.expansions = motion_checks();  // motion checks: the sampling planners' unit of work
   r.counters.iterations = iterations;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -512,9 +523,11 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
       og::PathSimplifier(s.si).simplifyMax(*path);
       r.simplify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     }
-    for (std::size_t i = 0; i < path->getStateCount(); ++i) r.waypoints.push_back(DdaMotionValidator::point(path->getState(i)));
+    for (std::size_t i = 0; i < path->getStateCount(); ++i)
+      r.waypoints.push_back(DdaMotionValidator::point(path->getState(i)));
     const Vec3 exact_goal(goal[0], goal[1], goal[2]);
-    if ((r.waypoints.back() - exact_goal).norm() > 1e-12 && maps::segment_free(*problem.map, r.waypoints.back(), exact_goal))
+    if ((r.waypoints.back() - exact_goal).norm() > 1e-12 &&
+        maps::segment_free(*problem.map, r.waypoints.back(), exact_goal))
       r.waypoints.push_back(exact_goal);
     r.length_m = polyline_length(r.waypoints);
     r.cost = r.length_m;
@@ -526,7 +539,8 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
                 " iterations";
   } else if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     r.status = PlanStatus::kApproximate;
-    r.message = "only an approximate solution (distance to goal " + std::to_string(pdef->getSolutionDifference()) + " m)";
+    r.message = "only an approximate solution (distance to goal " +
+                std::to_string(pdef->getSolutionDifference()) + " m)";
   } else if (st == ob::PlannerStatus::TIMEOUT) {
     r.status = PlanStatus::kTimeout;
     r.message = "no solution within " + std::to_string(limit) + " s";

@@ -16,17 +16,19 @@ std::string format_double(double v) {
   return std::string(buf, r.ptr);
 }
 
-void ParamSet::declare_double(const std::string& name, double* field, const std::string& doc, double lo, double hi) {
-  params_.push_back({name, doc + " [" + format_double(lo) + ", " + format_double(hi) + "]", format_double(*field),
-                     [field, lo, hi](const std::string& s) {
-                       double v;
-                       const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-                       if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v) || v < lo || v > hi)
-                         return false;
-                       *field = v;
-                       return true;
-                     },
-                     [field] { return format_double(*field); }});
+void ParamSet::declare_double(const std::string& name, double* field, const std::string& doc, double lo,
+                              double hi) {
+  params_.push_back(
+      {name, doc + " [" + format_double(lo) + ", " + format_double(hi) + "]", format_double(*field),
+       [field, lo, hi](const std::string& s) {
+         double v;
+         const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v) || v < lo || v > hi)
+           return false;
+         *field = v;
+         return true;
+       },
+       [field] { return format_double(*field); }});
 }
 
 namespace {
@@ -56,9 +58,12 @@ void ParamSet::declare_int64(const std::string& name, std::int64_t* field, const
 void ParamSet::declare_bool(const std::string& name, bool* field, const std::string& doc) {
   params_.push_back({name, doc + " (true|false)", *field ? "true" : "false",
                      [field](const std::string& s) {
-                       if (s == "true" || s == "1") *field = true;
-                       else if (s == "false" || s == "0") *field = false;
-                       else return false;
+                       if (s == "true" || s == "1")
+                         *field = true;
+                       else if (s == "false" || s == "0")
+                         *field = false;
+                       else
+                         return false;
                        return true;
                      },
                      [field] { return std::string(*field ? "true" : "false"); }});
@@ -77,8 +82,8 @@ void ParamSet::declare_choice(const std::string& name, std::string* field, const
                      [field] { return *field; }});
 }
 
-void ParamSet::declare_string(const std::string& name, const std::string& default_value, const std::string& doc,
-                              std::function<bool(const std::string&)> on_set) {
+void ParamSet::declare_string(const std::string& name, const std::string& default_value,
+                              const std::string& doc, std::function<bool(const std::string&)> on_set) {
   auto value = std::make_shared<std::string>(default_value);
   params_.push_back({name, doc, default_value,
                      [value, on_set](const std::string& s) {
@@ -101,7 +106,8 @@ void ParamSet::set(const std::string& name, const std::string& value, const std:
   }
   std::string known;
   for (const ParamInfo& p : params_) known += (known.empty() ? "" : ", ") + p.name;
-  throw UsageError(where, "unknown parameter '" + name + "' (known: " + (known.empty() ? "none" : known) + ")");
+  throw UsageError(where,
+                   "unknown parameter '" + name + "' (known: " + (known.empty() ? "none" : known) + ")");
 }
 
 std::map<std::string, std::string> ParamSet::values() const {

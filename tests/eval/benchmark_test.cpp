@@ -173,8 +173,8 @@ TEST(Benchmark, EgoPipelineFrontEndGetsTheBudgetSnapRadiusAndSeed) {
     prob.seed = seed;
     auto front = make_planner(ego_config("ompl:RRT"));
     auto ego = make_ego(ego_config("ompl:RRT"));
-    const PipelineResult r =
-        run_pipeline(front.get(), *ego, prob, f.grid.occupied_bits(), planners::Termination::after_seconds(5));
+    const PipelineResult r = run_pipeline(front.get(), *ego, prob, f.grid.occupied_bits(),
+                                          planners::Termination::after_seconds(5));
     ASSERT_TRUE(r.front && r.front->solved());
     paths.push_back(r.front->waypoints);
   }
@@ -239,7 +239,8 @@ TEST(Benchmark, SstRunsWithTheRecordedRadii) {
   Fixture f{maps::VoxelGrid(g, maps::VoxelState::kFree), {}, {}};
   f.map = maps::CollisionMap(f.grid, {}, maps::UnknownPolicy::kFree);
   for (int i = 0; i < 3; ++i)
-    f.queries.push_back(Query{maps::Vec3(0.25, 0.25 + i, 0.5), maps::Vec3(3.75, 3.75 - i, 0.5), std::nullopt, 0});
+    f.queries.push_back(
+        Query{maps::Vec3(0.25, 0.25 + i, 0.5), maps::Vec3(3.75, 3.75 - i, 0.5), std::nullopt, 0});
   const auto base = run_all(f, {config("ompl:SST")}, 1);
   const auto same =
       run_all(f, {config("ompl:SST", {"ompl:SST.selection_radius=0.5", "ompl:SST.pruning_radius=0.2"})}, 1);

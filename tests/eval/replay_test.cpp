@@ -58,7 +58,8 @@ TEST(Replay, AReportReplaysExactlyAndEveryRecordedSettingReachesTheRuns) {
 }
 
 TEST(Replay, AReportWithoutItsSuiteInputIsAnInputError) {
-  nlohmann::json r = {{"kind", "benchmark"}, {"suite", nlohmann::json::object()}, {"runs", nlohmann::json::array()}};
+  nlohmann::json r = {
+      {"kind", "benchmark"}, {"suite", nlohmann::json::object()}, {"runs", nlohmann::json::array()}};
   EXPECT_THROW(replay_suite(r, "old.json"), InputError);
 }
 

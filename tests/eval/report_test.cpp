@@ -154,7 +154,8 @@ TEST(Gate, TimingsOnlyAsRatiosWithATolerance) {
   EXPECT_FALSE(twice.timing_passed);
   // Repetitions: each ratio counts its best, so one slow repetition passes, a slowdown in every one fails.
   EXPECT_TRUE(run_gate(base, std::vector<nlohmann::json>{slowed(2.0), slowed(1.0)}, rules).passed);
-  EXPECT_FALSE(run_gate(base, std::vector<nlohmann::json>{slowed(2.0), slowed(2.1), slowed(1.9)}, rules).passed);
+  EXPECT_FALSE(
+      run_gate(base, std::vector<nlohmann::json>{slowed(2.0), slowed(2.1), slowed(1.9)}, rules).passed);
 }
 
 TEST(Export, PlannerArenaDatabaseHasOmplsTablesAndEveryRun) {
@@ -196,20 +197,23 @@ TEST(Export, PlannerArenaKeepsEverySeedExactly) {
   nlohmann::json r = make_report(golden_suite());
   const std::uint64_t big = 0xfedcba9876543210ULL;
   r["runs"][0]["seed"] = big;
-  const fs::path db_path = fs::temp_directory_path() / ("sarbench_seed_" + std::to_string(::getpid()) + ".db");
+  const fs::path db_path =
+      fs::temp_directory_path() / ("sarbench_seed_" + std::to_string(::getpid()) + ".db");
   export_plannerarena(r, db_path.string());
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
   ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT seed FROM runs ORDER BY id", -1, &st, nullptr), SQLITE_OK);
   std::vector<std::string> seeds;
-  while (sqlite3_step(st) == SQLITE_ROW) seeds.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+  while (sqlite3_step(st) == SQLITE_ROW)
+    seeds.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
   sqlite3_finalize(st);
   sqlite3_close(db);
   fs::remove(db_path);
   ASSERT_EQ(seeds.size(), r["runs"].size());
   EXPECT_EQ(seeds[0], std::to_string(big));
-  for (std::size_t i = 0; i < seeds.size(); ++i) EXPECT_EQ(seeds[i], std::to_string(r["runs"][i]["seed"].get<std::uint64_t>()));
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    EXPECT_EQ(seeds[i], std::to_string(r["runs"][i]["seed"].get<std::uint64_t>()));
 }
 
 TEST(Export, GoogleBenchmarkJsonAndTable2) {

@@ -33,7 +33,8 @@ void expect_free_path(const maps::CollisionMap& map, const PlanResult& r, const 
   EXPECT_LT((r.waypoints.front() - s).norm(), 0.09);
   EXPECT_LT((r.waypoints.back() - g).norm(), 0.09);
   for (std::size_t i = 1; i < r.waypoints.size(); ++i)
-    ASSERT_TRUE(maps::segment_free(map, r.waypoints[i - 1], r.waypoints[i])) << "segment " << i << " collides";
+    ASSERT_TRUE(maps::segment_free(map, r.waypoints[i - 1], r.waypoints[i]))
+        << "segment " << i << " collides";
 }
 
 class Conformance : public ::testing::TestWithParam<std::string> {};
@@ -96,7 +97,8 @@ TEST(ThinWall, NoOmplPathCrossesTheWall) {
       if (!(y == 31 && z == 1)) grid.set_state(Index3(20, y, z), maps::VoxelState::kOccupied);
   const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
   const Vec3 s(0.55, 2.05, 0.15), goal(3.45, 2.05, 0.15);
-  for (const std::string name : {"ompl:RRTConnect", "ompl:RRTstar", "ompl:BITstar", "ompl:PRM", "ompl:KPIECE1"}) {
+  for (const std::string name :
+       {"ompl:RRTConnect", "ompl:RRTstar", "ompl:BITstar", "ompl:PRM", "ompl:KPIECE1"}) {
     SCOPED_TRACE(name);
     auto p = default_registry().create(name);
     PlanningProblem prob{&map, s, goal};

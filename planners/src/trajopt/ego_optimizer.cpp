@@ -162,8 +162,8 @@ EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
                          0, 1e12);
   params_.declare_double("fitness_a2", &o.fitness_a2, "refinement fitness: weight along the tangent (eq. 12)",
                          0, 1e6);
-  params_.declare_double("fitness_b2", &o.fitness_b2, "refinement fitness: weight across the tangent (eq. 12)",
-                         0, 1e6);
+  params_.declare_double("fitness_b2", &o.fitness_b2,
+                         "refinement fitness: weight across the tangent (eq. 12)", 0, 1e6);
   params_.declare_double("segment_snap", &o.segment_snap_m,
                          "blocked segment-search endpoints snap to free voxels within this, m", 0, 10);
   params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
@@ -812,11 +812,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       // fitness weight changes.
       const double ndt = ratio * dt;
       const UniformBspline fitted =
-          o.clamped_fit
-              ? UniformBspline::fit_clamped(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T),
-                                            problem.goal_acc)
-              : UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc, safe.velocity(T),
-                                    problem.goal_acc);
+          o.clamped_fit ? UniformBspline::fit_clamped(ref, ndt, problem.start_vel, problem.start_acc,
+                                                      safe.velocity(T), problem.goal_acc)
+                        : UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
+                                              safe.velocity(T), problem.goal_acc);
       const auto pre_refine =
           smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
       double lambda_f = o.lambda_fitness;

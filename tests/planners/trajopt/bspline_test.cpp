@@ -12,7 +12,8 @@ namespace {
 UniformBspline random_spline(std::uint64_t seed, int n) {
   Rng rng(seed);
   ControlPoints q(n, 3);
-  for (int i = 0; i < n; ++i) q.row(i) = Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0, 2)).transpose();
+  for (int i = 0; i < n; ++i)
+    q.row(i) = Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0, 2)).transpose();
   return UniformBspline(q, 0.3);
 }
 
@@ -22,13 +23,15 @@ TEST(UniformBspline, DerivativesMatchFiniteDifferencesOfItself) {
   for (double t = 0.01; t < b.duration() - 0.01; t += 0.037)
     for (int k = 0; k < 3; ++k) {
       const Vec3 fd = (b.derivative(t + h, k) - b.derivative(t - h, k)) / (2 * h);
-      EXPECT_NEAR((fd - b.derivative(t, k + 1)).norm(), 0.0, 1e-5 * (1 + fd.norm())) << "t " << t << " k " << k;
+      EXPECT_NEAR((fd - b.derivative(t, k + 1)).norm(), 0.0, 1e-5 * (1 + fd.norm()))
+          << "t " << t << " k " << k;
     }
 }
 
 TEST(UniformBspline, DerivativeControlPointsBoundTheCurve) {
   const UniformBspline b = random_spline(2, 15);
-  const double vmax = b.derivative_points(1).cwiseAbs().maxCoeff(), amax = b.derivative_points(2).cwiseAbs().maxCoeff();
+  const double vmax = b.derivative_points(1).cwiseAbs().maxCoeff(),
+               amax = b.derivative_points(2).cwiseAbs().maxCoeff();
   for (double t = 0; t <= b.duration(); t += 0.01) {
     EXPECT_LE(b.velocity(t).cwiseAbs().maxCoeff(), vmax + 1e-9);  // convex hull property
     EXPECT_LE(b.acceleration(t).cwiseAbs().maxCoeff(), amax + 1e-9);
@@ -52,7 +55,8 @@ TEST(UniformBspline, FitReproducesSamplesAndBoundaryStates) {
 TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
   for (const int K : {7, 12, 40}) {
     std::vector<Vec3> pts;
-    for (int i = 0; i < K; ++i) pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
+    for (int i = 0; i < K; ++i)
+      pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
     const double dt = 0.24;
     const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K + 4, K + 2), b(K + 4, 3);
@@ -79,7 +83,8 @@ TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
 TEST(UniformBspline, ClampedFitMeetsBoundaryStatesAndMatchesAConstrainedQrSolve) {
   for (const int K : {7, 12, 40}) {
     std::vector<Vec3> pts;
-    for (int i = 0; i < K; ++i) pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
+    for (int i = 0; i < K; ++i)
+      pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
     const double dt = 0.24;
     const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
     const UniformBspline got = UniformBspline::fit_clamped(pts, dt, v0, a0, v1, a1);
@@ -110,7 +115,8 @@ TEST(UniformBspline, ClampedFitMeetsBoundaryStatesAndMatchesAConstrainedQrSolve)
 }
 
 TEST(QuinticSegment, MeetsBoundaryConditions) {
-  const QuinticSegment q(Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(5, 2, 1), Vec3(0, 0, 0), Vec3(0, 0, 0), 4.0);
+  const QuinticSegment q(Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(5, 2, 1), Vec3(0, 0, 0),
+                         Vec3(0, 0, 0), 4.0);
   EXPECT_LT((q.derivative(0, 0) - Vec3(0, 0, 1)).norm(), 1e-12);
   EXPECT_LT((q.derivative(0, 1) - Vec3(1, 0, 0)).norm(), 1e-12);
   EXPECT_LT((q.derivative(4, 0) - Vec3(5, 2, 1)).norm(), 1e-9);

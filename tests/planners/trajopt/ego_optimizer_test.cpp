@@ -101,7 +101,7 @@ TEST(EgoOptimizer, PathFallbackRescuesFailedPolynomialPlans) {
     const eval::PipelineResult a =
         eval::run_pipeline(nullptr, without, map, grid.occupied_bits(), q.start, q.goal, 1.0);
     EXPECT_FALSE(a.ego.stats.path_fallback);
-    if (a.success) {  // then the fallback is not used and nothing changes
+    if (a.success) {                     // then the fallback is not used and nothing changes
       if (failed_without > 0) continue;  // (checked on the queries before the first failure)
       const eval::PipelineResult b =
           eval::run_pipeline(nullptr, with, map, grid.occupied_bits(), q.start, q.goal, 1.0);
@@ -173,8 +173,8 @@ TEST(EgoOptimizer, BudgetExitCountsTheCutRunsIterations) {
 // Every EgoOptions field that changes a plan is a parameter (settable by name, hence recorded).
 TEST(EgoOptimizer, EveryOptionIsAParameter) {
   EgoOptimizer ego;
-  for (const char* name : {"max_evaluations", "smooth_enough", "fitness_a2", "fitness_b2", "segment_snap",
-                           "endpoint_tolerance"})
+  for (const char* name :
+       {"max_evaluations", "smooth_enough", "fitness_a2", "fitness_b2", "segment_snap", "endpoint_tolerance"})
     EXPECT_TRUE(ego.params().has(name)) << name;
   ego.params().set("fitness_a2", "12.5", "test");
   EXPECT_EQ(ego.options().fitness_a2, 12.5);

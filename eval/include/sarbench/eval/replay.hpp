@@ -36,8 +36,9 @@ Suite replay_suite(const nlohmann::json& report, const std::string& where);
 
 /// Runs the report's runs again (all, or `runs`: run indices present in the report; others are a
 /// UsageError naming `option`) with `options` (jobs, progress, stop) and compares them with the records.
-ReplayResult replay_report(const nlohmann::json& report, const std::string& where, std::vector<std::size_t> runs,
-                           SweepOptions options, const std::string& option = "--runs");
+ReplayResult replay_report(const nlohmann::json& report, const std::string& where,
+                           std::vector<std::size_t> runs, SweepOptions options,
+                           const std::string& option = "--runs");
 
 /// {"kind": "replay", "compared", "differences": [...], "fingerprint_matches", ...}.
 nlohmann::json replay_json(const ReplayResult& r);

@@ -43,7 +43,8 @@ struct VerifyResult {
 
 /// Re-checks every stored trajectory of a benchmark report (schema 3, with suite.input to load its worlds).
 /// InputError naming `where` when the report stores no trajectory at all.
-VerifyResult verify_report(const nlohmann::json& report, const std::string& where, const VerifyOptions& o = {});
+VerifyResult verify_report(const nlohmann::json& report, const std::string& where,
+                           const VerifyOptions& o = {});
 
 nlohmann::json verify_json(const VerifyResult& r);
 

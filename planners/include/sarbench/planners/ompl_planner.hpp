@@ -27,8 +27,8 @@ struct OmplOptions {
   /// first_solution: optimizing planners stop at their first exact solution (cost threshold infinity);
   /// anytime: run the whole time budget and report the final cost.
   std::string mode = "first_solution";
-  bool simplify = false;          ///< OMPL's path simplification (raw and simplified length are reported)
-  bool isolate = true;            ///< plan in a forked child (seeding, crash isolation)
+  bool simplify = false;  ///< OMPL's path simplification (raw and simplified length are reported)
+  bool isolate = true;    ///< plan in a forked child (seeding, crash isolation)
   /// Stop (budget_exhausted) after this many termination checks, which OMPL's planners make once per
   /// iteration (-1: none): a work bound for planners whose time is not in motion checks (BIT*).
   std::int64_t max_iterations = -1;

@@ -31,8 +31,8 @@ const char* to_string(PlanStatus s);
 
 struct PlanningProblem {
   const maps::CollisionMap* map = nullptr;
-  Vec3 start = Vec3::Zero();  ///< metres
-  Vec3 goal = Vec3::Zero();   ///< metres
+  Vec3 start = Vec3::Zero();           ///< metres
+  Vec3 goal = Vec3::Zero();            ///< metres
   Vec3 start_velocity = Vec3::Zero();  ///< m/s (kinodynamic planners)
   Vec3 goal_velocity = Vec3::Zero();
   Vec3 start_acceleration = Vec3::Zero();
@@ -45,11 +45,11 @@ struct PlanningProblem {
 
 struct SearchCounters {
   std::int64_t expansions = 0;
-  std::int64_t generated = 0;      ///< nodes pushed on an open list
-  std::int64_t reexpansions = 0;   ///< expansions of a node already expanded (weighted A* only)
-  std::int64_t peak_open = 0;      ///< largest open-list size (sum of both lists when bidirectional)
+  std::int64_t generated = 0;          ///< nodes pushed on an open list
+  std::int64_t reexpansions = 0;       ///< expansions of a node already expanded (weighted A* only)
+  std::int64_t peak_open = 0;          ///< largest open-list size (sum of both lists when bidirectional)
   std::int64_t peak_memory_bytes = 0;  ///< node storage and open lists of the search
-  std::int64_t iterations = 0;  ///< sampling planners: termination checks (OMPL: one per iteration)
+  std::int64_t iterations = 0;         ///< sampling planners: termination checks (OMPL: one per iteration)
 };
 
 /// Time-parameterised samples (kinodynamic planners).
@@ -71,8 +71,8 @@ struct PlanResult {
   Vec3 start_used = Vec3::Zero(), goal_used = Vec3::Zero();
   std::vector<StateSample> trajectory;  ///< kinodynamic planners: samples of the trajectory
   double trajectory_duration_s = 0.0;
-  double raw_length_m = 0.0;       ///< sampling planners: length before simplification
-  double simplify_seconds = 0.0;   ///< sampling planners: time spent simplifying
+  double raw_length_m = 0.0;      ///< sampling planners: length before simplification
+  double simplify_seconds = 0.0;  ///< sampling planners: time spent simplifying
 
   bool solved() const { return status == PlanStatus::kSolved; }
 };
@@ -81,7 +81,7 @@ struct PlanResult {
 struct PlannerSpec {
   std::string name;
   std::string description;
-  bool optimal = false;        ///< returns an optimal path under its cost model (with default parameters)
+  bool optimal = false;  ///< returns an optimal path under its cost model (with default parameters)
   bool bidirectional = false;
   bool kinodynamic = false;
   bool anytime = false;

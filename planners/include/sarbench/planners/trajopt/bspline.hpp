@@ -54,7 +54,8 @@ class UniformBspline {
 /// initial trajectory for local replanning.
 class QuinticSegment {
  public:
-  QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1, const Vec3& v1, const Vec3& a1, double T);
+  QuinticSegment(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1, const Vec3& v1,
+                 const Vec3& a1, double T);
   double duration() const { return T_; }
   Vec3 derivative(double t, int k) const;
 

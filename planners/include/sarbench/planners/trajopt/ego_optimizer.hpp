@@ -19,33 +19,35 @@ namespace sarbench::planners::trajopt {
 
 /// Every bound and weight of the optimizer (defaults: the reference's, except where marked).
 struct EgoOptions {
-  double ctrl_pt_dist_m = 0.4;     ///< control-point spacing
-  double max_vel = 2.0;            ///< m/s
-  double max_acc = 3.0;            ///< m/s^2
-  double max_jerk = 4.0;           ///< m/s^3 (read but unused by the reference; used by the paper's terms)
+  double ctrl_pt_dist_m = 0.4;  ///< control-point spacing
+  double max_vel = 2.0;         ///< m/s
+  double max_acc = 3.0;         ///< m/s^2
+  double max_jerk = 4.0;        ///< m/s^3 (read but unused by the reference; used by the paper's terms)
   /// Smoothness weight; 0 = automatic: 1.0 with the reference's jerk sum (the reference value), 1e-3 with
   /// the paper's eq. 3, whose dt^-4 and dt^-6 factors (dt ~ 0.24 s) make it ~1000 times larger.
   double lambda_smooth = 0.0;
-  double lambda_collision = 0.5;   ///< reference value
+  double lambda_collision = 0.5;     ///< reference value
   double lambda_feasibility = 0.01;  ///< sarbench default, tuned on the forest world (reference: 0.1)
-  double lambda_fitness = 1.0;     ///< reference value
-  double clearance_m = 0.6;        ///< s_f of eq. 5; sarbench default, tuned (reference: 0.5)
-  SmoothnessModel smoothness = SmoothnessModel::kPaper;      ///< paper (default) or reference
-  FeasibilityModel feasibility = FeasibilityModel::kPaper;   ///< paper (default) or reference
-  double feasibility_lambda = 1.0; ///< eq. 8's lambda
-  bool time_ratio_jerk = true;     ///< eq. 11 with the jerk term (paper, default); false: the reference
+  double lambda_fitness = 1.0;       ///< reference value
+  double clearance_m = 0.6;          ///< s_f of eq. 5; sarbench default, tuned (reference: 0.5)
+  SmoothnessModel smoothness = SmoothnessModel::kPaper;     ///< paper (default) or reference
+  FeasibilityModel feasibility = FeasibilityModel::kPaper;  ///< paper (default) or reference
+  double feasibility_lambda = 1.0;                          ///< eq. 8's lambda
+  bool time_ratio_jerk = true;  ///< eq. 11 with the jerk term (paper, default); false: the reference
   int lbfgs_memory = 16;
-  /// Strong-Wolfe line search of L-BFGS: "nocedal_wright" (default) or "more_thuente" (the reference's LBFGS-Lite).
+  /// Strong-Wolfe line search of L-BFGS: "nocedal_wright" (default) or "more_thuente" (the reference's
+  /// LBFGS-Lite).
   std::string line_search = "nocedal_wright";
-  int max_iterations = 200;        ///< per L-BFGS run
+  int max_iterations = 200;  ///< per L-BFGS run
   /// L-BFGS runs preconditioned by P = (smoothness Hessian on the free control points) + precondition x I,
   /// i.e. in the variables L^T x with L L^T = P (sarbench addition, default 1; 0 = plain L-BFGS, the
   /// reference). The cost, the pairs and the convergence test are unchanged; only the path to the optimum is.
   double precondition = 1.0;
   double gtol_rebound = 0.01, gtol_refine = 0.001;  ///< ||g|| / max(1, ||x||), tested at every evaluation
   int max_rebounds = 20;
-  int max_restarts = 10;           ///< collision restarts, l_c doubled each time (reference: 3)
-  int max_refine_retries = 6;      ///< refined curve collides: retry with l_f doubled (the reference never retries)
+  int max_restarts = 10;  ///< collision restarts, l_c doubled each time (reference: 3)
+  int max_refine_retries =
+      6;  ///< refined curve collides: retry with l_f doubled (the reference never retries)
   /// When every retry collides and the plan is rest-to-rest, keep the collision-free curve with its knot
   /// span stretched by the time ratio (same geometry, limits met). (sarbench addition, default on)
   bool stretch_fallback = true;
@@ -54,8 +56,9 @@ struct EgoOptions {
   /// failure and its FSM retries with a randomised polynomial at the next replan).
   bool path_fallback = true;
   std::int64_t max_evaluations = 20000;  ///< cost evaluations over the whole plan
-  double rebound_check_fraction = 1.0;  ///< share of control points checked for new obstacles (reference: 2/3)
-  double smooth_enough = 0.1;      ///< rebound checks start when the reference jerk cost / (N - 6) is below this
+  double rebound_check_fraction =
+      1.0;                     ///< share of control points checked for new obstacles (reference: 2/3)
+  double smooth_enough = 0.1;  ///< rebound checks start when the reference jerk cost / (N - 6) is below this
   double refine_tolerance = 0.05;  ///< refine only when a limit is exceeded by more than this share
   double fitness_a2 = 25.0, fitness_b2 = 1.0;
   double feasibility_tolerance = 0.05;  ///< verification: sampled |v|, |a| per axis within (1 + this) x limit
@@ -68,7 +71,7 @@ struct EgoOptions {
   /// Verification: the trajectory's first and last positions within this of the start and goal, m.
   double endpoint_tolerance_m = 0.01;
   std::string segment_search = "bidir_astar";  ///< grid front end that resolves colliding segments
-  double segment_snap_m = 0.5;     ///< blocked segment endpoints snap to free voxels within this radius
+  double segment_snap_m = 0.5;  ///< blocked segment endpoints snap to free voxels within this radius
 };
 
 enum class EgoStatus {
@@ -77,7 +80,7 @@ enum class EgoStatus {
   kEndpointInCollision,  ///< start or goal blocked
   kOptimizerFailed,      ///< rebounds, restarts or a segment search exhausted
   kCollidesAfterRefinement,
-  kInfeasible,           ///< collision-free but beyond the limits after refinement
+  kInfeasible,  ///< collision-free but beyond the limits after refinement
   kTimeout,
 };
 const char* to_string(EgoStatus s);
@@ -94,7 +97,7 @@ struct EgoProblem {
 
 struct EgoStats {
   double init_s = 0, rebound_s = 0, refine_s = 0, total_s = 0;
-  int iterations = 0;        ///< L-BFGS iterations over all runs
+  int iterations = 0;  ///< L-BFGS iterations over all runs
   std::int64_t evaluations = 0;
   int rebounds = 0, restarts = 0, refine_retries = 0;
   bool refined = false;
@@ -146,8 +149,9 @@ struct TrajectoryMetrics {
   double max_speed = 0, max_acc = 0, max_jerk = 0;  ///< norms
   Vec3 max_vel_axis = Vec3::Zero(), max_acc_axis = Vec3::Zero(), max_jerk_axis = Vec3::Zero();
   double integrated_squared_jerk = 0;
-  double min_clearance_m = 0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance, capped at 1 m
-  bool collision_free_full = false;  ///< every sample and chord free in the planning (inflated) map
+  double min_clearance_m =
+      0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance, capped at 1 m
+  bool collision_free_full = false;        ///< every sample and chord free in the planning (inflated) map
   bool collision_free_two_thirds = false;  ///< EGO's own criterion: the first 2/3 of the duration
   bool feasible = false;
   double first_collision_s = -1;
@@ -160,8 +164,8 @@ struct TrajectoryMetrics {
 /// voxel traversal) and `raw_occupied` (clearance, exact EDT), and its ends against `start` and `goal`
 /// (when given).
 TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::CollisionMap& map,
-                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits, double dt_s,
-                                      const std::optional<Vec3>& start = std::nullopt,
+                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits,
+                                      double dt_s, const std::optional<Vec3>& start = std::nullopt,
                                       const std::optional<Vec3>& goal = std::nullopt);
 
 }  // namespace sarbench::planners::trajopt
