@@ -16,7 +16,7 @@ namespace sarbench::eval {
 
 namespace {
 
-// The seed paper's Table II on generated worlds (README "Table II"). Kept in the binary so that
+// The seed paper's Table II on generated worlds (results/measurements/table2.md). Kept in the binary so that
 // `sarbench bench` with no suite reproduces it anywhere; `sarbench bench --print-suite` prints it.
 constexpr const char* kTable2Suite =
     R"json(// sarbench built-in suite "table2": the seed paper's Table II on generated forests.
