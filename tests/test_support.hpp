@@ -3,10 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace sarbench::test {
 
@@ -15,15 +15,17 @@ namespace sarbench::test {
 inline std::string data_dir() {
   namespace fs = std::filesystem;
   std::string d;
-  if (const char* env = std::getenv("SARBENCH_DATA"); env && *env) d = env;
-  else d = SARBENCH_DATA_DIR;
+  if (const char* env = std::getenv("SARBENCH_DATA"); env && *env)
+    d = env;
+  else
+    d = SARBENCH_DATA_DIR;
   if (d.empty()) return {};
   if (fs::path(d).is_relative() && !fs::exists(d)) d = (fs::path(SARBENCH_SOURCE_DIR) / d).string();
   return fs::is_directory(d) ? d : std::string();
 }
 
-#define SARBENCH_REQUIRE_DATA(var)                                                            \
-  const std::string var = ::sarbench::test::data_dir();                                       \
+#define SARBENCH_REQUIRE_DATA(var)                      \
+  const std::string var = ::sarbench::test::data_dir(); \
   if (var.empty()) GTEST_SKIP() << "SARBENCH_DATA is not set (or not a folder): shared-data test skipped"
 
 /// A fresh temporary folder, removed at destruction.

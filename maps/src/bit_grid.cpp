@@ -7,7 +7,8 @@ namespace sarbench::maps {
 BitGrid::BitGrid(const Index3& size, bool value) : size_(size) {
   assert(size.minCoeff() >= 0);
   words_per_row_ = (size.x() + 63) / 64;
-  words_.assign(static_cast<std::size_t>(words_per_row_) * size.y() * size.z(), value ? ~std::uint64_t{0} : 0);
+  words_.assign(static_cast<std::size_t>(words_per_row_) * size.y() * size.z(),
+                value ? ~std::uint64_t{0} : 0);
   if (value) clear_padding();
 }
 
@@ -15,7 +16,8 @@ void BitGrid::clear_padding() {
   const int tail = size_.x() & 63;
   if (tail == 0 || words_per_row_ == 0) return;
   const std::uint64_t mask = (std::uint64_t{1} << tail) - 1;
-  for (std::int64_t r = 0; r < std::int64_t{size_.y()} * size_.z(); ++r) words_[r * words_per_row_ + words_per_row_ - 1] &= mask;
+  for (std::int64_t r = 0; r < std::int64_t{size_.y()} * size_.z(); ++r)
+    words_[r * words_per_row_ + words_per_row_ - 1] &= mask;
 }
 
 void BitGrid::set_run(int x0, int x1, int y, int z) {

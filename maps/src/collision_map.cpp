@@ -5,13 +5,17 @@
 
 namespace sarbench::maps {
 
-const char* to_string(UnknownPolicy p) { return p == UnknownPolicy::kFree ? "free" : "occupied"; }
+const char* to_string(UnknownPolicy p) {
+  return p == UnknownPolicy::kFree ? "free" : "occupied";
+}
 std::optional<UnknownPolicy> unknown_policy_from_string(const std::string& s) {
   if (s == "free") return UnknownPolicy::kFree;
   if (s == "occupied") return UnknownPolicy::kOccupied;
   return std::nullopt;
 }
-const char* to_string(InflationKernel k) { return k == InflationKernel::kCube ? "cube" : "sphere"; }
+const char* to_string(InflationKernel k) {
+  return k == InflationKernel::kCube ? "cube" : "sphere";
+}
 std::optional<InflationKernel> inflation_kernel_from_string(const std::string& s) {
   if (s == "cube") return InflationKernel::kCube;
   if (s == "sphere") return InflationKernel::kSphere;

@@ -37,25 +37,52 @@ struct Entry {
 };
 
 std::vector<Entry> table(ForestOptions& o) {
-  return {{"seed", &o.seed}, {"size_x", &o.size_x_m}, {"size_y", &o.size_y_m}, {"size_z", &o.size_z_m},
-          {"resolution", &o.resolution_m}, {"pillars", &o.pillars}, {"hoops", &o.hoops},
-          {"min_pillar_distance", &o.min_pillar_distance_m}, {"width_min", &o.width_min_m},
-          {"width_max", &o.width_max_m}, {"width_scale_min", &o.width_scale_min},
-          {"width_scale_max", &o.width_scale_max}, {"height_min", &o.height_min_m}, {"height_max", &o.height_max_m},
-          {"hoop_z_min", &o.hoop_z_min_m}, {"hoop_z_max", &o.hoop_z_max_m},
-          {"hoop_radius_h_min", &o.hoop_radius_h_min_m}, {"hoop_radius_h_max", &o.hoop_radius_h_max_m},
-          {"hoop_radius_v_min", &o.hoop_radius_v_min_m}, {"hoop_radius_v_max", &o.hoop_radius_v_max_m},
-          {"hoop_yaw_max", &o.hoop_yaw_max_rad}, {"clear_radius", &o.clear_radius_m}, {"start_x", &o.start_x_m},
-          {"start_y", &o.start_y_m}, {"goal_x", &o.goal_x_m}, {"goal_y", &o.goal_y_m}};
+  return {{"seed", &o.seed},
+          {"size_x", &o.size_x_m},
+          {"size_y", &o.size_y_m},
+          {"size_z", &o.size_z_m},
+          {"resolution", &o.resolution_m},
+          {"pillars", &o.pillars},
+          {"hoops", &o.hoops},
+          {"min_pillar_distance", &o.min_pillar_distance_m},
+          {"width_min", &o.width_min_m},
+          {"width_max", &o.width_max_m},
+          {"width_scale_min", &o.width_scale_min},
+          {"width_scale_max", &o.width_scale_max},
+          {"height_min", &o.height_min_m},
+          {"height_max", &o.height_max_m},
+          {"hoop_z_min", &o.hoop_z_min_m},
+          {"hoop_z_max", &o.hoop_z_max_m},
+          {"hoop_radius_h_min", &o.hoop_radius_h_min_m},
+          {"hoop_radius_h_max", &o.hoop_radius_h_max_m},
+          {"hoop_radius_v_min", &o.hoop_radius_v_min_m},
+          {"hoop_radius_v_max", &o.hoop_radius_v_max_m},
+          {"hoop_yaw_max", &o.hoop_yaw_max_rad},
+          {"clear_radius", &o.clear_radius_m},
+          {"start_x", &o.start_x_m},
+          {"start_y", &o.start_y_m},
+          {"goal_x", &o.goal_x_m},
+          {"goal_y", &o.goal_y_m}};
 }
 std::vector<Entry> table(PerlinOptions& o) {
-  return {{"seed", &o.seed}, {"size_x", &o.size_x_m}, {"size_y", &o.size_y_m}, {"size_z", &o.size_z_m},
-          {"resolution", &o.resolution_m}, {"fill", &o.fill}, {"complexity", &o.complexity},
-          {"fractal", &o.fractal}, {"attenuation", &o.attenuation}};
+  return {{"seed", &o.seed},
+          {"size_x", &o.size_x_m},
+          {"size_y", &o.size_y_m},
+          {"size_z", &o.size_z_m},
+          {"resolution", &o.resolution_m},
+          {"fill", &o.fill},
+          {"complexity", &o.complexity},
+          {"fractal", &o.fractal},
+          {"attenuation", &o.attenuation}};
 }
 std::vector<Entry> table(MazeOptions& o) {
-  return {{"seed", &o.seed}, {"cells_x", &o.cells_x}, {"cells_y", &o.cells_y}, {"cells_z", &o.cells_z},
-          {"corridor", &o.corridor_m}, {"wall", &o.wall_m}, {"resolution", &o.resolution_m},
+  return {{"seed", &o.seed},
+          {"cells_x", &o.cells_x},
+          {"cells_y", &o.cells_y},
+          {"cells_z", &o.cells_z},
+          {"corridor", &o.corridor_m},
+          {"wall", &o.wall_m},
+          {"resolution", &o.resolution_m},
           {"loop_fraction", &o.loop_fraction}};
 }
 
@@ -117,7 +144,8 @@ class Perlin {
   explicit Perlin(Rng& rng) {
     std::array<int, 256> p{};
     std::iota(p.begin(), p.end(), 0);
-    for (int i = 255; i > 0; --i) std::swap(p[i], p[rng.below(static_cast<std::uint64_t>(i) + 1)]);  // Fisher-Yates
+    for (int i = 255; i > 0; --i)
+      std::swap(p[i], p[rng.below(static_cast<std::uint64_t>(i) + 1)]);  // Fisher-Yates
     for (int i = 0; i < 512; ++i) perm_[i] = p[i & 255];
   }
   double noise(double x, double y, double z) const {
@@ -127,13 +155,14 @@ class Perlin {
     y -= std::floor(y);
     z -= std::floor(z);
     const double u = fade(x), v = fade(y), w = fade(z);
-    const int A = perm_[X] + Y, AA = perm_[A] + Z, AB = perm_[A + 1] + Z, B = perm_[X + 1] + Y, BA = perm_[B] + Z,
-              BB = perm_[B + 1] + Z;
-    return lerp(w,
-                lerp(v, lerp(u, grad(perm_[AA], x, y, z), grad(perm_[BA], x - 1, y, z)),
-                     lerp(u, grad(perm_[AB], x, y - 1, z), grad(perm_[BB], x - 1, y - 1, z))),
-                lerp(v, lerp(u, grad(perm_[AA + 1], x, y, z - 1), grad(perm_[BA + 1], x - 1, y, z - 1)),
-                     lerp(u, grad(perm_[AB + 1], x, y - 1, z - 1), grad(perm_[BB + 1], x - 1, y - 1, z - 1))));
+    const int A = perm_[X] + Y, AA = perm_[A] + Z, AB = perm_[A + 1] + Z, B = perm_[X + 1] + Y,
+              BA = perm_[B] + Z, BB = perm_[B + 1] + Z;
+    return lerp(
+        w,
+        lerp(v, lerp(u, grad(perm_[AA], x, y, z), grad(perm_[BA], x - 1, y, z)),
+             lerp(u, grad(perm_[AB], x, y - 1, z), grad(perm_[BB], x - 1, y - 1, z))),
+        lerp(v, lerp(u, grad(perm_[AA + 1], x, y, z - 1), grad(perm_[BA + 1], x - 1, y, z - 1)),
+             lerp(u, grad(perm_[AB + 1], x, y - 1, z - 1), grad(perm_[BB + 1], x - 1, y - 1, z - 1))));
   }
 
  private:
@@ -153,8 +182,8 @@ class Perlin {
 // height per voxel column (columns x-major within y, i.e. for dy { for dx }). Then for each hoop, up to
 // 1000 attempts of {x, y}; on acceptance {z, horizontal radius, vertical radius, yaw}.
 VoxelGrid generate_forest(const ForestOptions& o) {
-  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
-                                      o.resolution_m);
+  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0),
+                                      Vec3(o.size_x_m, o.size_y_m, o.size_z_m), o.resolution_m);
   if (o.pillars < 0 || o.hoops < 0) throw UsageError("forest.pillars", "counts must be non-negative");
   VoxelGrid grid(g, VoxelState::kFree);
   Rng rng(o.seed);
@@ -177,7 +206,8 @@ VoxelGrid generate_forest(const ForestOptions& o) {
       const double y = snap(rng.uniform(-o.size_y_m / 2, o.size_y_m / 2), 1);
       if (near_ends(x, y)) continue;
       bool close = false;
-      for (const Vec3& c : centres) close = close || std::hypot(c.x() - x, c.y() - y) < o.min_pillar_distance_m;
+      for (const Vec3& c : centres)
+        close = close || std::hypot(c.x() - x, c.y() - y) < o.min_pillar_distance_m;
       if (close) continue;
       centres.emplace_back(x, y, 0.0);
       const double w = rng.uniform(o.width_min_m, o.width_max_m);
@@ -216,8 +246,8 @@ VoxelGrid generate_forest(const ForestOptions& o) {
 
 // Draw order (perlin): 255 draws of the Fisher-Yates shuffle of the permutation table; nothing else.
 VoxelGrid generate_perlin(const PerlinOptions& o) {
-  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
-                                      o.resolution_m);
+  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0),
+                                      Vec3(o.size_x_m, o.size_y_m, o.size_z_m), o.resolution_m);
   if (!(o.fill >= 0.0 && o.fill <= 1.0)) throw UsageError("perlin.fill", "must be in [0, 1]");
   if (o.fractal < 1) throw UsageError("perlin.fractal", "must be at least 1");
   Rng rng(o.seed);
@@ -261,11 +291,14 @@ VoxelGrid generate_perlin(const PerlinOptions& o) {
 VoxelGrid generate_maze(const MazeOptions& o) {
   const Index3 cells(o.cells_x, o.cells_y, o.cells_z);
   if (cells.minCoeff() < 1) throw UsageError("maze.cells_x", "cell counts must be at least 1");
-  if (!(o.corridor_m > 0) || !(o.wall_m > 0)) throw UsageError("maze.corridor", "corridor and wall must be positive");
+  if (!(o.corridor_m > 0) || !(o.wall_m > 0))
+    throw UsageError("maze.corridor", "corridor and wall must be positive");
   const double period = o.corridor_m + o.wall_m;
   const Vec3 extent = cells.cast<double>() * period + Vec3::Constant(o.wall_m);
   const GridGeometry g = box_geometry(Vec3::Zero(), extent, o.resolution_m);
-  const auto cell_id = [&](const Index3& c) { return (static_cast<std::size_t>(c.z()) * cells.y() + c.y()) * cells.x() + c.x(); };
+  const auto cell_id = [&](const Index3& c) {
+    return (static_cast<std::size_t>(c.z()) * cells.y() + c.y()) * cells.x() + c.x();
+  };
   const std::size_t ncells = static_cast<std::size_t>(cells.x()) * cells.y() * cells.z();
   // open[axis][cell] : passage from cell to cell + e_axis
   std::array<std::vector<char>, 3> open;
@@ -274,8 +307,8 @@ VoxelGrid generate_maze(const MazeOptions& o) {
   Rng rng(o.seed);
   std::vector<Index3> stack{Index3::Zero()};
   visited[0] = 1;
-  const std::array<Index3, 6> dirs{Index3(1, 0, 0), Index3(-1, 0, 0), Index3(0, 1, 0),
-                                   Index3(0, -1, 0), Index3(0, 0, 1), Index3(0, 0, -1)};
+  const std::array<Index3, 6> dirs{Index3(1, 0, 0),  Index3(-1, 0, 0), Index3(0, 1, 0),
+                                   Index3(0, -1, 0), Index3(0, 0, 1),  Index3(0, 0, -1)};
   while (!stack.empty()) {
     const Index3 c = stack.back();
     std::array<int, 6> cand{};
@@ -334,9 +367,15 @@ VoxelGrid generate_maze(const MazeOptions& o) {
   return grid;
 }
 
-ParamList parameters_of(const ForestOptions& o) { return echo(o); }
-ParamList parameters_of(const PerlinOptions& o) { return echo(o); }
-ParamList parameters_of(const MazeOptions& o) { return echo(o); }
+ParamList parameters_of(const ForestOptions& o) {
+  return echo(o);
+}
+ParamList parameters_of(const PerlinOptions& o) {
+  return echo(o);
+}
+ParamList parameters_of(const MazeOptions& o) {
+  return echo(o);
+}
 
 bool is_generator_spec(const std::string& spec) {
   const std::string name = spec.substr(0, spec.find(':'));

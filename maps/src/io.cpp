@@ -14,12 +14,18 @@ namespace sarbench::maps {
 
 const char* to_string(WorldFormat f) {
   switch (f) {
-    case WorldFormat::kOctomapBinary: return "octomap-bt";
-    case WorldFormat::kOctomapFull: return "octomap-ot";
-    case WorldFormat::kPcd: return "pcd";
-    case WorldFormat::kPly: return "ply";
-    case WorldFormat::kMovingAi: return "movingai-3dmap";
-    case WorldFormat::kGenerated: return "generated";
+    case WorldFormat::kOctomapBinary:
+      return "octomap-bt";
+    case WorldFormat::kOctomapFull:
+      return "octomap-ot";
+    case WorldFormat::kPcd:
+      return "pcd";
+    case WorldFormat::kPly:
+      return "ply";
+    case WorldFormat::kMovingAi:
+      return "movingai-3dmap";
+    case WorldFormat::kGenerated:
+      return "generated";
   }
   return "?";
 }
@@ -73,8 +79,12 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
     out.report.format = WorldFormat::kGenerated;
     out.grid = generate_from_spec(world, &out.report.parameters);
   } else {
-    if (!exists) throw InputError(world, "no such file (a world is a .bt, .ot, .pcd, .ply or .3dmap file, or a generator spec such as forest:seed=1)");
-    if (std::filesystem::is_directory(world)) throw InputError(world, "is a directory, expected a world file");
+    if (!exists)
+      throw InputError(world,
+                       "no such file (a world is a .bt, .ot, .pcd, .ply or .3dmap file, or a generator spec "
+                       "such as forest:seed=1)");
+    if (std::filesystem::is_directory(world))
+      throw InputError(world, "is a directory, expected a world file");
     const auto format = format_from_path(world);
     if (!format)
       throw InputError(world, "unknown world format '" + std::filesystem::path(world).extension().string() +
@@ -82,16 +92,24 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
     out.report.format = *format;
     switch (*format) {
       case WorldFormat::kOctomapBinary:
-      case WorldFormat::kOctomapFull: out.grid = load_octomap(world, options, out.report); break;
+      case WorldFormat::kOctomapFull:
+        out.grid = load_octomap(world, options, out.report);
+        break;
       case WorldFormat::kPcd:
-      case WorldFormat::kPly: out.grid = load_point_cloud(world, options, out.report); break;
-      case WorldFormat::kMovingAi: out.grid = load_movingai(world, options, out.report); break;
-      case WorldFormat::kGenerated: break;
+      case WorldFormat::kPly:
+        out.grid = load_point_cloud(world, options, out.report);
+        break;
+      case WorldFormat::kMovingAi:
+        out.grid = load_movingai(world, options, out.report);
+        break;
+      case WorldFormat::kGenerated:
+        break;
     }
   }
   const VoxelCounts c = out.grid.counts();
   if (c.occupied > 0 && c.free == 0)
-    out.report.warnings.push_back("every known voxel is occupied: there is no free space to plan in (a broken map?)");
+    out.report.warnings.push_back(
+        "every known voxel is occupied: there is no free space to plan in (a broken map?)");
   out.report.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -101,10 +119,17 @@ void save_world(const VoxelGrid& grid, const std::string& path) {
   if (!format || *format == WorldFormat::kOctomapFull || *format == WorldFormat::kPly)
     throw InputError(path, "cannot write this format (writers: .bt, .pcd, .3dmap)");
   switch (*format) {
-    case WorldFormat::kOctomapBinary: internal::save_octomap_bt(grid, path); break;
-    case WorldFormat::kPcd: internal::save_pcd(grid, path); break;
-    case WorldFormat::kMovingAi: internal::save_movingai(grid, path); break;
-    default: break;
+    case WorldFormat::kOctomapBinary:
+      internal::save_octomap_bt(grid, path);
+      break;
+    case WorldFormat::kPcd:
+      internal::save_pcd(grid, path);
+      break;
+    case WorldFormat::kMovingAi:
+      internal::save_movingai(grid, path);
+      break;
+    default:
+      break;
   }
 }
 

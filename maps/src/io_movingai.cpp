@@ -50,7 +50,8 @@ VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, Loa
   if (!parse_int(p, end, w) || !parse_int(p, end, h) || !parse_int(p, end, d) || w <= 0 || h <= 0 || d <= 0)
     throw InputError(at_line(path, 1), "expected the header 'voxel W H D' with three positive sizes");
   if (skip_spaces(p, end)) throw InputError(at_line(path, 1), "unexpected text after 'voxel W H D'");
-  if (w > (1 << 20) || h > (1 << 20) || d > (1 << 20)) throw InputError(at_line(path, 1), "map size out of range");
+  if (w > (1 << 20) || h > (1 << 20) || d > (1 << 20))
+    throw InputError(at_line(path, 1), "map size out of range");
   GridGeometry g;
   g.resolution = 1.0;
   g.size = Index3(static_cast<int>(w), static_cast<int>(h), static_cast<int>(d));
@@ -69,8 +70,9 @@ VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, Loa
       throw InputError(at_line(path, line), "malformed voxel line: expected 'x y z' (three integers)");
     if (x < 0 || y < 0 || z < 0 || x >= w || y >= h || z >= d)
       throw InputError(at_line(path, line), "voxel " + std::to_string(x) + " " + std::to_string(y) + " " +
-                                                std::to_string(z) + " is outside the map (" + std::to_string(w) + " x " +
-                                                std::to_string(h) + " x " + std::to_string(d) + ")");
+                                                std::to_string(z) + " is outside the map (" +
+                                                std::to_string(w) + " x " + std::to_string(h) + " x " +
+                                                std::to_string(d) + ")");
     occ.set(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z), true);
   }
   return grid;

@@ -93,18 +93,21 @@ Header parse_header(const std::string& path, const std::string& bytes, bool bina
     if (key == "id") {
       ls >> h.id;
     } else if (key == "size") {
-      if (!(ls >> h.size) || h.size < 0) throw InputError(at_line(path, line_no), "bad 'size' line: expected a node count");
+      if (!(ls >> h.size) || h.size < 0)
+        throw InputError(at_line(path, line_no), "bad 'size' line: expected a node count");
     } else if (key == "res") {
       if (!(ls >> h.res) || !(h.res > 0.0) || !std::isfinite(h.res))
         throw InputError(at_line(path, line_no), "bad 'res' line: expected a positive resolution in metres");
     } else {
-      throw InputError(at_line(path, line_no), "unexpected header line '" + line + "' (expected id, size, res or data)");
+      throw InputError(at_line(path, line_no),
+                       "unexpected header line '" + line + "' (expected id, size, res or data)");
     }
   }
   if (!data) throw InputError(path, "truncated header: no 'data' line");
   if (h.id.empty()) h.id = "OcTree";  // legacy .bt headers have no id line
   if (h.id != "OcTree")
-    throw InputError(path, "tree type '" + h.id + "' is not supported: sarbench reads OcTree (occupancy) maps only");
+    throw InputError(
+        path, "tree type '" + h.id + "' is not supported: sarbench reads OcTree (occupancy) maps only");
   if (h.size < 0) throw InputError(path, "header has no 'size' line");
   if (h.res <= 0.0) throw InputError(path, "header has no 'res' line");
   h.data_offset = pos;
@@ -124,7 +127,8 @@ class TreeParser {
     for (int i = 0; i < 8; ++i) {
       const std::uint8_t c = i < 4 ? c1 : c2;
       const int b = (i % 4) * 2;
-      kind[i] = static_cast<std::uint8_t>(((c >> b) & 1U) | (((c >> (b + 1)) & 1U) << 1));  // bit0: free, bit1: occ
+      kind[i] =
+          static_cast<std::uint8_t>(((c >> b) & 1U) | (((c >> (b + 1)) & 1U) << 1));  // bit0: free, bit1: occ
     }
     const std::uint32_t half = std::uint32_t{1} << (kTreeDepth - depth - 1);
     for (int i = 0; i < 8; ++i) {
@@ -171,8 +175,10 @@ class TreeParser {
     return lo;
   }
   static Leaf make_leaf(const std::array<std::uint32_t, 3>& lo, int depth, bool occ) {
-    return Leaf{{static_cast<std::uint16_t>(lo[0]), static_cast<std::uint16_t>(lo[1]), static_cast<std::uint16_t>(lo[2])},
-                static_cast<std::uint8_t>(depth), occ};
+    return Leaf{{static_cast<std::uint16_t>(lo[0]), static_cast<std::uint16_t>(lo[1]),
+                 static_cast<std::uint16_t>(lo[2])},
+                static_cast<std::uint8_t>(depth),
+                occ};
   }
   void need(std::size_t n, const char* what) {
     if (static_cast<std::size_t>(end_ - p_) < n)
@@ -206,8 +212,8 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
     }
   }
   if (parser.nodes() != h.size)
-    throw InputError(path, "corrupted tree data: the header says " + std::to_string(h.size) + " nodes, the data holds " +
-                               std::to_string(parser.nodes()));
+    throw InputError(path, "corrupted tree data: the header says " + std::to_string(h.size) +
+                               " nodes, the data holds " + std::to_string(parser.nodes()));
   if (parser.remaining() > 0)
     report.warnings.push_back(std::to_string(parser.remaining()) + " bytes after the tree data were ignored");
   std::vector<Leaf>& leaves = parser.leaves();
@@ -277,8 +283,9 @@ void save_octomap_bt(const VoxelGrid& grid, const std::string& path) {
   for (int k = 0; k < 3; ++k) {
     const double q = g.origin[k] / g.resolution;
     if (std::abs(q - std::round(q)) > 1e-6)
-      throw InputError(path, "the grid origin is not a whole number of voxels from OctoMap's key origin; "
-                             "a .bt of this grid would shift it");
+      throw InputError(path,
+                       "the grid origin is not a whole number of voxels from OctoMap's key origin; "
+                       "a .bt of this grid would shift it");
   }
   octomap::OcTree tree(g.resolution);
   const float occ = tree.getClampingThresMaxLog(), fre = tree.getClampingThresMinLog();

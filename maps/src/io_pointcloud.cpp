@@ -45,8 +45,8 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
       if (tag == "sarbench" && what == "grid") {
         GridGeometry g;
         std::string k1, k2, k3;
-        if (ls >> k1 >> g.origin.x() >> g.origin.y() >> g.origin.z() >> k2 >> g.resolution >> k3 >> g.size.x() >>
-                g.size.y() >> g.size.z() &&
+        if (ls >> k1 >> g.origin.x() >> g.origin.y() >> g.origin.z() >> k2 >> g.resolution >> k3 >>
+                g.size.x() >> g.size.y() >> g.size.z() &&
             k1 == "origin" && k2 == "resolution" && k3 == "size" && g.resolution > 0 && g.size.minCoeff() > 0)
           h.sarbench_grid = g;
       }
@@ -69,11 +69,14 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
     } else if (key == "COUNT") {
       ints(h.counts);
     } else if (key == "WIDTH") {
-      if (!(ls >> h.width) || h.width < 0) throw InputError(at_line(path, line_no), "bad WIDTH: expected a count");
+      if (!(ls >> h.width) || h.width < 0)
+        throw InputError(at_line(path, line_no), "bad WIDTH: expected a count");
     } else if (key == "HEIGHT") {
-      if (!(ls >> h.height) || h.height < 0) throw InputError(at_line(path, line_no), "bad HEIGHT: expected a count");
+      if (!(ls >> h.height) || h.height < 0)
+        throw InputError(at_line(path, line_no), "bad HEIGHT: expected a count");
     } else if (key == "POINTS") {
-      if (!(ls >> h.points) || h.points < 0) throw InputError(at_line(path, line_no), "bad POINTS: expected a count");
+      if (!(ls >> h.points) || h.points < 0)
+        throw InputError(at_line(path, line_no), "bad POINTS: expected a count");
     } else if (key == "DATA") {
       ls >> h.data;
       h.data_offset = static_cast<std::size_t>(in.tellg());
@@ -84,25 +87,29 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
   }
   if (h.data.empty()) throw InputError(path, "broken PCD header: no DATA line");
   if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
-    throw InputError(path, "broken PCD header: DATA must be ascii, binary or binary_compressed, not '" + h.data + "'");
+    throw InputError(
+        path, "broken PCD header: DATA must be ascii, binary or binary_compressed, not '" + h.data + "'");
   auto has = [&](const char* f) { return std::find(h.fields.begin(), h.fields.end(), f) != h.fields.end(); };
-  if (!has("x") || !has("y") || !has("z")) throw InputError(path, "broken PCD header: FIELDS must include x, y and z");
+  if (!has("x") || !has("y") || !has("z"))
+    throw InputError(path, "broken PCD header: FIELDS must include x, y and z");
   if (h.sizes.size() != h.fields.size())
     throw InputError(path, "broken PCD header: SIZE has " + std::to_string(h.sizes.size()) + " entries for " +
                                std::to_string(h.fields.size()) + " FIELDS");
   if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
-  if (h.counts.size() != h.fields.size()) throw InputError(path, "broken PCD header: COUNT does not match FIELDS");
+  if (h.counts.size() != h.fields.size())
+    throw InputError(path, "broken PCD header: COUNT does not match FIELDS");
   if (h.width < 0) throw InputError(path, "broken PCD header: no WIDTH");
   if (h.points < 0) h.points = h.width * h.height;
   if (h.points != h.width * h.height)
-    throw InputError(path, "broken PCD header: POINTS " + std::to_string(h.points) + " differs from WIDTH x HEIGHT = " +
-                               std::to_string(h.width * h.height));
+    throw InputError(path, "broken PCD header: POINTS " + std::to_string(h.points) +
+                               " differs from WIDTH x HEIGHT = " + std::to_string(h.width * h.height));
   return h;
 }
 
 void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader& h) {
   long long point_bytes = 0;
-  for (std::size_t i = 0; i < h.sizes.size(); ++i) point_bytes += static_cast<long long>(h.sizes[i]) * h.counts[i];
+  for (std::size_t i = 0; i < h.sizes.size(); ++i)
+    point_bytes += static_cast<long long>(h.sizes[i]) * h.counts[i];
   in.seekg(0, std::ios::end);
   const long long file_size = in.tellg();
   const long long rest = file_size - static_cast<long long>(h.data_offset);
@@ -118,19 +125,21 @@ void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader&
                                  std::to_string(lines) + " points");
   } else if (h.data == "binary") {
     if (rest != h.points * point_bytes)
-      throw InputError(path, "POINTS says " + std::to_string(h.points) + " (" + std::to_string(h.points * point_bytes) +
-                                 " bytes) but the binary data has " + std::to_string(rest) + " bytes");
+      throw InputError(path, "POINTS says " + std::to_string(h.points) + " (" +
+                                 std::to_string(h.points * point_bytes) + " bytes) but the binary data has " +
+                                 std::to_string(rest) + " bytes");
   } else {
     std::uint32_t sizes[2] = {0, 0};
     in.seekg(static_cast<std::streamoff>(h.data_offset));
     if (rest < 8 || !in.read(reinterpret_cast<char*>(sizes), 8))
       throw InputError(path, "truncated binary_compressed data: no size words");
     if (static_cast<long long>(sizes[1]) != h.points * point_bytes)
-      throw InputError(path, "POINTS says " + std::to_string(h.points) + " but the compressed data decompresses to " +
-                                 std::to_string(sizes[1]) + " bytes, not " + std::to_string(h.points * point_bytes));
+      throw InputError(path, "POINTS says " + std::to_string(h.points) +
+                                 " but the compressed data decompresses to " + std::to_string(sizes[1]) +
+                                 " bytes, not " + std::to_string(h.points * point_bytes));
     if (static_cast<long long>(sizes[0]) > rest - 8)
-      throw InputError(path, "truncated binary_compressed data: " + std::to_string(sizes[0]) + " bytes announced, " +
-                                 std::to_string(rest - 8) + " present");
+      throw InputError(path, "truncated binary_compressed data: " + std::to_string(sizes[0]) +
+                                 " bytes announced, " + std::to_string(rest - 8) + " present");
   }
 }
 
@@ -153,7 +162,8 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
   open3d::io::ReadPointCloudOption opt;
   opt.remove_nan_points = false;
   opt.remove_infinite_points = false;
-  if (!open3d::io::ReadPointCloud(path, cloud, opt)) throw InputError(path, "Open3D could not read this point cloud");
+  if (!open3d::io::ReadPointCloud(path, cloud, opt))
+    throw InputError(path, "Open3D could not read this point cloud");
   report.points_read = static_cast<std::int64_t>(cloud.points_.size());
   if (expected_points >= 0 && report.points_read != expected_points)
     throw InputError(path, "POINTS says " + std::to_string(expected_points) + " but " +
@@ -167,8 +177,10 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
       ++report.points_dropped_nonfinite;
   }
   if (report.points_dropped_nonfinite > 0)
-    report.warnings.push_back(std::to_string(report.points_dropped_nonfinite) + " NaN or infinite points dropped");
-  if (pts.empty() && !recorded) throw InputError(path, "the cloud has no finite points: its bounds are undefined");
+    report.warnings.push_back(std::to_string(report.points_dropped_nonfinite) +
+                              " NaN or infinite points dropped");
+  if (pts.empty() && !recorded)
+    throw InputError(path, "the cloud has no finite points: its bounds are undefined");
 
   GridGeometry g;
   if (recorded && (!options.resolution_m || std::abs(*options.resolution_m - recorded->resolution) < 1e-12)) {
@@ -198,7 +210,8 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
     else
       ++outside;
   }
-  if (outside > 0) report.warnings.push_back(std::to_string(outside) + " points outside the recorded grid were ignored");
+  if (outside > 0)
+    report.warnings.push_back(std::to_string(outside) + " points outside the recorded grid were ignored");
   return grid;
 }
 
@@ -220,11 +233,13 @@ void save_pcd(const VoxelGrid& grid, const std::string& path) {
   write_file_atomic(path, [&](std::ostream& os) {
     os.precision(17);
     os << "# .PCD v0.7 - Point Cloud Data file format (occupied voxel centres, written by sarbench)\n"
-       << "# sarbench grid origin " << g.origin.x() << ' ' << g.origin.y() << ' ' << g.origin.z() << " resolution "
-       << g.resolution << " size " << g.size.x() << ' ' << g.size.y() << ' ' << g.size.z() << "\n"
+       << "# sarbench grid origin " << g.origin.x() << ' ' << g.origin.y() << ' ' << g.origin.z()
+       << " resolution " << g.resolution << " size " << g.size.x() << ' ' << g.size.y() << ' ' << g.size.z()
+       << "\n"
        << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << n << "\nHEIGHT 1\n"
        << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
-    os.write(reinterpret_cast<const char*>(xyz.data()), static_cast<std::streamsize>(xyz.size() * sizeof(float)));
+    os.write(reinterpret_cast<const char*>(xyz.data()),
+             static_cast<std::streamsize>(xyz.size() * sizeof(float)));
   });
 }
 

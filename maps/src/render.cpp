@@ -55,8 +55,8 @@ std::vector<unsigned char> render_png(const VoxelGrid& grid, const RenderOptions
     what << "slice z = " << *options.z_m << " m";
   else
     what << "top-down max projection";
-  cv::putText(img, label.str(), cv::Point(x0 + bar_px + 8, y0), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::putText(img, label.str(), cv::Point(x0 + bar_px + 8, y0), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, what.str(), cv::Point(std::max(x0, w * scale - 260), y0), cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   std::vector<unsigned char> png;

@@ -4,9 +4,12 @@ namespace sarbench::maps {
 
 const char* to_string(VoxelState s) {
   switch (s) {
-    case VoxelState::kFree: return "free";
-    case VoxelState::kOccupied: return "occupied";
-    case VoxelState::kUnknown: return "unknown";
+    case VoxelState::kFree:
+      return "free";
+    case VoxelState::kOccupied:
+      return "occupied";
+    case VoxelState::kUnknown:
+      return "unknown";
   }
   return "?";
 }

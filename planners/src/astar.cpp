@@ -9,14 +9,16 @@ namespace {
 
 // The A* loop, on either open-list type.
 template <class Side>
-void search(Side& side, const Index3& g, const Termination& termination, const maps::GridGeometry& geo, PlanResult& r) {
+void search(Side& side, const Index3& g, const Termination& termination, const maps::GridGeometry& geo,
+            PlanResult& r) {
   std::uint32_t slot;
   for (;;) {
     const std::int64_t n = side.expansions();
     if (detail::should_stop(termination, n, r)) break;
     if (!side.pop(slot)) {
       r.status = PlanStatus::kNoPath;
-      r.message = "the start's free component does not contain the goal (" + std::to_string(n) + " expansions)";
+      r.message =
+          "the start's free component does not contain the goal (" + std::to_string(n) + " expansions)";
       break;
     }
     const detail::Node cur = side.node(slot);
@@ -41,10 +43,12 @@ struct AStarPlanner::Impl {
   detail::MoveTable moves;
 };
 
-AStarPlanner::AStarPlanner(bool use_heuristic) : use_heuristic_(use_heuristic), impl_(std::make_unique<Impl>()) {
+AStarPlanner::AStarPlanner(bool use_heuristic)
+    : use_heuristic_(use_heuristic), impl_(std::make_unique<Impl>()) {
   spec_.name = use_heuristic ? "astar" : "dijkstra";
-  spec_.description = use_heuristic ? "A* with the consistent 3-D octile heuristic (weighted A* with weight > 1)"
-                                    : "Dijkstra's algorithm (the A* engine without a heuristic)";
+  spec_.description = use_heuristic
+                          ? "A* with the consistent 3-D octile heuristic (weighted A* with weight > 1)"
+                          : "Dijkstra's algorithm (the A* engine without a heuristic)";
   spec_.optimal = true;
   detail::declare_grid_params(params_, options_, use_heuristic);
 }
@@ -56,7 +60,8 @@ PlanResult AStarPlanner::solve(const PlanningProblem& problem, const Termination
   PlanResult r;
   Index3 s, g;
   if (detail::prepare(problem, options_, r, s, g)) {
-    const detail::SearchConfig cfg = detail::make_config(options_, *problem.map, use_heuristic_, impl_->moves);
+    const detail::SearchConfig cfg =
+        detail::make_config(options_, *problem.map, use_heuristic_, impl_->moves);
     if (cfg.reopen_closed) {
       impl_->weighted.start(cfg, s, g);
       search(impl_->weighted, g, termination, problem.map->geometry(), r);

@@ -36,18 +36,21 @@ struct BidirectionalAStarPlanner::Impl {
 
 BidirectionalAStarPlanner::BidirectionalAStarPlanner() : impl_(std::make_unique<Impl>()) {
   spec_.name = "bidir_astar";
-  spec_.description = "bidirectional A* (the seed paper's front end), optimal stopping rule for consistent heuristics";
+  spec_.description =
+      "bidirectional A* (the seed paper's front end), optimal stopping rule for consistent heuristics";
   spec_.optimal = true;
   spec_.bidirectional = true;
   detail::declare_grid_params(params_, options_.grid, false);
-  params_.declare_choice("alternation", &options_.alternation,
-                         "which side expands next: strictly alternate, the side with the smaller open list, or the "
-                         "side with the lower best f",
-                         {"alternate", "smaller_open", "lower_f"});
-  params_.declare_choice("stop", &options_.stop,
-                         "optimal: stop when mu <= max(min f_F, min f_B); first_meet: stop at the first meeting "
-                         "(not optimal)",
-                         {"optimal", "first_meet"});
+  params_.declare_choice(
+      "alternation", &options_.alternation,
+      "which side expands next: strictly alternate, the side with the smaller open list, or the "
+      "side with the lower best f",
+      {"alternate", "smaller_open", "lower_f"});
+  params_.declare_choice(
+      "stop", &options_.stop,
+      "optimal: stop when mu <= max(min f_F, min f_B); first_meet: stop at the first meeting "
+      "(not optimal)",
+      {"optimal", "first_meet"});
 }
 
 BidirectionalAStarPlanner::~BidirectionalAStarPlanner() = default;
@@ -94,9 +97,15 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
     peak_open = std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(F.open_size() + B.open_size()));
     bool fwd;
     switch (policy) {
-      case 0: fwd = forward_turn; break;
-      case 1: fwd = F.open_size() <= B.open_size(); break;
-      default: fwd = ff <= fb; break;
+      case 0:
+        fwd = forward_turn;
+        break;
+      case 1:
+        fwd = F.open_size() <= B.open_size();
+        break;
+      default:
+        fwd = ff <= fb;
+        break;
     }
     forward_turn = !forward_turn;
     if (fwd)

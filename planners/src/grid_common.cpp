@@ -7,14 +7,17 @@ void declare_grid_params(ParamSet& params, GridSearchOptions& o, bool with_weigh
   params.declare_bool("corner_cutting", &o.corner_cutting,
                       "allow diagonal moves past blocked voxels of the spanned box (off: the MovingAI rule)");
   if (with_weight)
-    params.declare_double("weight", &o.weight, "heuristic weight; > 1 is weighted A* (faster, not optimal)", 1.0, 100.0);
+    params.declare_double("weight", &o.weight, "heuristic weight; > 1 is weighted A* (faster, not optimal)",
+                          1.0, 100.0);
   params.declare_choice("tie_break", &o.tie_break, "among equal f, expand the larger or the smaller g first",
                         {"high_g", "low_g"});
-  params.declare_double("snap_radius", &o.snap_radius_m,
-                        "move a blocked start/goal to the nearest free voxel within this many metres (0: off)", 0.0, 100.0);
+  params.declare_double(
+      "snap_radius", &o.snap_radius_m,
+      "move a blocked start/goal to the nearest free voxel within this many metres (0: off)", 0.0, 100.0);
 }
 
-SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic, MoveTable& moves) {
+SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic,
+                         MoveTable& moves) {
   SearchConfig c;
   c.map = &map;
   c.moves = &moves.get(o.connectivity, o.corner_cutting, map.geometry().resolution);
@@ -26,7 +29,8 @@ SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bo
   return c;
 }
 
-bool prepare(const PlanningProblem& problem, const GridSearchOptions& o, PlanResult& result, Index3& s, Index3& g) {
+bool prepare(const PlanningProblem& problem, const GridSearchOptions& o, PlanResult& result, Index3& s,
+             Index3& g) {
   if (o.connectivity != 6 && o.connectivity != 18 && o.connectivity != 26) {
     result.status = PlanStatus::kError;
     result.message = "connectivity must be 6, 18 or 26";
@@ -52,8 +56,9 @@ void set_path(PlanResult& r, const std::vector<Index3>& voxels, double cost, con
 
 void set_stopped(PlanResult& r, StopReason why, std::int64_t expansions) {
   r.status = why == StopReason::kDeadline ? PlanStatus::kTimeout : PlanStatus::kBudgetExhausted;
-  r.message = (why == StopReason::kDeadline ? "deadline reached after " : "expansion budget exhausted after ") +
-              std::to_string(expansions) + " expansions";
+  r.message =
+      (why == StopReason::kDeadline ? "deadline reached after " : "expansion budget exhausted after ") +
+      std::to_string(expansions) + " expansions";
 }
 
 }  // namespace sarbench::planners::detail

@@ -9,15 +9,16 @@
 
 namespace sarbench::planners::detail {
 
-
 void declare_grid_params(ParamSet& params, GridSearchOptions& o, bool with_weight);
 
 /// Engine configuration for the options on this map; the moves come from `moves` (rebuilt only when the
 /// options or the resolution change).
-SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic, MoveTable& moves);
+SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bool heuristic,
+                         MoveTable& moves);
 
 /// Validates endpoints (snap radius: the options' when set, else the problem's); false if invalid.
-bool prepare(const PlanningProblem& problem, const GridSearchOptions& o, PlanResult& result, Index3& s, Index3& g);
+bool prepare(const PlanningProblem& problem, const GridSearchOptions& o, PlanResult& result, Index3& s,
+             Index3& g);
 
 /// Fills waypoints, voxels, cost and length from a voxel path.
 void set_path(PlanResult& r, const std::vector<Index3>& voxels, double cost, const GridGeometry& g);

@@ -8,14 +8,22 @@ namespace sarbench::planners {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kStartInvalid: return "start_invalid";
-    case PlanStatus::kGoalInvalid: return "goal_invalid";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kBudgetExhausted: return "budget_exhausted";
-    case PlanStatus::kApproximate: return "approximate";
-    case PlanStatus::kError: return "error";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kStartInvalid:
+      return "start_invalid";
+    case PlanStatus::kGoalInvalid:
+      return "goal_invalid";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kBudgetExhausted:
+      return "budget_exhausted";
+    case PlanStatus::kApproximate:
+      return "approximate";
+    case PlanStatus::kError:
+      return "error";
   }
   return "?";
 }
@@ -39,8 +47,8 @@ std::optional<Index3> nearest_free_voxel(const maps::CollisionMap& map, const Ve
     maps::for_each_in_shell(c, k, [&](const Index3& q, int, int, int) {
       if (map.blocked(q)) return;
       const double d = (g.center(q) - p).norm();
-      const bool tie_first = d == best_d && best &&
-                             std::tie(q.z(), q.y(), q.x()) < std::tie(best->z(), best->y(), best->x());
+      const bool tie_first =
+          d == best_d && best && std::tie(q.z(), q.y(), q.x()) < std::tie(best->z(), best->y(), best->x());
       if (d < best_d || tie_first) {
         best_d = d;
         best = q;
@@ -64,7 +72,8 @@ bool resolve_one(const maps::CollisionMap& map, const Vec3& p, double snap, cons
   const maps::GridGeometry& g = map.geometry();
   const Index3 i = g.index_of(p);
   if (!g.in_bounds(i) && snap <= 0.0) {
-    message = std::string(what) + " " + fmt(p) + " is outside the map bounds " + fmt(g.origin) + " - " + fmt(g.max_corner());
+    message = std::string(what) + " " + fmt(p) + " is outside the map bounds " + fmt(g.origin) + " - " +
+              fmt(g.max_corner());
     return false;
   }
   if (!map.blocked(i)) {
@@ -77,12 +86,14 @@ bool resolve_one(const maps::CollisionMap& map, const Vec3& p, double snap, cons
       snapped = true;
       return true;
     }
-    message = std::string(what) + " " + fmt(p) + " is blocked and no free voxel lies within the snap radius of " +
-              std::to_string(snap) + " m";
+    message = std::string(what) + " " + fmt(p) +
+              " is blocked and no free voxel lies within the snap radius of " + std::to_string(snap) + " m";
     return false;
   }
   message = std::string(what) + " " + fmt(p) + " is in an obstacle" +
-            (map.inflation_voxels() > 0 ? " (after inflation by " + std::to_string(map.effective_inflation_m()) + " m)" : "") +
+            (map.inflation_voxels() > 0
+                 ? " (after inflation by " + std::to_string(map.effective_inflation_m()) + " m)"
+                 : "") +
             "; set a snap radius to move it to the nearest free voxel";
   return false;
 }
@@ -95,8 +106,8 @@ bool resolve_endpoints(const PlanningProblem& problem, PlanResult& result) {
     result.status = PlanStatus::kStartInvalid;
     return false;
   }
-  if (!resolve_one(*problem.map, problem.goal, problem.snap_radius_m, "goal", result.goal_used, result.goal_snapped,
-                   result.message)) {
+  if (!resolve_one(*problem.map, problem.goal, problem.snap_radius_m, "goal", result.goal_used,
+                   result.goal_snapped, result.message)) {
     result.status = PlanStatus::kGoalInvalid;
     return false;
   }

@@ -128,8 +128,12 @@ TEST(CocoEval, ResultDoesNotDependOnTheThreadCount) {
     for (std::int64_t c = 1; c <= 8; ++c) {
       const double x = static_cast<double>((i * 7 + c * 13) % 50);
       gt.annotations.push_back({i * 10 + c, i, c, {x, x, 20, 20}, 400, false});
-      dets.push_back({static_cast<std::int64_t>(dets.size()) + 1, i, c, {x + static_cast<double>(c % 5), x, 20, 20},
-                      0.1 * static_cast<double>((i + c) % 10), 400});
+      dets.push_back({static_cast<std::int64_t>(dets.size()) + 1,
+                      i,
+                      c,
+                      {x + static_cast<double>(c % 5), x, 20, 20},
+                      0.1 * static_cast<double>((i + c) % 10),
+                      400});
     }
   }
   const CocoEvalResult many = evaluate_coco(gt, dets, CocoEvalOptions{});

@@ -120,7 +120,8 @@ TEST(WorldIo, CoarserResolutionFromOctree) {
     for (int y = 0; y < 20; ++y)
       for (int x = 0; x < 30; ++x) {
         bool any = false;
-        for (int k = 0; k < 8; ++k) any = any || g.occupied(Index3(2 * x + (k & 1), 2 * y + ((k >> 1) & 1), 2 * z + (k >> 2)));
+        for (int k = 0; k < 8; ++k)
+          any = any || g.occupied(Index3(2 * x + (k & 1), 2 * y + ((k >> 1) & 1), 2 * z + (k >> 2)));
         ASSERT_EQ(c.occupied(Index3(x, y, z)), any);
       }
 }
@@ -182,7 +183,8 @@ TEST(WorldIoErrors, PcdBrokenHeaderAndCountMismatch) {
   expect_input_error([&] { load_world(tmp.file("nofields.pcd")); }, "nofields.pcd", "FIELDS");
   write_text(tmp.file("nodata.pcd"), "VERSION 0.7\nFIELDS x y z\n");
   expect_input_error([&] { load_world(tmp.file("nodata.pcd")); }, "nodata.pcd", "no DATA");
-  write_text(tmp.file("wh.pcd"), "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n");
+  write_text(tmp.file("wh.pcd"),
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n");
   expect_input_error([&] { load_world(tmp.file("wh.pcd")); }, "wh.pcd", "WIDTH x HEIGHT");
   // Binary data shorter than announced.
   save_world(small_world(), tmp.file("b.pcd"));

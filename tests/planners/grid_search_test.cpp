@@ -73,8 +73,8 @@ double brute_dijkstra(const maps::CollisionMap& m, const Index3& s, const Index3
   return std::numeric_limits<double>::infinity();
 }
 
-void expect_valid_path(const maps::CollisionMap& m, const PlanResult& r, const Index3& s, const Index3& t, int conn,
-                       bool cc) {
+void expect_valid_path(const maps::CollisionMap& m, const PlanResult& r, const Index3& s, const Index3& t,
+                       int conn, bool cc) {
   ASSERT_FALSE(r.voxels.empty());
   EXPECT_EQ(r.voxels.front(), s);
   EXPECT_EQ(r.voxels.back(), t);
@@ -90,8 +90,11 @@ void expect_valid_path(const maps::CollisionMap& m, const PlanResult& r, const I
 std::vector<std::unique_ptr<Planner>> optimal_planners(int conn, bool cc) {
   std::vector<std::unique_ptr<Planner>> out;
   const std::vector<std::pair<std::string, std::string>> configs = {
-      {"astar", ""},         {"dijkstra", ""},         {"astar", "astar.tie_break=low_g"},
-      {"bidir_astar", ""},   {"bidir_astar", "bidir_astar.alternation=smaller_open"},
+      {"astar", ""},
+      {"dijkstra", ""},
+      {"astar", "astar.tie_break=low_g"},
+      {"bidir_astar", ""},
+      {"bidir_astar", "bidir_astar.alternation=smaller_open"},
       {"bidir_astar", "bidir_astar.alternation=lower_f"}};
   for (const auto& [name, setting] : configs) {
     auto p = default_registry().create(name);
@@ -110,7 +113,8 @@ TEST_P(RandomWorlds, AllOptimalPlannersMatchBruteForceDijkstra) {
   auto planners = optimal_planners(conn, cc);
   int solved = 0, unsolvable = 0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
-    const maps::VoxelGrid grid = random_world(seed, Index3(9 + seed % 5, 8, 5 + seed % 3), 0.05 + 0.07 * (seed % 10));
+    const maps::VoxelGrid grid =
+        random_world(seed, Index3(9 + seed % 5, 8, 5 + seed % 3), 0.05 + 0.07 * (seed % 10));
     const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
     Rng rng(seed * 77);
     for (int q = 0; q < 4; ++q) {
@@ -126,7 +130,8 @@ TEST_P(RandomWorlds, AllOptimalPlannersMatchBruteForceDijkstra) {
       prob.start = g.center(s);
       prob.goal = g.center(t);
       for (auto& p : planners) {
-        SCOPED_TRACE(p->spec().name + " " + p->params().values()["tie_break"] + " seed " + std::to_string(seed));
+        SCOPED_TRACE(p->spec().name + " " + p->params().values()["tie_break"] + " seed " +
+                     std::to_string(seed));
         const PlanResult r = p->solve(prob, Termination());
         if (std::isinf(ref)) {
           EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
@@ -222,7 +227,7 @@ TEST(GridSearch, NearestFreeVoxelMatchesAFullScan) {
     Rng rng(5);
     for (int trial = 0; trial < 400; ++trial) {
       Vec3 p = g.origin + Vec3(rng.uniform() * 14, rng.uniform() * 13, rng.uniform() * 12) * g.resolution;
-      if (trial % 3 == 1) p = g.center(g.index_of(p));                                // a voxel centre
+      if (trial % 3 == 1) p = g.center(g.index_of(p));                                   // a voxel centre
       if (trial % 3 == 2) p = g.center(g.index_of(p)) + Vec3(0.5, 0, 0) * g.resolution;  // a face
       const double radius = (0.5 + rng.uniform() * 3) * g.resolution;
       const Index3 c = g.index_of(p);
@@ -279,7 +284,8 @@ TEST(MovingAi, SampledScenariosHaveTheOptimalCost) {
         const PlanResult r = p->solve(prob, Termination());
         ASSERT_TRUE(r.solved()) << name << " query " << i << ": " << r.message;
         // Relative error below 1e-9, or within the 8-decimal rounding of the printed reference.
-        EXPECT_TRUE(eval::matches_reference(r.cost, *queries[i].reference_cost, queries[i].reference_rounding, 1e-9))
+        EXPECT_TRUE(
+            eval::matches_reference(r.cost, *queries[i].reference_cost, queries[i].reference_rounding, 1e-9))
             << name << " query " << i << " cost " << r.cost << " reference " << *queries[i].reference_cost;
       }
     }

@@ -13,7 +13,8 @@ namespace {
 TEST(Obvp, RootsSolveTheQuartic) {
   Rng rng(3);
   for (int i = 0; i < 1000; ++i) {
-    const double rho = rng.uniform(0.1, 20), c3 = -rng.uniform(0, 50), c2 = rng.uniform(-100, 100), c1 = -rng.uniform(0.01, 500);
+    const double rho = rng.uniform(0.1, 20), c3 = -rng.uniform(0, 50), c2 = rng.uniform(-100, 100),
+                 c1 = -rng.uniform(0.01, 500);
     const auto roots = obvp_time_roots(rho, c3, c2, c1);
     ASSERT_FALSE(roots.empty());  // f(0) = c1 < 0 and f -> +inf: a positive root exists
     for (const double t : roots) {
@@ -29,7 +30,8 @@ TEST(Obvp, CostIsTheMinimumOverTime) {
   const double c = obvp_cost(p0, v0, p1, v1, 10.0, 3.0, &t_opt);
   auto J = [&](double T) {
     const Vec3 dp = p1 - p0;
-    return 12 * dp.dot(dp) / (T * T * T) - 12 * (v0 + v1).dot(dp) / (T * T) + 4 * (v0.dot(v0) + v0.dot(v1) + v1.dot(v1)) / T + 10 * T;
+    return 12 * dp.dot(dp) / (T * T * T) - 12 * (v0 + v1).dot(dp) / (T * T) +
+           4 * (v0.dot(v0) + v0.dot(v1) + v1.dot(v1)) / T + 10 * T;
   };
   EXPECT_NEAR(c, J(t_opt), 1e-9);
   for (double T = 5.0 / 1.5; T < 20; T += 0.01) EXPECT_LE(c, J(T) + 1e-9);

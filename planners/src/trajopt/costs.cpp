@@ -94,8 +94,8 @@ double feasibility_penalty(double c, double limit, double lambda, double* d) {
   return 3 * x0 * x * x - 3 * x0 * x0 * x + x0 * x0 * x0;
 }
 
-double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimits& lim, FeasibilityModel model,
-                        ControlPoints* grad) {
+double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimits& lim,
+                        FeasibilityModel model, ControlPoints* grad) {
   zero_like(q, grad);
   const int n = static_cast<int>(q.rows());
   double f = 0;
@@ -147,7 +147,8 @@ double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimi
     }
   for (int i = 0; i + 3 < n; ++i)
     for (int k = 0; k < 3; ++k) {
-      f += feasibility_penalty((q(i + 3, k) - 3 * q(i + 2, k) + 3 * q(i + 1, k) - q(i, k)) * s3, lim.max_jerk, lim.lambda, &d);
+      f += feasibility_penalty((q(i + 3, k) - 3 * q(i + 2, k) + 3 * q(i + 1, k) - q(i, k)) * s3, lim.max_jerk,
+                               lim.lambda, &d);
       if (grad && d != 0) {
         (*grad)(i + 3, k) += d * s3;
         (*grad)(i + 2, k) -= 3 * d * s3;
@@ -158,8 +159,8 @@ double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimi
   return f;
 }
 
-double fitness_cost(const ControlPoints& q, const std::vector<Vec3>& ref, const std::vector<Vec3>& tan, double a2,
-                    double b2, ControlPoints* grad) {
+double fitness_cost(const ControlPoints& q, const std::vector<Vec3>& ref, const std::vector<Vec3>& tan,
+                    double a2, double b2, ControlPoints* grad) {
   zero_like(q, grad);
   double f = 0;
   const int n = std::min<int>(static_cast<int>(q.rows()) - 2, static_cast<int>(ref.size()));

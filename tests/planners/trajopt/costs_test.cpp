@@ -32,7 +32,8 @@ void check_gradient(const CostFn& f, const ControlPoints& q, double tol) {
 
 ControlPoints random_points(Rng& rng, int n, double scale) {
   ControlPoints q(n, 3);
-  for (int i = 0; i < n; ++i) q.row(i) = scale * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).transpose();
+  for (int i = 0; i < n; ++i)
+    q.row(i) = scale * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).transpose();
   return q;
 }
 
@@ -41,7 +42,9 @@ TEST(Costs, SmoothnessGradients) {
   for (int trial = 0; trial < 20; ++trial) {
     const ControlPoints q = random_points(rng, 10, 2.0);
     for (const auto model : {SmoothnessModel::kPaper, SmoothnessModel::kReference})
-      check_gradient([&](const ControlPoints& x, ControlPoints* g) { return smoothness_cost(x, 0.3, model, g); }, q, 1e-6);
+      check_gradient(
+          [&](const ControlPoints& x, ControlPoints* g) { return smoothness_cost(x, 0.3, model, g); }, q,
+          1e-6);
   }
 }
 
@@ -57,7 +60,8 @@ TEST(Costs, CollisionGradientsOnAllThreePieces) {
       const double d = rng.uniform(-1.0, 1.0);
       pairs[i].push_back({q.row(i).transpose() - d * v, v});
     }
-    check_gradient([&](const ControlPoints& x, ControlPoints* g) { return collision_cost(x, pairs, sf, g); }, q, 1e-5);
+    check_gradient([&](const ControlPoints& x, ControlPoints* g) { return collision_cost(x, pairs, sf, g); },
+                   q, 1e-5);
   }
 }
 
@@ -65,7 +69,8 @@ TEST(Costs, PenaltiesAreContinuousAtTheirBoundaries) {
   double d0, d1;
   const double lim = 2.0;
   for (const double edge : {lim, 2 * lim}) {  // start of the cubic and of the quadratic piece
-    const double a = feasibility_penalty(edge - 1e-9, lim, 1.0, &d0), b = feasibility_penalty(edge + 1e-9, lim, 1.0, &d1);
+    const double a = feasibility_penalty(edge - 1e-9, lim, 1.0, &d0),
+                 b = feasibility_penalty(edge + 1e-9, lim, 1.0, &d1);
     EXPECT_NEAR(a, b, 1e-7);
     EXPECT_NEAR(d0, d1, 1e-6);
   }
@@ -85,8 +90,9 @@ TEST(Costs, FeasibilityGradientsAcrossTheLimits) {
   for (int trial = 0; trial < 30; ++trial) {
     const ControlPoints q = random_points(rng, 9, 0.2 + 0.1 * trial);  // from inside the limits to far beyond
     for (const auto model : {FeasibilityModel::kPaper, FeasibilityModel::kReference})
-      check_gradient([&](const ControlPoints& x, ControlPoints* g) { return feasibility_cost(x, 0.25, lim, model, g); }, q,
-                     1e-5);
+      check_gradient(
+          [&](const ControlPoints& x, ControlPoints* g) { return feasibility_cost(x, 0.25, lim, model, g); },
+          q, 1e-5);
   }
 }
 
@@ -99,8 +105,9 @@ TEST(Costs, FitnessGradients) {
       ref.emplace_back(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
       tan.push_back(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized());
     }
-    check_gradient([&](const ControlPoints& x, ControlPoints* g) { return fitness_cost(x, ref, tan, 25.0, 1.0, g); }, q,
-                   1e-6);
+    check_gradient(
+        [&](const ControlPoints& x, ControlPoints* g) { return fitness_cost(x, ref, tan, 25.0, 1.0, g); }, q,
+        1e-6);
   }
 }
 

@@ -18,6 +18,7 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 
 /// Same, for writers that need a file name (libraries that open files themselves). The temporary
 /// name keeps the extension of `path`.
-void write_file_atomic_via_path(const std::string& path, const std::function<void(const std::string&)>& writer);
+void write_file_atomic_via_path(const std::string& path,
+                                const std::function<void(const std::string&)>& writer);
 
 }  // namespace sarbench

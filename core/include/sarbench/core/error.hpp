@@ -11,7 +11,8 @@ namespace sarbench {
 /// The CLI maps it to exit code 3 and prints "sarbench: error: <where>: <what>".
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string where, const std::string& what) : std::runtime_error(what), where_(std::move(where)) {}
+  InputError(std::string where, const std::string& what)
+      : std::runtime_error(what), where_(std::move(where)) {}
   const std::string& where() const { return where_; }
 
  private:
@@ -21,7 +22,8 @@ class InputError : public std::runtime_error {
 /// A bad option or parameter value (exit code 2). `where()` names the option or parameter.
 class UsageError : public std::runtime_error {
  public:
-  UsageError(std::string where, const std::string& what) : std::runtime_error(what), where_(std::move(where)) {}
+  UsageError(std::string where, const std::string& what)
+      : std::runtime_error(what), where_(std::move(where)) {}
   const std::string& where() const { return where_; }
 
  private:

@@ -11,8 +11,8 @@ using Vec3 = Eigen::Vector3d;
 using Index3 = Eigen::Vector3i;
 
 struct GridGeometry {
-  Vec3 origin = Vec3::Zero();  ///< metric position of the min corner of voxel (0, 0, 0), metres
-  double resolution = 0.1;     ///< voxel edge length, metres
+  Vec3 origin = Vec3::Zero();    ///< metric position of the min corner of voxel (0, 0, 0), metres
+  double resolution = 0.1;       ///< voxel edge length, metres
   Index3 size = Index3::Zero();  ///< voxels along x, y, z
 
   std::int64_t num_voxels() const { return std::int64_t{size.x()} * size.y() * size.z(); }
@@ -37,7 +37,9 @@ struct GridGeometry {
     return i - (v < static_cast<double>(i));
   }
   /// Metric centre of voxel i.
-  Vec3 center(const Index3& i) const { return origin + (i.cast<double>() + Vec3::Constant(0.5)) * resolution; }
+  Vec3 center(const Index3& i) const {
+    return origin + (i.cast<double>() + Vec3::Constant(0.5)) * resolution;
+  }
 
   /// x-fastest linear index of an in-bounds voxel.
   std::int64_t linear(const Index3& i) const {

@@ -16,7 +16,7 @@ struct KinodynamicOptions {
   int init_durations = 20;      ///< first expansion: number of durations (reference: time_res_init = 1/20)
   double max_vel_mps = 3.0;
   double max_acc_mps2 = 2.0;
-  int acc_steps = 2;            ///< inputs per axis = 2 * acc_steps + 1 (reference: 5, i.e. u in {-a, -a/2, 0, a/2, a})
+  int acc_steps = 2;  ///< inputs per axis = 2 * acc_steps + 1 (reference: 5, i.e. u in {-a, -a/2, 0, a/2, a})
   double w_time = 10.0;         ///< rho: cost g += (|u|^2 + rho) * tau
   double lambda_heu = 5.0;      ///< heuristic weight (the reference's; makes the search greedy, not optimal)
   double tie_breaker = 1.0001;  ///< the reference multiplies the OBVP cost by 1 + tie_breaker (2.0001)
@@ -29,13 +29,13 @@ struct KinodynamicOptions {
   /// Also check the chords between samples spaced at most half a voxel apart with the exact voxel
   /// traversal, so no primitive clips an obstacle between samples. (sarbench addition, default on)
   bool dense_check = true;
-  int max_nodes = 100000;         ///< node pool (reference allocate_num)
+  int max_nodes = 100000;  ///< node pool (reference allocate_num)
   /// Enforce max_vel/max_acc on the one-shot segment; when the OBVP time T violates them, T x 1.25, 1.5,
   /// 2 and 3 are tried too. The reference computes the limits but does not enforce them and tries T
   /// only; false reproduces that. (sarbench default: true)
   bool enforce_shot_limits = true;
-  int shot_checks = 10;           ///< samples of the one-shot segment (reference: 10)
-  double sample_dt_s = 0.01;      ///< spacing of the returned trajectory samples
+  int shot_checks = 10;       ///< samples of the one-shot segment (reference: 10)
+  double sample_dt_s = 0.01;  ///< spacing of the returned trajectory samples
 };
 
 class KinodynamicAStarPlanner : public Planner {

@@ -29,7 +29,8 @@ class Termination {
   /// Adds a time limit counted from now (seconds <= 0 or infinite means none).
   Termination& set_time_limit(double seconds) {
     if (seconds > 0 && seconds < 1e12) {
-      deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+      deadline_ =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
       has_deadline_ = true;
       time_limit_s_ = seconds;
     }
@@ -48,7 +49,9 @@ class Termination {
     return StopReason::kNone;
   }
   bool has_deadline() const { return has_deadline_; }
-  double time_limit_seconds() const { return has_deadline_ ? time_limit_s_ : std::numeric_limits<double>::infinity(); }
+  double time_limit_seconds() const {
+    return has_deadline_ ? time_limit_s_ : std::numeric_limits<double>::infinity();
+  }
   std::int64_t budget() const { return budget_; }
   /// Seconds left before the deadline (infinity without one; may be negative).
   double seconds_left() const {

@@ -29,8 +29,8 @@ struct PvPair {
 
 /// The collision penalty of paper eq. 4-7 for every control point i and its pairs: d = (Q_i - p).v,
 /// c = s_f - d; 0 for c <= 0, c^3 for 0 < c <= s_f, 3 s_f c^2 - 3 s_f^2 c + s_f^3 beyond (C2).
-double collision_cost(const ControlPoints& q, const std::vector<std::vector<PvPair>>& pairs, double clearance_m,
-                      ControlPoints* grad);
+double collision_cost(const ControlPoints& q, const std::vector<std::vector<PvPair>>& pairs,
+                      double clearance_m, ControlPoints* grad);
 
 struct FeasibilityLimits {
   double max_vel = 2.0, max_acc = 3.0, max_jerk = 4.0;
@@ -39,13 +39,13 @@ struct FeasibilityLimits {
 /// The paper's piecewise penalty of one value: x = |c| - lambda*c_m; 0 for x <= 0, x^3 up to x0 = c_m, then
 /// 3 x0 x^2 - 3 x0^2 x + x0^3 (value, slope and curvature continuous). `d` receives df/dc.
 double feasibility_penalty(double c, double limit, double lambda, double* d);
-double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimits& limits, FeasibilityModel model,
-                        ControlPoints* grad);
+double feasibility_cost(const ControlPoints& q, double dt, const FeasibilityLimits& limits,
+                        FeasibilityModel model, ControlPoints* grad);
 
 /// Anisotropic fitness of the refinement (paper section IV-B): for each knot j of the new curve, x = its
 /// point (Q_j + 4 Q_{j+1} + Q_{j+2})/6 minus reference[j], t = tangent[j] (unit):
 /// (x.t)^2 / a2 + ||x cross t||^2 / b2, summed. a2 = 25 (axial, low weight), b2 = 1 (radial).
-double fitness_cost(const ControlPoints& q, const std::vector<Vec3>& reference, const std::vector<Vec3>& tangent,
-                    double a2, double b2, ControlPoints* grad);
+double fitness_cost(const ControlPoints& q, const std::vector<Vec3>& reference,
+                    const std::vector<Vec3>& tangent, double a2, double b2, ControlPoints* grad);
 
 }  // namespace sarbench::planners::trajopt
