@@ -44,6 +44,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_subdirectory(core)
 add_subdirectory(maps)
+add_subdirectory(maps_io)
 add_subdirectory(planners)
 add_subdirectory(datasets)
 add_subdirectory(eval)

@@ -17,7 +17,7 @@
 #include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/generators.hpp"
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 #include "sarbench/planners/registry.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 
 #include "sarbench/eval/suite.hpp"
 #include "sarbench/maps/collision_map.hpp"
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::cli {
 

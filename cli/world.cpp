@@ -7,7 +7,7 @@
 #include "sarbench/eval/provenance.hpp"
 #include "sarbench/eval/suite.hpp"
 #include "sarbench/maps/generators.hpp"
-#include "sarbench/maps/render.hpp"
+#include "sarbench/maps_io/render.hpp"
 
 namespace sarbench::cli {
 namespace {

@@ -15,7 +15,7 @@ sarbench_library(eval
     src/replay.cpp
     src/verify.cpp
     ${CMAKE_BINARY_DIR}/generated/version_info.cpp
-  PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
+  PUBLIC_DEPS sarbench::core sarbench::maps sarbench::maps_io sarbench::planners nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb SQLite::SQLite3)
 add_dependencies(sarbench_eval sarbench_version_info)
 set_source_files_properties(${CMAKE_BINARY_DIR}/generated/version_info.cpp PROPERTIES GENERATED TRUE)

@@ -1,3 +1,5 @@
+# The world model: voxel grids, the inflated collision map, ray casting, distance fields and the seeded
+# generators. Eigen (and TBB inside), so that linking a planner pulls in no file-format library (those are maps_io).
 sarbench_library(maps
   SOURCES
     src/bit_grid.cpp
@@ -6,11 +8,5 @@ sarbench_library(maps
     src/raycast.cpp
     src/distance_field.cpp
     src/generators.cpp
-    src/io.cpp
-    src/io_octomap.cpp
-    src/io_pointcloud.cpp
-    src/io_movingai.cpp
-    src/render.cpp
   PUBLIC_DEPS sarbench::core Eigen3::Eigen
-  PRIVATE_DEPS TBB::tbb octomap octomath Open3D::Open3D opencv_core opencv_imgproc opencv_imgcodecs)
-target_include_directories(sarbench_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+  PRIVATE_DEPS TBB::tbb)

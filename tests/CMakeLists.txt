@@ -22,10 +22,12 @@ sarbench_test(maps_tests
     maps/raycast_test.cpp
     maps/distance_field_test.cpp
     maps/generators_test.cpp
-    maps/io_test.cpp
-    maps/shared_data_test.cpp
-  LIBS sarbench::maps octomap octomath)
-target_include_directories(maps_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  LIBS sarbench::maps)
+
+sarbench_test(maps_io_tests
+  SOURCES maps_io/io_test.cpp maps_io/shared_data_test.cpp
+  LIBS sarbench::maps_io octomap octomath)
+target_include_directories(maps_io_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 
 

@@ -9,7 +9,7 @@
 #include "sarbench/core/rng.hpp"
 #include "sarbench/eval/benchmark.hpp"
 #include "sarbench/eval/queries.hpp"
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 #include "sarbench/planners/registry.hpp"
 #include "tests/test_support.hpp"
 

@@ -15,7 +15,7 @@
 #include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/collision_map.hpp"
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::eval {
 

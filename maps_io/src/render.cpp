@@ -1,4 +1,4 @@
-#include "sarbench/maps/render.hpp"
+#include "sarbench/maps_io/render.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

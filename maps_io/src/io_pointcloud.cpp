@@ -16,7 +16,7 @@
 #include "io_internal.hpp"
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::maps {
 namespace {

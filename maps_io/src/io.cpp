@@ -1,4 +1,4 @@
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 
 #include <algorithm>
 #include <chrono>

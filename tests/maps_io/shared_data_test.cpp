@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "sarbench/maps/io.hpp"
+#include "sarbench/maps_io/io.hpp"
 #include "tests/test_support.hpp"
 
 namespace sarbench::maps {
