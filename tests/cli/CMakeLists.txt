@@ -4,9 +4,12 @@ set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
 set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${OUT})
 
-# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] [ENV VAR=value...] ARGS ...)
+# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] [ENV VAR=value...]
+#                   [NEEDS_DATA] ARGS ...)
+# NEEDS_DATA: @DATA@ in ARGS is the shared data folder, read when the test runs ($SARBENCH_DATA, else the folder
+# found at configure time); without it the test reports itself skipped.
 function(sarbench_cli_test name)
-  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "NEEDS_DATA" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS;ENV" ${ARGN})
   string(REPLACE ";" "|" args "${ARG_ARGS}")
   set(prefix "")
   if(ARG_ENV)
@@ -15,7 +18,11 @@ function(sarbench_cli_test name)
   endif()
   add_test(NAME cli.${name}
            COMMAND ${CMAKE_COMMAND} "-DCMD=${prefix}${SB}|${args}" -DEXIT=${ARG_EXIT} "-DSTDOUT=${ARG_STDOUT}"
-                   "-DSTDERR=${ARG_STDERR}" "-DNO_FILE=${ARG_NO_FILE}" "-DFILE=${ARG_FILE}" -P ${CHECK})
+                   "-DSTDERR=${ARG_STDERR}" "-DNO_FILE=${ARG_NO_FILE}" "-DFILE=${ARG_FILE}"
+                   "-DNEEDS_DATA=${ARG_NEEDS_DATA}" "-DDATA_DEFAULT=${SARBENCH_DATA_DIR}" -P ${CHECK})
+  if(ARG_NEEDS_DATA)
+    set_tests_properties(cli.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  endif()
 endfunction()
 
 sarbench_cli_test(help EXIT 0 STDOUT "Subcommands:.*world" ARGS --help)
@@ -62,7 +69,7 @@ sarbench_cli_test(bench_bad_queries EXIT 3 STDERR "nope\\.csv: no such query fil
   ARGS bench --world ${SMALL} --queries nope.csv --no-progress)
 
 # Detection metrics.
-set(DATA ${CMAKE_SOURCE_DIR}/tests/data)
+set(DATA ${PROJECT_SOURCE_DIR}/tests/data)
 sarbench_cli_test(detect_eval_coco EXIT 0 FILE ${OUT}/de.json STDOUT "maxDets=100 . = 0\\.505"
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json -o ${OUT}/de.json)
 sarbench_cli_test(detect_eval_bad_box EXIT 3 NO_FILE ${OUT}/de_bad.json STDERR "tiny_coco_pred_bad\\.json: \\[0\\]: expected 'bbox'"
@@ -73,7 +80,7 @@ sarbench_cli_test(detect_eval_voc EXIT 0 STDOUT "mAP \\(VOC all-point, IoU >= 0\
   ARGS detect-eval --metric voc --gt ${DATA}/voc_gt --pred ${DATA}/voc_pred -o ${OUT}/voc.json)
 
 # Suites, shards, merge, Table II, exports and the gate.
-set(SUITES ${CMAKE_SOURCE_DIR}/tests/data/suites)
+set(SUITES ${PROJECT_SOURCE_DIR}/tests/data/suites)
 sarbench_cli_test(bench_suite EXIT 0 FILE ${OUT}/suite.json
   ARGS bench ${SUITES}/tiny.json --jobs 2 --no-progress -o ${OUT}/suite.json --table2 ${OUT}/suite_table2.md)
 sarbench_cli_test(bench_suite_shard0 EXIT 0 FILE ${OUT}/shard0.json ARGS bench ${SUITES}/tiny.json --shard 0/2 --no-progress -o ${OUT}/shard0.json)
@@ -110,20 +117,20 @@ sarbench_cli_test(bench_slurm_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*1,[^0-9]*
 
 # Figures (matplotlib through /usr/bin/python3).
 add_test(NAME cli.plot_every_kind_deterministic
-         COMMAND ${CMAKE_COMMAND} -DSB=${SB} -DDATA=${CMAKE_SOURCE_DIR}/tests/data/reports -DOUT=${OUT}
+         COMMAND ${CMAKE_COMMAND} -DSB=${SB} -DDATA=${PROJECT_SOURCE_DIR}/tests/data/reports -DOUT=${OUT}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.cmake)
 sarbench_cli_test(plot_missing_matplotlib EXIT 1 STDERR "matplotlib is missing: install python3-matplotlib"
-  ENV SARBENCH_PYTHON=/bin/false ARGS plot bidir ${CMAKE_SOURCE_DIR}/tests/data/reports/bench_ego.json -o ${OUT}/plots_nompl)
+  ENV SARBENCH_PYTHON=/bin/false ARGS plot bidir ${PROJECT_SOURCE_DIR}/tests/data/reports/bench_ego.json -o ${OUT}/plots_nompl)
 sarbench_cli_test(plot_wrong_report EXIT 3 STDERR "plan_ego.json: the bidir figure reads a 'benchmark' report, this is 'plan'"
-  ARGS plot bidir ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
+  ARGS plot bidir ${PROJECT_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
 sarbench_cli_test(plot_unknown_kind EXIT 2 STDERR "unknown figure kind 'pie'"
-  ARGS plot pie ${CMAKE_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
+  ARGS plot pie ${PROJECT_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
 sarbench_cli_test(detect_eval_bootstrap EXIT 0 FILE ${OUT}/coco_boot.json
-  ARGS detect-eval --gt ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_gt.json --pred ${CMAKE_SOURCE_DIR}/tests/data/tiny_coco_pred.json --bootstrap 20 -o ${OUT}/coco_boot.json)
+  ARGS detect-eval --gt ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_gt.json --pred ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_pred.json --bootstrap 20 -o ${OUT}/coco_boot.json)
 sarbench_cli_test(detect_eval_voc_xml EXIT 0 STDOUT "person: AP = 1.0000 .1 positives"
-  ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_xml.json)
+  ARGS detect-eval --metric voc --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_xml.json)
 sarbench_cli_test(detect_eval_voc_xml_bad EXIT 3 STDERR "img2.xml: object 1: expected a number in <ymin>" NO_FILE ${OUT}/voc_bad.json
-  ARGS detect-eval --metric voc --gt ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${CMAKE_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)
+  ARGS detect-eval --metric voc --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)
 
 # Detection: every metric, dataset tools, detectors.
 sarbench_cli_test(detect_eval_ultralytics EXIT 0 STDOUT "Ultralytics-style metrics.*all +2 +2" FILE ${OUT}/ul.json
@@ -158,27 +165,22 @@ sarbench_cli_test(detect_onnx_rtdetr_operator EXIT 3 STDERR "cannot import opera
 sarbench_cli_test(detect_unknown_detector EXIT 2 STDERR "--detector: 'yolo9000' is not a detector" ARGS detect --detector yolo9000 --images ${DATA}/onnx_images -o ${OUT}/x.json)
 
 # End to end on the shared detection fixtures (skipped, visibly, without them).
-if(SARBENCH_DATA_DIR AND IS_DIRECTORY ${SARBENCH_DATA_DIR}/detection)
-  set(DET ${SARBENCH_DATA_DIR}/detection)
-  sarbench_cli_test(coco128_detect_hog EXIT 0 STDOUT "hog: [0-9]+ detections on 16 images" FILE ${OUT}/c128_hog.json
-    ARGS detect --detector hog --images ${DET}/coco128/images/train2017 --gt ${DET}/coco128/labels/train2017 --limit 16
-         -o ${OUT}/c128_hog.json --report ${OUT}/c128_hog_report.json)
-  set_tests_properties(cli.coco128_detect_hog PROPERTIES FIXTURES_SETUP c128_hog)
-  sarbench_cli_test(coco128_detect_eval_person EXIT 0 STDOUT "Average Precision.*At confidence" FILE ${OUT}/c128_eval.json
-    ARGS detect-eval --gt ${DET}/coco128/labels/train2017 --pred ${OUT}/c128_hog.json --classes person --conf 0
-         --draw ${OUT}/c128_drawn -o ${OUT}/c128_eval.json)
-  set_tests_properties(cli.coco128_detect_eval_person PROPERTIES FIXTURES_REQUIRED c128_hog)
-  sarbench_cli_test(coco128_stats EXIT 0 STDOUT "128 images .2 without objects., 929 boxes" ARGS dataset stats --labels ${DET}/coco128/labels/train2017 -o ${OUT}/c128_stats.json)
-  sarbench_cli_test(voc_toy_voc07_from_yolo EXIT 0 STDOUT "cat: AP = 0\\.8864"
-    ARGS detect-eval --metric voc07 --gt ${DET}/voc-toy/gts_vocpascal_format --pred ${DET}/voc-toy/dets_classid_rel_xcycwh
-         --pred-format yolo --names ${DET}/voc-toy/voc.names --images ${DET}/voc-toy/images -o ${OUT}/vt.json)
-  sarbench_cli_test(coco_val2014_ultralytics EXIT 0 STDOUT "Ultralytics-style" FILE ${OUT}/val_ul.json
-    ARGS detect-eval --gt ${DET}/coco-val2014-100/instances_val2014_100.json --pred ${DET}/coco-val2014-100/fakebbox100_results.json
-         --metric ultralytics -o ${OUT}/val_ul.json)
-else()
-  add_test(NAME cli.detection_fixtures_skipped COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: SARBENCH_DATA_DIR/detection is absent")
-  set_tests_properties(cli.detection_fixtures_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
-endif()
+set(DET @DATA@/detection)
+sarbench_cli_test(coco128_detect_hog NEEDS_DATA EXIT 0 STDOUT "hog: [0-9]+ detections on 16 images" FILE ${OUT}/c128_hog.json
+  ARGS detect --detector hog --images ${DET}/coco128/images/train2017 --gt ${DET}/coco128/labels/train2017 --limit 16
+       -o ${OUT}/c128_hog.json --report ${OUT}/c128_hog_report.json)
+set_tests_properties(cli.coco128_detect_hog PROPERTIES FIXTURES_SETUP c128_hog)
+sarbench_cli_test(coco128_detect_eval_person NEEDS_DATA EXIT 0 STDOUT "Average Precision.*At confidence" FILE ${OUT}/c128_eval.json
+  ARGS detect-eval --gt ${DET}/coco128/labels/train2017 --pred ${OUT}/c128_hog.json --classes person --conf 0
+       --draw ${OUT}/c128_drawn -o ${OUT}/c128_eval.json)
+set_tests_properties(cli.coco128_detect_eval_person PROPERTIES FIXTURES_REQUIRED c128_hog)
+sarbench_cli_test(coco128_stats NEEDS_DATA EXIT 0 STDOUT "128 images .2 without objects., 929 boxes" ARGS dataset stats --labels ${DET}/coco128/labels/train2017 -o ${OUT}/c128_stats.json)
+sarbench_cli_test(voc_toy_voc07_from_yolo NEEDS_DATA EXIT 0 STDOUT "cat: AP = 0\\.8864"
+  ARGS detect-eval --metric voc07 --gt ${DET}/voc-toy/gts_vocpascal_format --pred ${DET}/voc-toy/dets_classid_rel_xcycwh
+       --pred-format yolo --names ${DET}/voc-toy/voc.names --images ${DET}/voc-toy/images -o ${OUT}/vt.json)
+sarbench_cli_test(coco_val2014_ultralytics NEEDS_DATA EXIT 0 STDOUT "Ultralytics-style" FILE ${OUT}/val_ul.json
+  ARGS detect-eval --gt ${DET}/coco-val2014-100/instances_val2014_100.json --pred ${DET}/coco-val2014-100/fakebbox100_results.json
+       --metric ultralytics -o ${OUT}/val_ul.json)
 
 # Settings that reach the run (issue: every setting a report records is the setting that ran).
 sarbench_cli_test(planners_lists_ego_params EXIT 0 STDOUT "ego:.*--param ego.max_evaluations=20000.*--param ego.segment_snap=0.5"
@@ -194,21 +196,21 @@ sarbench_cli_test(plan_ego_budget EXIT 1 STDERR "front_end_failed"
 sarbench_cli_test(plan_polynomial_segment_search_is_the_planner EXIT 2 STDERR "segment search"
   ARGS plan --world ${SMALL} --start -4,0,1 --goal 3,0.5,1 --planner astar --optimizer ego --init polynomial --segment-search dijkstra)
 # Replay: committed reports rerun from the report alone, every deterministic field equal.
-sarbench_cli_test(replay_golden EXIT 0 STDOUT "\"differences\": \\[\\]" ARGS replay ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json)
+sarbench_cli_test(replay_golden EXIT 0 STDOUT "\"differences\": \\[\\]" ARGS replay ${PROJECT_SOURCE_DIR}/tests/data/golden/bench_report.json)
 sarbench_cli_test(replay_gate_baseline EXIT 0 STDOUT "\"compared\": 211.*\"differences\": \\[\\]"
-  ARGS replay ${CMAKE_SOURCE_DIR}/results/gate/baseline.json --jobs 2)
+  ARGS replay ${PROJECT_SOURCE_DIR}/results/gate/baseline.json --jobs 2)
 sarbench_cli_test(replay_bad_runs EXIT 2 STDERR "--runs: expected run indices"
-  ARGS replay ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json --runs 1,x)
+  ARGS replay ${PROJECT_SOURCE_DIR}/tests/data/golden/bench_report.json --runs 1,x)
 # The gate under load: two busy loops per core, and the gate still passes (load-independent verdicts).
 add_test(NAME cli.gate_under_load
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gate_under_load.sh ${SB} ${CMAKE_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gate_under_load.sh ${SB} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.gate_under_load PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
 # Stored trajectories, re-checked against the world.
 sarbench_cli_test(bench_save_trajectories EXIT 0 FILE ${OUT}/traj.json STDOUT ""
   ARGS bench --world ${SMALL} --inflate 0.099 --local-queries 4 --query-length 3 --planners astar --optimizer ego
        --save-trajectories --no-progress -o ${OUT}/traj.json)
 sarbench_cli_test(verify_needs_trajectories EXIT 3 STDERR "stores no trajectory"
-  ARGS verify ${CMAKE_SOURCE_DIR}/tests/data/golden/bench_report.json)
+  ARGS verify ${PROJECT_SOURCE_DIR}/tests/data/golden/bench_report.json)
 sarbench_cli_test(verify_saved_trajectories EXIT 0 STDOUT "\"disagreements\": 0" ARGS verify ${OUT}/traj.json)
 set_tests_properties(cli.bench_save_trajectories PROPERTIES FIXTURES_SETUP saved_trajectories)
 set_tests_properties(cli.verify_saved_trajectories PROPERTIES FIXTURES_REQUIRED saved_trajectories)
