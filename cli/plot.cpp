@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
@@ -55,6 +56,32 @@ std::string env_or(const char* name, const std::string& fallback) {
   return v && *v ? v : fallback;
 }
 
+// The plotting script ships beside the executable: PREFIX/share/sarbench/ when installed
+// (PREFIX/bin/sarbench), BUILD/share/sarbench/ in a build tree (BUILD/sarbench). SARBENCH_PLOTS_SCRIPT
+// overrides both.
+std::vector<fs::path> plots_script_candidates() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const fs::path dir = exe.parent_path();
+  return {dir / ".." / "share" / "sarbench" / "sarbench_plots.py",
+          dir / "share" / "sarbench" / "sarbench_plots.py"};
+}
+
+std::string plots_script_places() {
+  std::string out;
+  for (const auto& c : plots_script_candidates())
+    out += (out.empty() ? "" : ", ") + c.lexically_normal().string();
+  return out.empty() ? "nowhere: /proc/self/exe is unreadable" : out;
+}
+
+std::string plots_script() {
+  if (const char* env = std::getenv("SARBENCH_PLOTS_SCRIPT"); env != nullptr && *env != '\0') return env;
+  for (const auto& c : plots_script_candidates())
+    if (::access(c.c_str(), R_OK) == 0) return c.lexically_normal().string();
+  return {};
+}
+
 void run_plot(const PlotArgs& a) {
   std::vector<std::string> kinds;
   if (a.kind == "all") {
@@ -97,8 +124,7 @@ void run_plot(const PlotArgs& a) {
     return;
   }
   const std::string python = env_or("SARBENCH_PYTHON", "/usr/bin/python3");
-  const std::string script =
-      env_or("SARBENCH_PLOTS_SCRIPT", std::string(SARBENCH_SOURCE_DIR) + "/results/plots/sarbench_plots.py");
+  const std::string script = plots_script();
   if (::access(python.c_str(), X_OK) != 0)
     throw Failure{kExitFailed, python,
                   "no Python interpreter here: install python3 and python3-matplotlib (apt-get install "
@@ -110,8 +136,12 @@ void run_plot(const PlotArgs& a) {
         "matplotlib is missing: install python3-matplotlib (apt-get install python3-matplotlib); the figure "
         "data is in " +
             data_dir.string()};
+  if (script.empty())
+    throw Failure{kExitFailed, "sarbench_plots.py",
+                  "the plotting script is not next to this sarbench (looked in " + plots_script_places() +
+                      "): reinstall, or set SARBENCH_PLOTS_SCRIPT"};
   if (::access(script.c_str(), R_OK) != 0)
-    throw Failure{kExitFailed, script, "the plotting script is missing (set SARBENCH_PLOTS_SCRIPT)"};
+    throw Failure{kExitFailed, script, "SARBENCH_PLOTS_SCRIPT names no readable file"};
   std::vector<std::string> cmd = {python, script, "--format", a.formats, "-o", a.output};
   cmd.insert(cmd.end(), data_files.begin(), data_files.end());
   const int rc = run(cmd, false);
