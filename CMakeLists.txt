@@ -10,12 +10,21 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SARBENCH_WERROR "Treat warnings in project code as errors" OFF)
-option(SARBENCH_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(SARBENCH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# Tests, benchmarks and install rules default on only for a top-level build, not inside add_subdirectory().
+option(SARBENCH_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(SARBENCH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SARBENCH_INSTALL "Generate install rules, the CMake package and the Debian packages" ${PROJECT_IS_TOP_LEVEL})
 set(SARBENCH_DATA_DIR "" CACHE PATH "Shared data folder (../shared/data); the SARBENCH_DATA environment variable overrides it")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(SarbenchHelpers)
+
+# Inside another project (add_subdirectory), the dependencies' imported targets must be visible to the parent
+# directory too, where it links sarbench's static libraries and their link-only dependencies.
+if(NOT PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
@@ -32,15 +41,15 @@ find_package(yaml-cpp REQUIRED)
 
 # Version and git commit, regenerated at every build (not only at configure time).
 add_custom_target(sarbench_version_info
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/version_info.cpp
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/version_info.cpp
           -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}
           "-DCXX_FLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GenerateVersion.cmake
-  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/version_info.cpp
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/version_info.cpp
   COMMENT "Recording version and git commit")
 
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_subdirectory(core)
 add_subdirectory(maps)
@@ -56,4 +65,7 @@ if(SARBENCH_BUILD_TESTS)
 endif()
 if(SARBENCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SARBENCH_INSTALL)
+  include(SarbenchPackage)
 endif()

@@ -15,10 +15,18 @@ function(sarbench_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(sarbench_${name} STATIC ${ARG_SOURCES})
   add_library(sarbench::${name} ALIAS sarbench_${name})
-  target_include_directories(sarbench_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  set_target_properties(sarbench_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(sarbench_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(sarbench_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   sarbench_set_warnings(sarbench_${name})
+  if(SARBENCH_INSTALL)
+    install(TARGETS sarbench_${name} EXPORT sarbench-targets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+            COMPONENT development)
+  endif()
 endfunction()
 
 # Executables that link both OMPL and Open3D must find OMPL's own Eigen template instances first: Open3D's

@@ -3,6 +3,10 @@ find_package(ompl REQUIRED)
 add_library(sarbench_ompl INTERFACE)
 target_include_directories(sarbench_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(sarbench_ompl INTERFACE ${OMPL_LIBRARIES})
+set_target_properties(sarbench_ompl PROPERTIES EXPORT_NAME ompl)
+if(SARBENCH_INSTALL)
+  install(TARGETS sarbench_ompl EXPORT sarbench-targets COMPONENT development)
+endif()
 
 sarbench_library(planners
   SOURCES

@@ -8,7 +8,7 @@ function(sarbench_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(${name} PRIVATE SARBENCH_DATA_DIR="${SARBENCH_DATA_DIR}"
-                                             SARBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                             SARBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   sarbench_set_warnings(${name})
   sarbench_link_ompl_first(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
