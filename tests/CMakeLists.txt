@@ -25,9 +25,9 @@ sarbench_test(maps_tests
   LIBS sarbench::maps)
 
 sarbench_test(maps_io_tests
-  SOURCES maps_io/io_test.cpp maps_io/shared_data_test.cpp
-  LIBS sarbench::maps_io octomap octomath)
-target_include_directories(maps_io_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  SOURCES maps_io/io_test.cpp maps_io/shared_data_test.cpp maps_io/render_test.cpp
+  LIBS sarbench::maps_io octomap octomath opencv_imgcodecs)
+target_include_directories(maps_io_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 
 

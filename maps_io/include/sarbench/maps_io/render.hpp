@@ -1,6 +1,6 @@
 #pragma once
-// Pictures of a world for a person to look at: a horizontal slice or a top-down max projection, with a
-// scale bar. PNG bytes are returned; OpenCV stays out of this header.
+// Pictures of a world for a person to look at: a horizontal slice or a top-down max projection, with axes in
+// metres (world coordinates) and a colour key. PNG bytes are returned; OpenCV stays out of this header.
 
 #include <optional>
 #include <string>
@@ -17,6 +17,14 @@ struct RenderOptions {
   const CollisionMap* inflated = nullptr;  ///< when set, inflated-only voxels are drawn in a light tone
 };
 
-std::vector<unsigned char> render_png(const VoxelGrid& grid, const RenderOptions& options);
+/// Where the map sits in the picture: voxel (x, y) covers the scale x scale pixels from column
+/// map_left + x * scale and row map_top + (size_y - 1 - y) * scale (y up); the key's swatches are centred on
+/// row key_row.
+struct RenderLayout {
+  int map_left = 0, map_top = 0, scale = 1, width = 0, height = 0, key_row = 0;
+};
+
+std::vector<unsigned char> render_png(const VoxelGrid& grid, const RenderOptions& options,
+                                      RenderLayout* layout = nullptr);
 
 }  // namespace sarbench::maps
