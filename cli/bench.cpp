@@ -327,16 +327,21 @@ void register_bench_command(CLI::App& app) {
                   "Also write the Table II Markdown here (and the CSV beside it, .csv)");
   cmd->add_flag("--no-progress", a->no_progress, "No progress on stderr");
   cmd->add_option("--seed", a->seed,
-                  "Suite seed (random queries and every run's seed); overrides the suite's")
+                  "Suite seed (random queries and every run's seed); when given, overrides the suite's (a "
+                  "suite file's own "
+                  "seed wins over this default)")
       ->capture_default_str();
-  cmd->add_option("--trials", a->trials, "Trials per query and planner; overrides the suite's")
+  cmd->add_option("--trials", a->trials, "Trials per query and planner; when given, overrides the suite's")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--time-limit", a->time_limit_s, "Per-run wall-clock limit, seconds; overrides the suite's")
+  cmd->add_option("--time-limit", a->time_limit_s,
+                  "Per-run wall-clock limit, seconds; when given, overrides the suite's")
       ->capture_default_str();
-  cmd->add_option("--budget", a->budget, "Per-run expansion budget (-1: none); overrides the suite's")
+  cmd->add_option("--budget", a->budget,
+                  "Per-run expansion budget (-1: none); when given, overrides the suite's")
       ->capture_default_str();
-  cmd->add_option("--snap-radius", a->snap_m, "Snap blocked endpoints within this radius, metres")
+  cmd->add_option("--snap-radius", a->snap_m,
+                  "Snap blocked endpoints within this radius, metres; when given, overrides the suite's")
       ->capture_default_str();
   cmd->add_flag("--save-paths", a->save_paths, "Keep every path in the report");
   cmd->add_flag(

@@ -101,8 +101,8 @@ maps::Vec3 parse_vec3(const std::string& option, const std::string& text) {
   return v;
 }
 
-void log_warnings(const maps::LoadReport& r) {
-  for (const auto& w : r.warnings) spdlog::warn("{}: {}", r.source, w);
+void log_warnings(const maps::LoadedWorld& w, maps::UnknownPolicy unknown) {
+  for (const auto& m : maps::planning_warnings(w, unknown)) spdlog::warn("{}: {}", w.report.source, m);
 }
 
 }  // namespace sarbench::cli

@@ -62,7 +62,8 @@ nlohmann::json world_json(const maps::LoadedWorld& w, const maps::CollisionMap* 
 maps::Vec3 parse_vec3(const std::string& option, const std::string& text);
 
 /// Logs the warnings of a load on stderr.
-void log_warnings(const maps::LoadReport& r);
+/// Logs the world's load and planning warnings (maps::planning_warnings) on stderr.
+void log_warnings(const maps::LoadedWorld& w, maps::UnknownPolicy unknown);
 
 // Subcommand registration, one per file.
 void register_world_commands(CLI::App& app);

@@ -95,7 +95,7 @@ void run_mission_command(MissionArgs& a) {
   a.o.inflate_m = a.world.inflate_m;
   if (!a.profile.empty()) a.o.latency.profile = eval::read_json_file(a.profile);
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
-  log_warnings(w.report);
+  log_warnings(w, maps::UnknownPolicy::kFree);  // the true world: its unknown voxels are free
   maps::VoxelGrid truth = w.grid;
   if (!truth.all_known()) truth.mark_all_known();  // the true world: unknown voxels of a file are free
   const eval::MissionResult r =

@@ -1,4 +1,6 @@
 // sarbench plan: one query with one planner.
+#include <spdlog/spdlog.h>
+
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/benchmark.hpp"
@@ -52,7 +54,7 @@ int run_plan(const PlanArgs& a) {
   const auto planner = eval::make_planner(config);
   const auto ego = config.ego() ? eval::make_ego(config) : nullptr;
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
-  log_warnings(w.report);
+  log_warnings(w, a.world.unknown_policy());
   const maps::CollisionMap map(w.grid, a.world.inflation(), a.world.unknown_policy());
   planners::PlanningProblem prob;
   prob.map = &map;
@@ -84,6 +86,10 @@ int run_plan(const PlanArgs& a) {
                                                       *ego, prob, w.grid.occupied_bits(), term);
     report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
     write_json(a.output, report);
+    if (!a.output.empty() && r.success)
+      spdlog::info("{} + ego: {}, {:.2f} m, {:.2f} s at up to {:.2f} m/s, planned in {:.1f} ms; wrote {}",
+                   config.init == "polynomial" ? "polynomial" : a.planner, r.status, r.metrics.length_m,
+                   r.metrics.duration_s, r.metrics.max_speed, 1e3 * r.total_s, a.output);
     if (!r.success)
       throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
     return kExitOk;
@@ -91,6 +97,9 @@ int run_plan(const PlanArgs& a) {
   const planners::PlanResult r = planner->solve(prob, term);
   report["result"] = eval::plan_result_json(r, true);
   write_json(a.output, report);
+  if (!a.output.empty() && r.solved())
+    spdlog::info("{}: solved, {:.2f} m, {} expansions, {:.2f} ms; wrote {}", a.planner, r.length_m,
+                 r.counters.expansions, 1e3 * r.wall_seconds, a.output);
   if (!r.solved())
     throw Failure{kExitFailed, a.planner, std::string(planners::to_string(r.status)) + ": " + r.message};
   return kExitOk;

@@ -36,7 +36,7 @@ struct RenderArgs {
 
 maps::LoadedWorld load(const WorldOptions& o) {
   maps::LoadedWorld w = maps::load_world(o.world, o.load_options());
-  log_warnings(w.report);
+  log_warnings(w, o.unknown_policy());
   return w;
 }
 
@@ -49,6 +49,15 @@ void run_info(const InfoArgs& a) {
                            {"world", world_json(w, &map, a.world)}};
   report["world"]["peak_rss_bytes"] = eval::peak_rss_bytes();
   write_json(a.output, report);
+  if (!a.output.empty()) {
+    const maps::GridGeometry& g = w.grid.geometry();
+    const maps::VoxelCounts c = w.grid.counts();
+    const double n = static_cast<double>(g.num_voxels());
+    spdlog::info(
+        "{}: {} x {} x {} voxels at {} m, {:.1f} % occupied, {:.1f} % unknown, loaded in {:.2f} s; wrote {}",
+        w.report.source, g.size.x(), g.size.y(), g.size.z(), g.resolution, 100.0 * c.occupied / n,
+        100.0 * c.unknown / n, w.report.load_seconds, a.output);
+  }
 }
 
 void run_convert(const ConvertArgs& a) {
@@ -91,8 +100,10 @@ void run_render(const RenderArgs& a) {
     map.emplace(w.grid, a.world.inflation(), a.world.unknown_policy());
     ro.inflated = &*map;
   }
-  const std::vector<unsigned char> png = maps::render_png(w.grid, ro);
+  maps::RenderLayout layout;
+  const std::vector<unsigned char> png = maps::render_png(w.grid, ro, &layout);
   write_file_atomic(a.output, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  spdlog::info("wrote {} ({} x {} px, {} px per voxel)", a.output, layout.width, layout.height, layout.scale);
 }
 
 }  // namespace

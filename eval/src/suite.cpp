@@ -667,7 +667,8 @@ nlohmann::json world_json(const maps::LoadedWorld& w, const maps::CollisionMap* 
       {"unknown_policy", unknown},
       {"load_seconds", w.report.load_seconds},
       {"memory_bytes", {{"grid", w.grid.memory_bytes()}, {"collision_map", map ? map->memory_bytes() : 0}}},
-      {"warnings", w.report.warnings},
+      {"warnings", maps::planning_warnings(
+                       w, maps::unknown_policy_from_string(unknown).value_or(maps::UnknownPolicy::kFree))},
   };
   if (map) {
     j["inflation"] = {{"requested_m", inflate_m},

@@ -114,6 +114,20 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
   return out;
 }
 
+std::vector<std::string> planning_warnings(const LoadedWorld& world, UnknownPolicy unknown) {
+  std::vector<std::string> out = world.report.warnings;
+  const std::int64_t total = world.grid.geometry().num_voxels();
+  const std::int64_t n = world.grid.counts().unknown;
+  if (unknown == UnknownPolicy::kFree && total > 0 && 2 * n > total) {
+    std::ostringstream os;
+    os << "most voxels (" << (100 * n + total / 2) / total
+       << " %) are unknown, never observed, and planned as free; treat them as occupied (--unknown occupied, "
+          "or the suite key \"unknown\") to keep plans in observed free space";
+    out.push_back(os.str());
+  }
+  return out;
+}
+
 void save_world(const VoxelGrid& grid, const std::string& path) {
   const auto format = format_from_path(path);
   if (!format || *format == WorldFormat::kOctomapFull || *format == WorldFormat::kPly)

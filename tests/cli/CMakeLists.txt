@@ -227,3 +227,14 @@ sarbench_cli_test(detect_eval_iou_above_one EXIT 2 STDERR "--iou-thresholds"
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --iou-thresholds 0.5,1.5)
 sarbench_cli_test(detect_eval_negative_max_dets EXIT 2 STDERR "--max-dets: expected positive counts"
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --max-dets -5)
+# Human summaries: a command writing -o says on stderr what it did; --quiet silences it.
+sarbench_cli_test(plan_summary EXIT 0 FILE ${OUT}/plan_summary.json
+  STDERR "info: bidir_astar: solved, [0-9.]+ m, [0-9]+ expansions, [0-9.]+ ms; wrote .*plan_summary\\.json"
+  ARGS plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 4,0,1 --planner bidir_astar -o ${OUT}/plan_summary.json)
+sarbench_cli_test(plan_quiet EXIT 0 FILE ${OUT}/plan_quiet.json STDERR "^$"
+  ARGS --quiet plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 4,0,1 --optimizer ego -o ${OUT}/plan_quiet.json)
+sarbench_cli_test(world_info_unknown_warning NEEDS_DATA EXIT 0 STDERR "most voxels \\(75 %\\) are unknown.*--unknown occupied"
+  ARGS world info @DATA@/worlds/octomap/fr_079.bt -o ${OUT}/fr_079_info.json)
+# The warning, had it come, would precede the summary line.
+sarbench_cli_test(world_info_unknown_occupied_no_warning NEEDS_DATA EXIT 0 STDERR "^sarbench: info: [^ ]*fr_079\\.bt: "
+  ARGS world info @DATA@/worlds/octomap/fr_079.bt --unknown occupied -o ${OUT}/fr_079_info_occ.json)

@@ -227,6 +227,30 @@ TEST(WorldIoErrors, AllOccupiedWorldLoadsWithAWarning) {
   EXPECT_NE(w.report.warnings[0].find("every known voxel is occupied"), std::string::npos);
 }
 
+TEST(WorldIo, MostlyUnknownWorldWarnsAboutThePolicy) {
+  TempDir tmp;
+  GridGeometry geo;
+  geo.resolution = 0.1;
+  geo.size = Index3(8, 8, 8);
+  VoxelGrid g(geo, VoxelState::kUnknown);
+  g.set_state(Index3(0, 0, 0), VoxelState::kFree);  // two known corners keep the tree's bounds
+  g.set_state(Index3(7, 7, 7), VoxelState::kOccupied);
+  save_world(g, tmp.file("scan.bt"));
+  const LoadedWorld w = load_world(tmp.file("scan.bt"));
+  ASSERT_EQ(w.grid.counts().unknown, 510);
+  EXPECT_TRUE(w.report.warnings.empty());
+  const auto warnings = planning_warnings(w, UnknownPolicy::kFree);
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_NE(warnings[0].find("most voxels (100 %) are unknown"), std::string::npos);
+  EXPECT_NE(warnings[0].find("--unknown occupied"), std::string::npos);
+  EXPECT_TRUE(planning_warnings(w, UnknownPolicy::kOccupied).empty());  // the user chose the safe reading
+  // One unknown voxel in 512 is no reason to warn.
+  VoxelGrid few(geo, VoxelState::kFree);
+  few.set_state(Index3(3, 3, 3), VoxelState::kUnknown);
+  save_world(few, tmp.file("few.bt"));
+  EXPECT_TRUE(planning_warnings(load_world(tmp.file("few.bt")), UnknownPolicy::kFree).empty());
+}
+
 TEST(WorldIoErrors, FailedWriteLeavesNoFile) {
   TempDir tmp;
   EXPECT_THROW(save_world(small_world(), tmp.file("w.ply")), InputError);

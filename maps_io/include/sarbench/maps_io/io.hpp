@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps/voxel_grid.hpp"
 
 namespace sarbench::maps {
@@ -50,6 +51,10 @@ struct LoadedWorld {
 /// Loads a file or generates a world from a spec. Throws InputError naming the file (and line) for
 /// missing, unreadable, malformed or over-budget input; never returns a partial grid.
 LoadedWorld load_world(const std::string& world, const LoadOptions& options = {});
+
+/// The load's warnings, and one more when most voxels are unknown and `unknown` plans them as free (a real
+/// map's unobserved space: walls may hide there).
+std::vector<std::string> planning_warnings(const LoadedWorld& world, UnknownPolicy unknown);
 
 /// Writes `grid` in the format given by the extension of `path` (.bt, .pcd, .3dmap), atomically.
 /// .bt: occupied and known-free voxels as leaves (unknown left out) at the grid's resolution; the grid's
