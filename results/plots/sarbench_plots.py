@@ -80,9 +80,12 @@ def trajectory(plt, d):
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
     ax.grid(False)
+    wide = m["width"] > 2 * m["height"]  # the legend fits on one line above the map
     ax.set_title("%s\nobstacles at z %.1f-%.1f m, grey: inflated %.2f m" % (d["title"], m["z_range"][0], m["z_range"][1],
-                                                                            m["inflation_m"]))
-    ax.legend(loc="upper left", framealpha=0.8)
+                                                                            m["inflation_m"]), pad=16 if wide else 28)
+    # Above the map, not on it: a legend inside the axes hid the start marker and tick labels.
+    ax.legend(ncol=4 if wide else 2, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False, handlelength=1.5,
+              columnspacing=1.0)
     return fig
 
 
