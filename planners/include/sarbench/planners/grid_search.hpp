@@ -7,9 +7,10 @@
 // free. Heuristic: the 3-D octile distance sqrt3*d1 + sqrt2*(d2-d1) + (d3-d2) (d1 <= d2 <= d3 the sorted
 // |deltas|) for 18/26-connectivity, Manhattan for 6; both are consistent under their move sets.
 //
-// Open lists are binary heaps with lazy re-push: a node whose g improves is pushed again and the stale
-// entry is skipped when popped (EGO's in-place update without re-push leaves the heap out of order).
-// Ties in f are broken toward the larger g (deeper nodes first) by default.
+// Open lists use lazy re-push: a node whose g improves is pushed again and the stale entry is skipped when
+// popped (EGO's in-place update without re-push leaves its heap out of order). With a consistent heuristic
+// the open list is a radix heap (f never decreases); weighted A* uses a 4-ary heap
+// (planners/src/grid_engine.hpp). Ties in f are broken toward the larger g (deeper nodes first) by default.
 //
 // Memory grows with the nodes a search touches: node records live in 8x8x8 blocks allocated on first
 // touch, found through a table with one 4-byte entry per block (BA3: 490,000 blocks, 2 MB).
