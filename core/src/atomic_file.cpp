@@ -34,6 +34,21 @@ void commit(const std::string& tmp, const std::string& path) {
 
 }  // namespace
 
+std::string create_parent_folders(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) return {};
+  std::error_code ec;
+  if (fs::is_directory(parent, ec)) return {};
+  fs::path top = parent;  // the topmost missing ancestor
+  while (top.has_parent_path() && top.parent_path() != top && !fs::exists(top.parent_path(), ec))
+    top = top.parent_path();
+  if (!fs::create_directories(parent, ec) && !fs::is_directory(parent))
+    throw InputError(path, "cannot create the folder " + parent.string() + ": " +
+                               (ec ? ec.message() : std::string("a file of that name is in the way")));
+  return top.string();
+}
+
 void write_file_atomic(const std::string& path, std::string_view content) {
   write_file_atomic(path, [&](std::ostream& os) {
     os.write(content.data(), static_cast<std::streamsize>(content.size()));
@@ -52,16 +67,25 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 
 void write_file_atomic_via_path(const std::string& path,
                                 const std::function<void(const std::string&)>& writer) {
+  const std::string created = create_parent_folders(path);
+  const auto undo = [&] {  // remove the folders this call made, deepest first, while they are empty
+    if (created.empty()) return;
+    std::error_code ec;
+    for (std::filesystem::path d = std::filesystem::path(path).parent_path();; d = d.parent_path()) {
+      if (!std::filesystem::remove(d, ec) || d == created) break;
+    }
+  };
   const std::string tmp = temporary_name(path);
   try {
     writer(tmp);
+    if (!std::filesystem::exists(tmp)) throw InputError(path, "the writer produced no file");
+    commit(tmp, path);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
+    undo();
     throw;
   }
-  if (!std::filesystem::exists(tmp)) throw InputError(path, "the writer produced no file");
-  commit(tmp, path);
 }
 
 }  // namespace sarbench

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
 
 namespace sarbench::eval {
@@ -26,6 +27,7 @@ constexpr int kJournalVersion = 1;
 class JournalWriter {
  public:
   JournalWriter(const std::string& path, std::size_t keep_bytes, bool truncate) : path_(path) {
+    create_parent_folders(path);
     fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | (truncate ? O_TRUNC : 0), 0644);
     if (fd_ < 0) throw InputError(path, std::string("cannot open the journal: ") + std::strerror(errno));
     if (!truncate && ::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0)

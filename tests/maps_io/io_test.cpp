@@ -254,8 +254,13 @@ TEST(WorldIo, MostlyUnknownWorldWarnsAboutThePolicy) {
 TEST(WorldIoErrors, FailedWriteLeavesNoFile) {
   TempDir tmp;
   EXPECT_THROW(save_world(small_world(), tmp.file("w.ply")), InputError);
-  EXPECT_THROW(save_world(small_world(), tmp.file("nodir/w.bt")), InputError);
-  for (const auto& e : fs::directory_iterator(tmp.path())) ADD_FAILURE() << "left behind: " << e.path();
+  std::ofstream(tmp.file("plain")) << "x";  // a file where a folder would have to be
+  EXPECT_THROW(save_world(small_world(), tmp.file("plain/w.bt")), InputError);
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    if (e.path().filename() != "plain") ADD_FAILURE() << "left behind: " << e.path();
+  // A missing folder is created for the output.
+  save_world(small_world(), tmp.file("new/w.bt"));
+  EXPECT_TRUE(fs::exists(tmp.file("new/w.bt")));
 }
 
 }  // namespace

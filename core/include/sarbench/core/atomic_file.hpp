@@ -1,6 +1,7 @@
 #pragma once
 // Output files are written to a temporary file in the target's folder and renamed into place, so a
-// failure never leaves a partial file behind.
+// failure never leaves a partial file behind. Missing parent folders are created (`-o out/run.json`), and
+// removed again (while empty) when the write fails.
 
 #include <functional>
 #include <ostream>
@@ -8,6 +9,10 @@
 #include <string_view>
 
 namespace sarbench {
+
+/// Creates the missing folders above `path`; returns the topmost one it created (empty when none). Throws
+/// InputError naming `path` when it cannot, or when a parent exists and is not a folder.
+std::string create_parent_folders(const std::string& path);
 
 /// Writes `content` to `path` atomically. Throws InputError naming `path` when it cannot.
 void write_file_atomic(const std::string& path, std::string_view content);
