@@ -238,3 +238,6 @@ sarbench_cli_test(world_info_unknown_warning NEEDS_DATA EXIT 0 STDERR "most voxe
 # The warning, had it come, would precede the summary line.
 sarbench_cli_test(world_info_unknown_occupied_no_warning NEEDS_DATA EXIT 0 STDERR "^sarbench: info: [^ ]*fr_079\\.bt: "
   ARGS world info @DATA@/worlds/octomap/fr_079.bt --unknown occupied -o ${OUT}/fr_079_info_occ.json)
+# Every example of the README's command table, as written (about 90 s, most of it the DA1 example).
+add_test(NAME cli.readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.sh ${SB} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.readme_examples PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
