@@ -212,6 +212,9 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   eval::Suite suite;
   std::string suite_text;
   if (one_off) {
+    // Missions fly a vehicle of known radius: without --inflate its map is inflated by that radius (as
+    // sarbench mission does), not by 0.
+    if (a.mission && cmd.count("--inflate") == 0) a.world.inflate_m = eval::MissionOptions{}.radius_m;
     suite = suite_from_flags(a);
   } else if (a.suite.empty() || a.suite.rfind("builtin:", 0) == 0) {
     const std::string name = a.suite.empty() ? "table2" : a.suite.substr(8);
@@ -399,10 +402,11 @@ void register_bench_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"frontend", "polynomial"}))
       ->group(one);
-  cmd->add_flag("--mission", a->mission,
-                "Fly each query as a closed-loop mission (unknown world, depth camera, replanning; "
-                "docs/missions.md) "
-                "with every planner into EGO")
+  cmd->add_flag(
+         "--mission", a->mission,
+         "Fly each query as a closed-loop mission (unknown world, depth camera, replanning; "
+         "docs/missions.md) "
+         "with every planner into EGO; without --inflate the map is inflated by the vehicle radius, 0.15 m")
       ->group(one);
   cmd->add_option("--segment-search", a->segment_search,
                   "EGO segment search with --init frontend (default bidir_astar)")

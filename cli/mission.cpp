@@ -22,6 +22,8 @@ struct MissionArgs {
   std::vector<std::string> params;
   eval::MissionOptions o;
   double ray_step_deg = -1;
+  std::string optimizer = "ego";
+  bool inflate_given = false;  ///< --inflate on the command line; otherwise the vehicle's radius
 };
 
 nlohmann::json options_json(const eval::MissionOptions& o) {
@@ -92,6 +94,9 @@ void run_mission_command(MissionArgs& a) {
   }
   a.o.sensor = eval::sensor_preset(a.sensor);
   if (a.ray_step_deg > 0) a.o.sensor.ray_step_deg = a.ray_step_deg;
+  // A vehicle of known radius is not flown into obstacles by default: without --inflate the vehicle's map
+  // is inflated by its radius (0.15 m rounds up to 0.2 m at 0.1 m voxels, clear of the collision check).
+  if (!a.inflate_given) a.world.inflate_m = a.o.radius_m;
   a.o.inflate_m = a.world.inflate_m;
   if (!a.profile.empty()) a.o.latency.profile = eval::read_json_file(a.profile);
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
@@ -110,6 +115,7 @@ void run_mission_command(MissionArgs& a) {
       {"planner", planner_json},
       {"problem", {{"start", {start.x(), start.y(), start.z()}}, {"goal", {goal.x(), goal.y(), goal.z()}}}},
       {"options", options_json(a.o)},
+      {"inflation_source", a.inflate_given ? "--inflate" : "radius_m (default)"},
       {"optimizer", optimizer_json},
       {"result", {{"status", r.status}, {"message", r.message}, {"metrics", r.metrics}}}};
   if (a.o.trace) report["trace"] = r.trace;
@@ -183,9 +189,19 @@ void register_mission_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--trace", a->o.trace,
                 "Record states at 20 Hz, every replan (paths, control points) and the sensed map");
+  cmd->add_option("--optimizer", a->optimizer, "ego (missions always fly EGO's trajectories)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ego"}));
   add_world_options(*cmd, a->world, true);
+  cmd->get_option("--inflate")
+      ->description(
+          "Inflate the vehicle's map by this radius, metres, rounded up to whole voxels (default: --radius)")
+      ->default_str("");
   cmd->add_option("-o,--output", a->output, "Write the JSON report here (atomically) instead of stdout");
-  cmd->callback([a] { run_mission_command(*a); });
+  cmd->callback([a, cmd] {
+    a->inflate_given = cmd->get_option("--inflate")->count() > 0;
+    run_mission_command(*a);
+  });
 }
 
 void register_calibrate_command(CLI::App& app) {

@@ -241,3 +241,9 @@ sarbench_cli_test(world_info_unknown_occupied_no_warning NEEDS_DATA EXIT 0 STDER
 # Every example of the README's command table, as written (about 90 s, most of it the DA1 example).
 add_test(NAME cli.readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.sh ${SB} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.readme_examples PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+# Safe defaults: without --inflate a mission inflates by the vehicle's radius and reaches the goal (with
+# --inflate 0 this crossing collides); --optimizer ego is accepted.
+sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_source\": \"radius_m \\(default\\)\".*\"inflate_m\": 0\\.15"
+  ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --optimizer ego)
+sarbench_cli_test(mission_no_inflation_collides EXIT 1 STDERR "mission: collision"
+  ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --inflate 0)
