@@ -2,10 +2,12 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/suggest.hpp"
 #include "sarbench/eval/version.hpp"
 
 namespace {
@@ -52,6 +54,17 @@ int main(int argc, char** argv) {
   register_replay_command(app);
   register_verify_command(app);
 
+  // A misspelt command: CLI11 would only say that a subcommand is required.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (!arg.empty() && arg[0] == '-') continue;
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+    if (std::find(commands.begin(), commands.end(), arg) == commands.end())
+      return fail(kExitUsage, arg,
+                  "not a command" + sarbench::did_you_mean(arg, commands) + " (see sarbench --help)");
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/suggest.hpp"
 #include "sarbench/planners/grid_search.hpp"
 #include "sarbench/planners/kinodynamic_astar.hpp"
 #include "sarbench/planners/ompl_planner.hpp"
@@ -22,7 +23,7 @@ std::unique_ptr<Planner> PlannerRegistry::create(const std::string& name) const 
     if (n == name) return f();
   std::string known;
   for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.first;
-  throw UsageError(name, "unknown planner (known: " + known + ")");
+  throw UsageError(name, "unknown planner" + did_you_mean(name, names()) + "; known: " + known);
 }
 
 std::vector<std::string> PlannerRegistry::names() const {

@@ -247,3 +247,7 @@ sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_s
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --optimizer ego)
 sarbench_cli_test(mission_no_inflation_collides EXIT 1 STDERR "mission: collision"
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --inflate 0)
+# Did you mean: a misspelt command or planner names the nearest ones.
+sarbench_cli_test(misspelt_command EXIT 2 STDERR "sarbench: error: plann: not a command \\(did you mean plan or planners\\?\\)" ARGS plann)
+sarbench_cli_test(misspelt_planner EXIT 2 STDERR "bidir_astr: unknown planner \\(did you mean bidir_astar\\?\\)"
+  ARGS plan --world ${SMALL} --start -4,0,1 --goal 4,0,1 --planner bidir_astr)
