@@ -29,11 +29,17 @@ for cmd in "${cmds[@]}"; do
     continue
   fi
   start=$(date +%s)
-  if bash -c "${cmd}" >"${work}/stdout" 2>"${work}/stderr"; then
+  bash -c "${cmd}" >"${work}/stdout" 2>"${work}/stderr"
+  rc=$?
+  if [ "${rc}" = 0 ]; then
     echo "ok ($(($(date +%s) - start)) s): ${cmd}"
     ran=$((ran + 1))
+  elif [ "${rc}" = 4 ] && [[ "${cmd}" == *"sarbench gate"* ]]; then
+    # The gate's documented answer when only timing ratios moved (a loaded machine): the command worked.
+    echo "ok, timing ratios only (exit 4) ($(($(date +%s) - start)) s): ${cmd}"
+    ran=$((ran + 1))
   else
-    echo "FAILED (exit $?): ${cmd}"
+    echo "FAILED (exit ${rc}): ${cmd}"
     tail -5 "${work}/stderr"
     failed=1
   fi
