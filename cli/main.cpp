@@ -54,16 +54,15 @@ int main(int argc, char** argv) {
   register_replay_command(app);
   register_verify_command(app);
 
-  // A misspelt command: CLI11 would only say that a subcommand is required.
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (!arg.empty() && arg[0] == '-') continue;
-    std::vector<std::string> commands;
-    for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
-    if (std::find(commands.begin(), commands.end(), arg) == commands.end())
-      return fail(kExitUsage, arg,
-                  "not a command" + sarbench::did_you_mean(arg, commands) + " (see sarbench --help)");
-    break;
+  // A misspelt command: CLI11 would only say that a subcommand is required. The top level takes flags only,
+  // so the first other word is the command.
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+  const auto first_word = std::find_if(argv + 1, argv + argc, [](const char* arg) { return arg[0] != '-'; });
+  if (first_word != argv + argc &&
+      std::find(commands.begin(), commands.end(), *first_word) == commands.end()) {
+    return fail(kExitUsage, *first_word,
+                "not a command" + sarbench::did_you_mean(*first_word, commands) + " (see sarbench --help)");
   }
   try {
     app.parse(argc, argv);

@@ -76,7 +76,7 @@ std::string plots_script_places() {
 }
 
 std::string plots_script() {
-  if (const char* env = std::getenv("SARBENCH_PLOTS_SCRIPT"); env != nullptr && *env != '\0') return env;
+  if (const std::string env = env_or("SARBENCH_PLOTS_SCRIPT", ""); !env.empty()) return env;
   for (const auto& c : plots_script_candidates())
     if (::access(c.c_str(), R_OK) == 0) return c.lexically_normal().string();
   return {};

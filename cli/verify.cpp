@@ -25,9 +25,7 @@ void register_verify_command(CLI::App& app) {
     const nlohmann::json report = eval::read_report(a->report, nlohmann::json::object());
     const eval::VerifyResult r = eval::verify_report(report, a->report, a->o);
     write_json(a->output, eval::verify_json(r));
-    std::size_t compared = 0;
     for (const auto& c : r.checks) {
-      compared += c.compared;
       if (!c.agrees)
         spdlog::error(
             "run {} ({} / {}): recorded {}, re-checked {} (inflated map {}, limits {}, ends {} / {} m)",
@@ -37,10 +35,10 @@ void register_verify_command(CLI::App& app) {
     }
     if (r.disagreements)
       throw Failure{kExitFailed, "verify",
-                    std::to_string(r.disagreements) + " of " + std::to_string(compared) +
+                    std::to_string(r.disagreements) + " of " + std::to_string(r.compared) +
                         " trajectories disagree with the report"};
     spdlog::info("verify: {} trajectories re-checked every {} m, {} compared, all agree", r.checks.size(),
-                 r.step_m, compared);
+                 r.step_m, r.compared);
   });
 }
 

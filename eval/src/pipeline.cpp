@@ -87,15 +87,13 @@ void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<
   }
 }
 
-namespace {
-nlohmann::json v3(const maps::Vec3& v) {
+nlohmann::json vec3_json(const maps::Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
-}  // namespace
 
 nlohmann::json trajectory_json(const planners::trajopt::UniformBspline& b) {
   nlohmann::json cps = nlohmann::json::array();
-  for (int i = 0; i < b.size(); ++i) cps.push_back(v3(b.control_points().row(i).transpose()));
+  for (int i = 0; i < b.size(); ++i) cps.push_back(vec3_json(b.control_points().row(i).transpose()));
   return {{"degree", 3}, {"knot_span_s", b.dt()}, {"duration_s", b.duration()}, {"control_points", cps}};
 }
 
@@ -127,8 +125,8 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate, bool with_tra
       {"success", r.success},
       {"message", r.ego.message},
       {"init", r.polynomial_init ? "polynomial" : "frontend"},
-      {"start_used", v3(r.start_used)},
-      {"goal_used", v3(r.goal_used)},
+      {"start_used", vec3_json(r.start_used)},
+      {"goal_used", vec3_json(r.goal_used)},
       {"times_s",
        {{"front_end", r.front_s},
         {"init", st.init_s},
@@ -164,9 +162,9 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate, bool with_tra
                     {"max_speed_mps", m.max_speed},
                     {"max_acc_mps2", m.max_acc},
                     {"max_jerk_mps3", m.max_jerk},
-                    {"max_vel_axis", v3(m.max_vel_axis)},
-                    {"max_acc_axis", v3(m.max_acc_axis)},
-                    {"max_jerk_axis", v3(m.max_jerk_axis)},
+                    {"max_vel_axis", vec3_json(m.max_vel_axis)},
+                    {"max_acc_axis", vec3_json(m.max_acc_axis)},
+                    {"max_jerk_axis", vec3_json(m.max_jerk_axis)},
                     {"integrated_squared_jerk", m.integrated_squared_jerk},
                     {"min_clearance_m", m.min_clearance_m},
                     {"start_offset_m", m.start_offset_m},
@@ -184,10 +182,10 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate, bool with_tra
       const double T = b.duration();
       for (double t = 0; t <= T + 1e-12; t += 1.0 / rate)
         samples.push_back({{"t", t},
-                           {"p", v3(b.position(t))},
-                           {"v", v3(b.velocity(t))},
-                           {"a", v3(b.acceleration(t))},
-                           {"j", v3(b.jerk(t))}});
+                           {"p", vec3_json(b.position(t))},
+                           {"v", vec3_json(b.velocity(t))},
+                           {"a", vec3_json(b.acceleration(t))},
+                           {"j", vec3_json(b.jerk(t))}});
       j["trajectory"]["samples"] = samples;
     }
   }

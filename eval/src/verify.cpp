@@ -108,6 +108,7 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
       c.endpoints_ok = c.start_offset_m <= end_tol && c.goal_offset_m <= end_tol;
       c.verified_success = c.free_inflated && c.within_limits && c.endpoints_ok;
       c.agrees = !c.compared || c.verified_success == c.recorded_success;
+      out.compared += c.compared;
       out.disagreements += !c.agrees;
       out.checks.push_back(c);
     }
@@ -116,11 +117,9 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
 }
 
 nlohmann::json verify_json(const VerifyResult& r) {
-  const auto v3 = [](const Vec3& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
   nlohmann::json runs = nlohmann::json::array();
-  std::size_t compared = 0, free_raw = 0;
+  std::size_t free_raw = 0;
   for (const TrajectoryCheck& c : r.checks) {
-    compared += c.compared;
     free_raw += c.free_raw;
     runs.push_back({{"run", c.run},
                     {"world", c.world},
@@ -133,8 +132,8 @@ nlohmann::json verify_json(const VerifyResult& r) {
                     {"free_raw", c.free_raw},
                     {"first_hit_inflated_s", c.first_hit_inflated_s},
                     {"first_hit_raw_s", c.first_hit_raw_s},
-                    {"max_vel_axis", v3(c.max_vel_axis)},
-                    {"max_acc_axis", v3(c.max_acc_axis)},
+                    {"max_vel_axis", vec3_json(c.max_vel_axis)},
+                    {"max_acc_axis", vec3_json(c.max_acc_axis)},
                     {"within_limits", c.within_limits},
                     {"start_offset_m", c.start_offset_m},
                     {"goal_offset_m", c.goal_offset_m},
@@ -146,7 +145,7 @@ nlohmann::json verify_json(const VerifyResult& r) {
           {"kind", "verify"},
           {"step_m", r.step_m},
           {"trajectories", r.checks.size()},
-          {"compared", compared},
+          {"compared", r.compared},
           {"free_raw", free_raw},
           {"disagreements", r.disagreements},
           {"runs_without_trajectory", r.runs_without_trajectory},

@@ -57,6 +57,8 @@ void apply_ego_settings(planners::trajopt::EgoOptimizer& ego, const std::vector<
 nlohmann::json pipeline_json(const PipelineResult& r, double sample_rate_hz, bool with_trajectory = false);
 
 /// {degree 3, knot_span_s, duration_s, control_points [[x, y, z], ...]}: what a uniform B-spline needs.
+/// [x, y, z].
+nlohmann::json vec3_json(const maps::Vec3& v);
 nlohmann::json trajectory_json(const planners::trajopt::UniformBspline& b);
 /// The B-spline of trajectory_json; InputError naming `where` for a malformed one.
 planners::trajopt::UniformBspline trajectory_from_json(const nlohmann::json& j, const std::string& where);

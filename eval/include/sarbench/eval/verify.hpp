@@ -37,6 +37,7 @@ struct TrajectoryCheck {
 struct VerifyResult {
   double step_m = 0;
   std::vector<TrajectoryCheck> checks;
+  std::size_t compared = 0;  ///< checks whose recorded status is a verdict on the trajectory
   std::size_t disagreements = 0;
   std::size_t runs_without_trajectory = 0;
 };
