@@ -51,14 +51,20 @@ TEST(UniformBspline, FitReproducesSamplesAndBoundaryStates) {
   EXPECT_LT((b.velocity(b.duration()) - v1).norm(), 0.2);
 }
 
+// K samples of a wavy 3-D curve and boundary states for the fits, checked against dense QR solves below.
+std::vector<Vec3> wavy_samples(int K) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < K; ++i)
+    pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
+  return pts;
+}
+constexpr double dt = 0.24;
+const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
+
 // The banded normal-equation solve against a QR solve of the dense least-squares system it stands for.
 TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
   for (const int K : {7, 12, 40}) {
-    std::vector<Vec3> pts;
-    for (int i = 0; i < K; ++i)
-      pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
-    const double dt = 0.24;
-    const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
+    const std::vector<Vec3> pts = wavy_samples(K);
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K + 4, K + 2), b(K + 4, 3);
     for (int i = 0; i < K; ++i) {
       A.row(i).segment<3>(i) << 1.0 / 6, 4.0 / 6, 1.0 / 6;
@@ -82,11 +88,7 @@ TEST(UniformBspline, FitMatchesAQrLeastSquaresSolve) {
 // the six boundary control points held (a dense QR solve of that reduced system).
 TEST(UniformBspline, ClampedFitMeetsBoundaryStatesAndMatchesAConstrainedQrSolve) {
   for (const int K : {7, 12, 40}) {
-    std::vector<Vec3> pts;
-    for (int i = 0; i < K; ++i)
-      pts.emplace_back(0.4 * i + 0.05 * std::sin(i), 2 * std::cos(0.3 * i), 1 + 0.1 * i);
-    const double dt = 0.24;
-    const Vec3 v0(1.5, 0, 0), a0(0, 0.2, 0), v1(1.6, 0.5, 0), a1(0.1, 0, -0.3);
+    const std::vector<Vec3> pts = wavy_samples(K);
     const UniformBspline got = UniformBspline::fit_clamped(pts, dt, v0, a0, v1, a1);
     const double T = got.duration();
     EXPECT_LT((got.position(0) - pts.front()).norm(), 1e-12);
