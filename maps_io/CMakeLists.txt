@@ -5,6 +5,7 @@ sarbench_library(maps_io
     src/io.cpp
     src/io_octomap.cpp
     src/io_pointcloud.cpp
+    src/ply_check.cpp
     src/io_movingai.cpp
     src/render.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps

@@ -1,5 +1,7 @@
 #include "sarbench/maps/voxel_grid.hpp"
 
+#include <limits>
+
 namespace sarbench::maps {
 
 const char* to_string(VoxelState s) {
@@ -77,8 +79,14 @@ bool VoxelGrid::operator==(const VoxelGrid& o) const {
 }
 
 std::size_t grid_memory_bytes(const GridGeometry& g) {
-  const std::size_t row_words = (static_cast<std::size_t>(g.size.x()) + 63) / 64;
-  return 2 * row_words * 8 * static_cast<std::size_t>(g.size.y()) * static_cast<std::size_t>(g.size.z());
+  if (g.size.minCoeff() <= 0) return 0;
+  // Checked: sizes near 2^31 per axis wrap 64-bit arithmetic (and would pass any budget).
+  const std::size_t row_bytes = 2 * 8 * ((static_cast<std::size_t>(g.size.x()) + 63) / 64);
+  std::size_t plane = 0, bytes = 0;
+  if (__builtin_mul_overflow(row_bytes, static_cast<std::size_t>(g.size.y()), &plane) ||
+      __builtin_mul_overflow(plane, static_cast<std::size_t>(g.size.z()), &bytes))
+    return std::numeric_limits<std::size_t>::max();
+  return bytes;
 }
 
 }  // namespace sarbench::maps

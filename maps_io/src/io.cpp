@@ -41,7 +41,21 @@ std::optional<WorldFormat> format_from_path(const std::string& path) {
   return std::nullopt;
 }
 
+void check_geometry(const std::string& where, const GridGeometry& g) {
+  if (!(g.resolution > 0.0) || !std::isfinite(g.resolution))
+    throw InputError(where, "the grid resolution must be a positive number of metres");
+  for (int k = 0; k < 3; ++k) {
+    const char axis = "xyz"[k];
+    if (g.size[k] < 1 || g.size[k] > GridGeometry::kMaxSize)
+      throw InputError(where, std::string("the grid has ") + std::to_string(g.size[k]) + " voxels along " +
+                                  axis + ", expected 1 to " + std::to_string(GridGeometry::kMaxSize));
+    if (!std::isfinite(g.origin[k]) || !std::isfinite(g.origin[k] + g.size[k] * g.resolution))
+      throw InputError(where, std::string("the grid's bounds along ") + axis + " are not finite numbers");
+  }
+}
+
 void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes) {
+  check_geometry(where, g);
   const std::size_t need = grid_memory_bytes(g);
   if (need <= budget_bytes) return;
   // Memory scales with 1/resolution^3: suggest the resolution that fits.
@@ -56,12 +70,19 @@ void check_memory_budget(const std::string& where, const GridGeometry& g, std::s
 
 namespace internal {
 
-GridGeometry aligned_geometry(const Vec3& lo, const Vec3& hi, double res) {
+GridGeometry aligned_geometry(const std::string& where, const Vec3& lo, const Vec3& hi, double res) {
   GridGeometry g;
   g.resolution = res;
   for (int k = 0; k < 3; ++k) {
     const double a = std::floor(lo[k] / res + 1e-9);
     const double b = std::ceil(hi[k] / res - 1e-9);
+    if (!(b - a <= GridGeometry::kMaxSize)) {  // also NaN and infinite bounds
+      std::ostringstream os;
+      os << "the world spans " << hi[k] - lo[k] << " m along "
+         << "xyz"[k] << ": at " << res << " m that is "
+         << "more than " << GridGeometry::kMaxSize << " voxels (a stray point far away, or a wrong unit?)";
+      throw InputError(where, os.str());
+    }
     g.origin[k] = a * res;
     g.size[k] = std::max(1, static_cast<int>(b - a));
   }

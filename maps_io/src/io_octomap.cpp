@@ -246,7 +246,7 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
       lo[k] = static_cast<double>(kmin[k] - kKeyOffset) * h.res;
       hi[k] = static_cast<double>(kmax[k] - kKeyOffset) * h.res;
     }
-    g = internal::aligned_geometry(lo, hi, res);
+    g = internal::aligned_geometry(path, lo, hi, res);
   }
   check_memory_budget(path, g, options.memory_budget_bytes);
 

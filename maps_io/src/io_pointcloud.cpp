@@ -1,6 +1,7 @@
 // Point clouds (.pcd, .ply) read through Open3D and voxelised; .pcd written directly.
-// Open3D reads PCD data but does not check a header against its data, so the header is validated here
-// first: fields x, y, z present; POINTS = WIDTH * HEIGHT; the data section holds exactly POINTS points.
+// Open3D reads PCD and PLY data but does not check a header against its data, so both are validated here
+// first. PCD: fields x, y, z present; SIZE, TYPE and COUNT consistent; POINTS = WIDTH * HEIGHT; the data
+// section holds exactly POINTS points. PLY: see ply_check.cpp.
 
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/io/PointCloudIO.h>
@@ -22,7 +23,7 @@ namespace sarbench::maps {
 namespace {
 
 struct PcdHeader {
-  std::vector<std::string> fields;
+  std::vector<std::string> fields, types;
   std::vector<int> sizes, counts;
   long long width = -1, height = 1, points = -1;
   std::string data;
@@ -65,7 +66,8 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
     } else if (key == "SIZE") {
       ints(h.sizes);
     } else if (key == "TYPE") {
-      continue;
+      std::string t;
+      while (ls >> t) h.types.push_back(t);
     } else if (key == "COUNT") {
       ints(h.counts);
     } else if (key == "WIDTH") {
@@ -98,7 +100,33 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
   if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
   if (h.counts.size() != h.fields.size())
     throw InputError(path, "broken PCD header: COUNT does not match FIELDS");
+  if (h.types.size() != h.fields.size())
+    throw InputError(path, "broken PCD header: TYPE has " + std::to_string(h.types.size()) + " entries for " +
+                               std::to_string(h.fields.size()) + " FIELDS");
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    const std::string& f = h.fields[i];
+    const int size = h.sizes[i];
+    const std::string& type = h.types[i];
+    if (size != 1 && size != 2 && size != 4 && size != 8)
+      throw InputError(path, "broken PCD header: SIZE of field '" + f + "' is " + std::to_string(size) +
+                                 ", expected 1, 2, 4 or 8");
+    if (type != "I" && type != "U" && type != "F")
+      throw InputError(path,
+                       "broken PCD header: TYPE of field '" + f + "' is '" + type + "', expected I, U or F");
+    if (type == "F" && size != 4 && size != 8)
+      throw InputError(path, "broken PCD header: float field '" + f + "' has SIZE " + std::to_string(size) +
+                                 ", expected 4 or 8");
+    if (h.counts[i] < 1 || h.counts[i] > 1 << 20)
+      throw InputError(path, "broken PCD header: COUNT of field '" + f + "' is " +
+                                 std::to_string(h.counts[i]) + ", expected 1 or more");
+    if ((f == "x" || f == "y" || f == "z") && h.counts[i] != 1)
+      throw InputError(path, "broken PCD header: field '" + f + "' must have COUNT 1");
+  }
   if (h.width < 0) throw InputError(path, "broken PCD header: no WIDTH");
+  constexpr long long kMaxPoints = 1LL << 31;
+  if (h.width > kMaxPoints || h.height > kMaxPoints || h.width * h.height > kMaxPoints)
+    throw InputError(
+        path, "broken PCD header: WIDTH x HEIGHT is more than " + std::to_string(kMaxPoints) + " points");
   if (h.points < 0) h.points = h.width * h.height;
   if (h.points != h.width * h.height)
     throw InputError(path, "broken PCD header: POINTS " + std::to_string(h.points) +
@@ -110,6 +138,9 @@ void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader&
   long long point_bytes = 0;
   for (std::size_t i = 0; i < h.sizes.size(); ++i)
     point_bytes += static_cast<long long>(h.sizes[i]) * h.counts[i];
+  if (h.points > 0 && point_bytes > (1LL << 50) / h.points)
+    throw InputError(path, "broken PCD header: " + std::to_string(h.points) + " points of " +
+                               std::to_string(point_bytes) + " bytes are more data than any file holds");
   in.seekg(0, std::ios::end);
   const long long file_size = in.tellg();
   const long long rest = file_size - static_cast<long long>(h.data_offset);
@@ -148,6 +179,7 @@ void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader&
 VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, LoadReport& report) {
   std::optional<GridGeometry> recorded;
   long long expected_points = -1;
+  if (format_from_path(path) == WorldFormat::kPly) internal::check_ply(path);
   if (format_from_path(path) == WorldFormat::kPcd) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "cannot open for reading");
@@ -194,7 +226,7 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
       hi = hi.cwiseMax(p);
     }
     const Vec3 m = Vec3::Constant(options.pcd_margin_m);
-    g = internal::aligned_geometry(lo - m, hi + m + Vec3::Constant(res * 1e-6), res);
+    g = internal::aligned_geometry(path, lo - m, hi + m + Vec3::Constant(res * 1e-6), res);
   }
   check_memory_budget(path, g, options.memory_budget_bytes);
   VoxelGrid grid(g, VoxelState::kFree);
@@ -202,11 +234,10 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
   for (const Vec3& p : pts) {
     // A small epsilon puts points that sit exactly on a voxel boundary (clouds sampled on the grid) into
     // the upper voxel consistently despite float rounding.
-    const Vec3 q = (p - g.origin) / g.resolution + Vec3::Constant(1e-6);
-    const Index3 i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-                   static_cast<int>(std::floor(q.z())));
-    if (g.in_bounds(i))
-      grid.set_state(i, VoxelState::kOccupied);
+    const Vec3 q = ((p - g.origin) / g.resolution + Vec3::Constant(1e-6)).array().floor();
+    // Compared as doubles first: a point far outside a recorded grid has no int index.
+    if ((q.array() >= 0.0).all() && (q.array() < g.size.cast<double>().array()).all())
+      grid.set_state(q.cast<int>(), VoxelState::kOccupied);
     else
       ++outside;
   }

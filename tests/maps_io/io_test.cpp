@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/maps/generators.hpp"
@@ -191,6 +192,130 @@ TEST(WorldIoErrors, PcdBrokenHeaderAndCountMismatch) {
   const std::string bin = read_bytes(tmp.file("b.pcd"));
   write_text(tmp.file("bcut.pcd"), bin.substr(0, bin.size() - 5));
   expect_input_error([&] { load_world(tmp.file("bcut.pcd")); }, "bcut.pcd", "binary data has");
+}
+
+TEST(WorldIoErrors, PcdFieldsMustBeReadable) {
+  TempDir tmp;
+  const auto pcd = [&](const std::string& name, const std::string& size, const std::string& type,
+                       const std::string& count) {
+    write_text(tmp.file(name), "FIELDS x y z\nSIZE " + size + "\nTYPE " + type + "\nCOUNT " + count +
+                                   "\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0 0\n");
+    return tmp.file(name);
+  };
+  EXPECT_EQ(load_world(pcd("ok.pcd", "4 4 8", "F F F", "1 1 1")).report.points_read, 1);
+  // COUNT 0 passed the old check and made Open3D read uninitialised memory.
+  expect_input_error([&] { load_world(pcd("c0.pcd", "4 4 4", "F F F", "1 1 0")); }, "c0.pcd",
+                     "COUNT of field 'z'");
+  expect_input_error([&] { load_world(pcd("c2.pcd", "4 4 4", "F F F", "1 2 1")); }, "c2.pcd", "COUNT 1");
+  expect_input_error([&] { load_world(pcd("s3.pcd", "4 3 4", "F F F", "1 1 1")); }, "s3.pcd",
+                     "SIZE of field 'y'");
+  expect_input_error([&] { load_world(pcd("f2.pcd", "4 2 4", "F F F", "1 1 1")); }, "f2.pcd", "float field");
+  expect_input_error([&] { load_world(pcd("tq.pcd", "4 4 4", "F Q F", "1 1 1")); }, "tq.pcd",
+                     "TYPE of field");
+  expect_input_error([&] { load_world(pcd("t2.pcd", "4 4 4", "F F", "1 1 1")); }, "t2.pcd", "TYPE has 2");
+  write_text(tmp.file("wh.pcd"),
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4294967296\nHEIGHT 4294967296\n"
+             "DATA ascii\n");
+  expect_input_error([&] { load_world(tmp.file("wh.pcd")); }, "wh.pcd", "WIDTH x HEIGHT is more than");
+}
+
+TEST(WorldIoErrors, CloudBeyondTheGridLimitIsRefused) {
+  TempDir tmp;
+  // One stray point at 1e30 m: the grid would need 1e31 voxels along x (once an overflow to an empty grid).
+  write_text(tmp.file("far.pcd"), std::string(kPcdHeader) + "0 0 0\n1 1 1\n1e30 0 0\n");
+  expect_input_error([&] { load_world(tmp.file("far.pcd")); }, "far.pcd", "more than 16777216 voxels");
+  // A recorded grid (written by sarbench) of 2^31 - 1 voxels per axis.
+  write_text(tmp.file("rec.pcd"), "# sarbench grid origin 0 0 0 resolution 0.1 size 2147483647 4 4\n" +
+                                      std::string(kPcdHeader) + "0 0 0\n1 1 1\n1 0 0\n");
+  expect_input_error([&] { load_world(tmp.file("rec.pcd")); }, "rec.pcd", "voxels along x");
+  // 64 x 2^30 x 2^30 voxels once wrapped the memory estimate to 0, passing any budget.
+  GridGeometry g;
+  g.size = Index3(64, 1 << 30, 1 << 30);
+  EXPECT_EQ(grid_memory_bytes(g), std::numeric_limits<std::size_t>::max());
+  g.size = Index3(64, 1 << 20, 1 << 20);
+  EXPECT_EQ(grid_memory_bytes(g), std::size_t{16} << 40);
+  // A recorded point far outside its grid is counted as outside, not cast to an index.
+  write_text(tmp.file("out.pcd"), "# sarbench grid origin 0 0 0 resolution 0.1 size 20 20 20\n" +
+                                      std::string(kPcdHeader) + "0.05 0.05 0.05\n1 1 1\n1e30 0 0\n");
+  const LoadedWorld w = load_world(tmp.file("out.pcd"));
+  EXPECT_EQ(w.grid.counts().occupied, 2);
+  ASSERT_EQ(w.report.warnings.size(), 1u);
+  EXPECT_NE(w.report.warnings[0].find("1 points outside"), std::string::npos);
+}
+
+constexpr const char* kPlyHeader =
+    "ply\nformat ascii 1.0\ncomment test\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+
+std::string binary_ply(bool big_endian) {
+  std::string s = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  auto put = [&](const void* p, std::size_t n) {
+    std::string b(static_cast<const char*>(p), n);
+    if (big_endian) std::reverse(b.begin(), b.end());
+    s += b;
+  };
+  for (float v : {0.05f, 0.05f, 0.05f, 1.05f, 0.55f, 0.25f}) put(&v, 4);
+  s += '\x02';
+  for (std::int32_t i : {0, 1}) put(&i, 4);
+  return s;
+}
+
+TEST(WorldIo, PlyAsciiAndBinaryRead) {
+  TempDir tmp;
+  write_text(tmp.file("a.ply"), std::string(kPlyHeader) + "0 0 0\n1 1 1\n2 0.5 0\n3 0 1 2\n");
+  const LoadedWorld a = load_world(tmp.file("a.ply"));
+  EXPECT_EQ(a.report.points_read, 3);
+  EXPECT_EQ(a.grid.counts().occupied, 3);
+  for (bool big : {false, true}) {
+    const std::string f = tmp.file(big ? "be.ply" : "le.ply");
+    write_text(f, binary_ply(big));
+    const LoadedWorld b = load_world(f);
+    EXPECT_EQ(b.report.points_read, 2) << f;
+    EXPECT_EQ(b.grid.counts().occupied, 2) << f;
+    EXPECT_TRUE(b.grid.occupied_at(Vec3(1.05, 0.55, 0.25)) || b.grid.occupied_at(Vec3(1.0, 0.5, 0.2))) << f;
+  }
+}
+
+TEST(WorldIoErrors, PlyStructureIsCheckedBeforeOpen3D) {
+  TempDir tmp;
+  const auto expect = [&](const std::string& name, const std::string& text, const std::string& what) {
+    write_text(tmp.file(name), text);
+    expect_input_error([&] { load_world(tmp.file(name)); }, name, what);
+  };
+  const std::string vtx = "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n";
+  expect("magic.ply", "plx\n", "first line must be 'ply'");
+  expect("fmt.ply", "ply\nformat ascii 2.0\n" + vtx + "end_header\n", "version");
+  expect("noend.ply", "ply\nformat ascii 1.0\n" + vtx, "no end_header");
+  expect("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty real x\nend_header\n",
+         "unknown PLY property type");
+  expect("neg.ply", "ply\nformat ascii 1.0\nelement vertex -2\nend_header\n", "count of 0 or more");
+  expect("twice.ply", "ply\nformat ascii 1.0\n" + vtx + vtx + "end_header\n", "declared twice");
+  expect("noz.ply",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+         "no 'z' property");
+  expect("list.ply",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\n"
+         "property float z\nend_header\n1 0 0 0\n",
+         "'x' is a list");
+  expect("nlist.ply",
+         "ply\nformat ascii 1.0\n" + vtx + "property list uchar float nx\nend_header\n0 0 0 1 0\n0 0 0 1 0\n",
+         "'nx' is a list");
+  expect("short.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 1\n", "ends inside row 1");
+  expect("long.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 1 1\n2\n", "data continues");
+  expect("nan.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 one 1\n", "not a number");
+  expect("empty.ply",
+         "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n",
+         "cloud is empty");
+  const std::string le = binary_ply(false);
+  expect("cut.ply", le.substr(0, le.size() - 3), "ends inside row 0 of element 'face'");
+  expect("cutv.ply", le.substr(0, le.size() - 20), "ends inside row 1 of element 'vertex'");
+  expect("extra.ply", le + "xyz", "3 bytes of data follow");
+  std::string huge = le;
+  huge[huge.size() - 9] = '\xff';  // the face's list length: 255 indices announced, 2 present
+  expect("list_len.ply", huge, "ends inside row 0 of element 'face'");
 }
 
 TEST(WorldIoErrors, MovingAiMalformedAndOutOfBounds) {

@@ -11,6 +11,10 @@ using Vec3 = Eigen::Vector3d;
 using Index3 = Eigen::Vector3i;
 
 struct GridGeometry {
+  /// The most voxels along one axis: 16.7 M (167 km at 1 cm). Index arithmetic stays far inside int, and
+  /// loaders refuse larger grids with an input error instead of overflowing.
+  static constexpr int kMaxSize = 1 << 24;
+
   Vec3 origin = Vec3::Zero();    ///< metric position of the min corner of voxel (0, 0, 0), metres
   double resolution = 0.1;       ///< voxel edge length, metres
   Index3 size = Index3::Zero();  ///< voxels along x, y, z

@@ -71,7 +71,7 @@ class VoxelGrid {
   bool all_known_ = true;
 };
 
-/// Bytes the two planes of a grid of this geometry need at most (for memory budgets).
+/// Bytes the two planes of a grid of this geometry need at most (for memory budgets); saturates at SIZE_MAX.
 std::size_t grid_memory_bytes(const GridGeometry& g);
 
 }  // namespace sarbench::maps

@@ -68,7 +68,12 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
 VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, LoadReport& report);
 VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, LoadReport& report);
 
-/// Throws InputError when a grid of geometry g would exceed the budget, suggesting a coarser resolution.
+/// Throws InputError at `where` unless g is a usable grid: a positive finite resolution, 1 to
+/// GridGeometry::kMaxSize voxels per axis, finite bounds.
+void check_geometry(const std::string& where, const GridGeometry& g);
+
+/// check_geometry, then an InputError when a grid of geometry g would exceed the budget, suggesting a
+/// coarser resolution.
 void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes);
 
 }  // namespace sarbench::maps
