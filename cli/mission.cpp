@@ -98,7 +98,10 @@ void run_mission_command(MissionArgs& a) {
   // is inflated by its radius (0.15 m rounds up to 0.2 m at 0.1 m voxels, clear of the collision check).
   if (!a.inflate_given) a.world.inflate_m = a.o.radius_m;
   a.o.inflate_m = a.world.inflate_m;
-  if (!a.profile.empty()) a.o.latency.profile = eval::read_json_file(a.profile);
+  if (!a.profile.empty()) {
+    a.o.latency.profile = eval::read_json_file(a.profile);
+    eval::check_work_profile(a.o.latency.profile, a.profile);
+  }
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
   log_warnings(w, maps::UnknownPolicy::kFree);  // the true world: its unknown voxels are free
   maps::VoxelGrid truth = w.grid;

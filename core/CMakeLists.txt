@@ -1,3 +1,3 @@
 sarbench_library(core
-  SOURCES src/atomic_file.cpp src/error.cpp src/suggest.cpp
+  SOURCES src/atomic_file.cpp src/error.cpp src/input_file.cpp src/suggest.cpp
   PUBLIC_DEPS Eigen3::Eigen)

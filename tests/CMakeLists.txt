@@ -14,7 +14,8 @@ function(sarbench_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
-sarbench_test(core_tests SOURCES core/atomic_file_test.cpp core/suggest_test.cpp LIBS sarbench::core)
+sarbench_test(core_tests SOURCES core/atomic_file_test.cpp core/input_file_test.cpp core/suggest_test.cpp
+  LIBS sarbench::core)
 
 sarbench_test(maps_tests
   SOURCES

@@ -14,6 +14,7 @@
 #include <unordered_set>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/datasets/coco.hpp"
 
 namespace sarbench::datasets {
@@ -22,15 +23,17 @@ namespace {
 namespace dom = simdjson::dom;
 
 dom::element parse_file(dom::parser& parser, const std::string& path) {
+  require_regular_file(path, "COCO JSON file");
   dom::element doc;
   const simdjson::error_code err = parser.load(path).get(doc);
   if (!err) return doc;
   if (err == simdjson::IO_ERROR) throw InputError(path, "cannot open for reading");
   std::ifstream in(path);
-  try {
+  try {  // nlohmann names the line and column
     [[maybe_unused]] const nlohmann::json j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
+    const std::string what = e.what();
+    throw InputError(path, "malformed JSON: " + what.substr(what.find(']') + 2));
   }
   throw InputError(path, std::string("malformed JSON: ") + simdjson::error_message(err));
 }
@@ -50,9 +53,41 @@ double number(dom::object o, const char* key, const Where& where) {
   return v;
 }
 
+// Ids are read exactly as integers (a double would merge 2^53 and 2^53 + 1). An integral number written
+// as a double (1.0) is the same key for pycocotools' Python dicts, so it is accepted within 2^53; 1.5,
+// booleans, strings and integers beyond int64 are refused with the field named.
 template <class Where>
 std::int64_t integer_id(dom::object o, const char* key, const Where& where) {
-  return static_cast<std::int64_t>(number(o, key, where));
+  const auto field = o.at_key(key);
+  std::int64_t id = 0;
+  if (!field.get_int64().get(id)) return id;
+  if (field.error()) throw InputError(where(), std::string("missing '") + key + "'");
+  double v = 0;
+  if (field.is_uint64())
+    throw InputError(where(), std::string("'") + key + "' is beyond the 64-bit integer range");
+  if (field.get_double().get(v))
+    throw InputError(where(), std::string("'") + key + "' must be an integer id");
+  if (!(std::abs(v) <= 9007199254740992.0) || v != std::floor(v))
+    throw InputError(where(), std::string("'") + key + "' must be an integer id, not " + std::to_string(v));
+  return static_cast<std::int64_t>(v);
+}
+
+// Image sizes in pixels: whole numbers that fit an int.
+template <class Where>
+int pixels(dom::object o, const char* key, const Where& where) {
+  const double v = number(o, key, where);
+  if (!(v >= 0 && v <= 2147483647.0))
+    throw InputError(where(), std::string("'") + key + "' must be 0 to 2147483647 pixels");
+  return static_cast<int>(v);
+}
+
+// pycocotools tests a flag for truth: 0/1 and false/true are both written by tools in the wild.
+bool flag(dom::object o, const char* key) {
+  const auto field = o.at_key(key);
+  bool b = false;
+  if (!field.get_bool().get(b)) return b;
+  double v = 0;
+  return !field.get_double().get(v) && v != 0;
 }
 
 std::string_view text(dom::object o, const char* key) {
@@ -119,8 +154,7 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
     gt.image_ids.push_back(id);
     if (const auto f = text(im, "file_name"); !f.empty()) gt.image_files[id] = std::string(f);
     if (has(im, "width") && has(im, "height"))
-      gt.image_sizes[id] = {static_cast<int>(number(im, "width", where)),
-                            static_cast<int>(number(im, "height", where))};
+      gt.image_sizes[id] = {pixels(im, "width", where), pixels(im, "height", where)};
   }
   i = 0;
   for (dom::element e : array_at(root, "categories", path)) {
@@ -149,9 +183,8 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
       throw InputError(where(), "image_id " + std::to_string(g.image_id) + " is not in 'images'");
     g.bbox = box(a, where);
     g.area = number(a, "area", where);
-    double flag = 0;
-    g.iscrowd = !a.at_key("iscrowd").get_double().get(flag) && flag != 0;
-    g.difficult = !a.at_key("difficult").get_double().get(flag) && flag != 0;
+    g.iscrowd = flag(a, "iscrowd");
+    g.difficult = flag(a, "difficult");
     gt.annotations.push_back(g);
   }
   return gt;

@@ -19,6 +19,7 @@
 #include "files.hpp"
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/datasets/yolo.hpp"
 
 namespace sarbench::datasets {
@@ -204,7 +205,8 @@ std::string resolve_label_format(const LabelSource& src) {
     throw InputError(src.path,
                      "cannot tell the label format of this file: expected a COCO .json or a folder");
   }
-  if (!fs::is_directory(src.path)) throw InputError(src.path, "no such file or folder");
+  if (!fs::exists(src.path)) throw InputError(src.path, "no such file or folder");
+  if (!fs::is_directory(src.path)) require_regular_file(src.path, "label file or folder");
   if (has_voc_xml(src.path)) return "voc-xml";
   if (!find_names_file(src).empty()) return "yolo";
   return "txt";
@@ -337,6 +339,7 @@ LabelSet load_label_set(const LabelSource& src) {
 std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt,
                                         ResultsReport& report) {
   if (!fs::exists(src.path)) throw InputError(src.path, "cannot open: no such file or folder");
+  if (!fs::is_directory(src.path)) require_regular_file(src.path, "predictions file or folder");
   const std::string format = resolve_prediction_format(src);
   if (std::find(prediction_formats().begin(), prediction_formats().end(), format) ==
       prediction_formats().end())

@@ -12,6 +12,7 @@
 
 #include "files.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 
 namespace sarbench::datasets {
 
@@ -25,6 +26,7 @@ std::vector<LabeledBox> load_voc_xml(const std::string& dir, std::vector<VocImag
       detail::files_with_extension(dir, ".xml", "expected a folder of Pascal VOC .xml files");
   std::vector<LabeledBox> out;
   for (const std::string& f : files) {
+    require_regular_file(f, "VOC XML file");
     pugi::xml_document doc;
     const pugi::xml_parse_result ok = doc.load_file(f.c_str());
     if (!ok)

@@ -13,14 +13,14 @@
 
 #include "files.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 
 namespace sarbench::datasets {
 
 namespace fs = std::filesystem;
 
 std::pair<int, int> image_size(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the image");
+  std::ifstream in = open_input_file(path, "image");
   std::array<unsigned char, 24> head{};
   in.read(reinterpret_cast<char*>(head.data()), head.size());
   const auto be16 = [](const unsigned char* p) { return (p[0] << 8) | p[1]; };
@@ -57,8 +57,7 @@ std::pair<int, int> image_size(const std::string& path) {
 }
 
 std::vector<std::string> load_names(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the class names file");
+  std::ifstream in = open_input_file(path, "class names file");
   std::vector<std::string> out;
   std::string line;
   while (std::getline(in, line)) {
@@ -80,6 +79,7 @@ std::string find_image(const std::string& dir, const std::string& stem) {
 }
 
 std::vector<std::string> load_data_yaml_names(const std::string& path) {
+  require_regular_file(path, "data.yaml file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -88,14 +88,19 @@ std::vector<std::string> load_data_yaml_names(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path, std::string("invalid YAML: ") + e.what());
   }
-  const YAML::Node names = root["names"];
+  if (!root.IsMap()) throw InputError(path, "expected a YAML mapping with a 'names:' key at the top");
   std::vector<std::string> out;
   try {
+    const YAML::Node names = root["names"];
     if (names && names.IsSequence()) {
       for (const auto& n : names) out.push_back(n.as<std::string>());
     } else if (names && names.IsMap()) {
       std::map<long, std::string> by_id;
-      for (const auto& kv : names) by_id[kv.first.as<long>()] = kv.second.as<std::string>();
+      for (const auto& kv : names) {
+        const long id = kv.first.as<long>();
+        if (!by_id.emplace(id, kv.second.as<std::string>()).second)
+          throw InputError(path, "names: class id " + std::to_string(id) + " appears twice");
+      }
       long expect = 0;
       for (const auto& [id, name] : by_id) {
         if (id != expect++) throw InputError(path, "names: class ids must run 0, 1, 2, ... without gaps");

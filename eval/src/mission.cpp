@@ -559,6 +559,31 @@ nlohmann::json calibrate_work_profile(const nlohmann::json& report, const std::s
           {"optimizer", optimizer}};
 }
 
+void check_work_profile(const nlohmann::json& profile, const std::string& where) {
+  const auto fail = [&](const std::string& field, const std::string& what) {
+    throw InputError(where + ": " + field, what + " (a work profile as sarbench calibrate writes it)");
+  };
+  const auto coefficients = [&](const nlohmann::json& block, const std::string& field,
+                                std::initializer_list<const char*> keys) {
+    if (!block.is_object()) fail(field, "expected an object");
+    for (const char* k : keys) {
+      const auto it = block.find(k);
+      if (it == block.end()) fail(field + "." + k, "missing");
+      if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < 0)
+        fail(field + "." + k, "expected a non-negative number of seconds");
+    }
+  };
+  if (!profile.is_object()) fail("(root)", "expected an object");
+  const auto fe = profile.find("front_end");
+  if (fe == profile.end() || !fe->is_object()) fail("front_end", "expected an object of front ends");
+  if (!fe->contains("default")) fail("front_end.default", "missing (used for front ends not listed)");
+  for (const auto& [name, block] : fe->items())
+    coefficients(block, "front_end." + name, {"fixed_s", "per_expansion_s"});
+  const auto op = profile.find("optimizer");
+  if (op == profile.end()) fail("optimizer", "missing");
+  coefficients(*op, "optimizer", {"fixed_s", "per_evaluation_s", "per_segment_expansion_s"});
+}
+
 void validate_mission_options(const MissionOptions& o) {
   const auto one_of = [](const char* field, const std::string& v,
                          std::initializer_list<const char*> allowed) {

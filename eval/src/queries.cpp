@@ -7,13 +7,13 @@
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/core/rng.hpp"
 
 namespace sarbench::eval {
 
 std::vector<Query> load_3dscen(const std::string& path, const maps::GridGeometry& g) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the query file");
+  std::ifstream in = open_input_file(path, "query file");
   std::string line;
   int n = 0;
   std::vector<Query> out;
@@ -52,8 +52,7 @@ std::vector<Query> load_3dscen(const std::string& path, const maps::GridGeometry
 }
 
 std::vector<Query> load_csv(const std::string& path, int map_id) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the query file");
+  std::ifstream in = open_input_file(path, "query file");
   std::string line;
   int n = 0;
   bool forest_gen = false;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/core/rng.hpp"
 #include "sarbench/eval/stats.hpp"
 
@@ -191,11 +192,7 @@ nlohmann::json build_report(ReportInputs in) {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "no such file (or not readable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+  nlohmann::json j = nlohmann::json::parse(read_input_file(path), nullptr, false);
   if (j.is_discarded()) throw InputError(path, "invalid JSON");
   return j;
 }
@@ -203,8 +200,7 @@ nlohmann::json read_json_file(const std::string& path) {
 namespace {
 
 bool is_journal(const std::string& path) {
-  std::ifstream probe(path);
-  if (!probe) throw InputError(path, "no such report or journal (or not readable)");
+  std::ifstream probe = open_input_file(path, "report or journal");
   std::string first;
   std::getline(probe, first);
   const nlohmann::json head = nlohmann::json::parse(first, nullptr, false);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/eval/report.hpp"
 #include "sarbench/maps/generators.hpp"
 
@@ -427,13 +428,17 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     }
     if (mf.has("profile")) {
       const auto& pr = mf.raw("profile");
-      if (pr.is_string())
-        m.latency.profile =
-            read_json_file(resolve_path(expand_env(pr.get<std::string>(), mf.path("profile")), base_dir));
-      else if (pr.is_object())
+      if (pr.is_string()) {
+        const std::string file =
+            resolve_path(expand_env(pr.get<std::string>(), mf.path("profile")), base_dir);
+        m.latency.profile = read_json_file(file);
+        check_work_profile(m.latency.profile, file);
+      } else if (pr.is_object()) {
         m.latency.profile = pr;
-      else
+        check_work_profile(m.latency.profile, mf.path("profile"));
+      } else {
         throw InputError(mf.path("profile"), "expected a profile file or object (sarbench calibrate)");
+      }
     } else {
       mf.str("profile", "");
     }
@@ -462,16 +467,12 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
 }
 
 Suite load_suite_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "no such suite file (or not readable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_file(path, "suite file");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str(), nullptr, true, /*ignore_comments=*/true);
+    j = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the offset of the error: report the line.
-    const std::string text = ss.str();
     const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
     const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(upto), '\n');
     throw InputError(

@@ -15,6 +15,7 @@
 
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 
 namespace sarbench::eval {
 
@@ -93,11 +94,7 @@ std::vector<std::size_t> world_offsets(const Suite& suite, std::size_t* total) {
 }
 
 Journal read_journal(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "no such journal (or not readable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_input_file(path, "journal");
   Journal j;
   std::size_t pos = 0;
   long line_no = 0;

@@ -8,6 +8,7 @@
 
 #include "io_internal.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/maps/generators.hpp"
 
 namespace sarbench::maps {
@@ -104,8 +105,7 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
       throw InputError(world,
                        "no such file (a world is a .bt, .ot, .pcd, .ply or .3dmap file, or a generator spec "
                        "such as forest:seed=1)");
-    if (std::filesystem::is_directory(world))
-      throw InputError(world, "is a directory, expected a world file");
+    require_regular_file(world, "world file");
     const auto format = format_from_path(world);
     if (!format)
       throw InputError(world, "unknown world format '" + std::filesystem::path(world).extension().string() +

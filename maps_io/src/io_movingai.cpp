@@ -9,6 +9,7 @@
 #include "io_internal.hpp"
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::maps {
@@ -33,11 +34,7 @@ VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, Loa
   (void)report;
   if (options.resolution_m && std::abs(*options.resolution_m - 1.0) > 1e-12)
     throw UsageError("--resolution", "MovingAI maps are defined at resolution 1 and cannot be resampled");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string bytes = ss.str();
+  const std::string bytes = read_input_file(path, "world file");
   const char* p = bytes.data();
   const char* end = p + bytes.size();
   long line = 1;

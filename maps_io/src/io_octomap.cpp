@@ -28,6 +28,7 @@
 #include "io_internal.hpp"
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::maps {
@@ -50,11 +51,7 @@ struct Header {
 };
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_input_file(path, "world file");
 }
 
 Header parse_header(const std::string& path, const std::string& bytes, bool binary) {

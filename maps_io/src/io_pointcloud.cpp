@@ -17,6 +17,7 @@
 #include "io_internal.hpp"
 #include "sarbench/core/atomic_file.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 #include "sarbench/maps_io/io.hpp"
 
 namespace sarbench::maps {
@@ -181,8 +182,7 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
   long long expected_points = -1;
   if (format_from_path(path) == WorldFormat::kPly) internal::check_ply(path);
   if (format_from_path(path) == WorldFormat::kPcd) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open for reading");
+    std::ifstream in = open_input_file(path, "world file");
     const PcdHeader h = parse_pcd_header(path, in);
     in.clear();
     check_pcd_data(path, in, h);

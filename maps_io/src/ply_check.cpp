@@ -17,6 +17,7 @@
 
 #include "io_internal.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 
 namespace sarbench::maps::internal {
 namespace {
@@ -55,8 +56,7 @@ constexpr long long kMaxRows = 1LL << 31;
 }  // namespace
 
 void check_ply(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open for reading");
+  std::ifstream in = open_input_file(path, "world file");
   std::string line;
   long line_no = 0;
   auto next_line = [&] {

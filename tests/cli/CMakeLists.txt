@@ -45,6 +45,16 @@ sarbench_cli_test(world_convert_3dmap_needs_unit_grid EXIT 3 NO_FILE ${OUT}/fore
 sarbench_cli_test(world_render EXIT 0 FILE ${OUT}/slice.png ARGS world render maze:cells_z=1 --z 0.5 -o ${OUT}/slice.png)
 sarbench_cli_test(world_info_output_file EXIT 0 FILE ${OUT}/info.json ARGS world info maze -o ${OUT}/info.json)
 
+# Inputs that are not regular files are refused before reading (/dev/zero was read without end).
+sarbench_cli_test(world_info_device EXIT 3 STDERR "sarbench: error: /dev/zero: is not a regular file" ARGS world info /dev/zero)
+sarbench_cli_test(bench_suite_device EXIT 3 STDERR "/dev/zero: is not a regular file .*expected a suite file"
+  NO_FILE ${OUT}/dev.json ARGS bench /dev/zero -o ${OUT}/dev.json)
+sarbench_cli_test(bench_suite_folder EXIT 3 STDERR "suites: is a folder, expected a suite file"
+  ARGS bench ${PROJECT_SOURCE_DIR}/tests/data/suites)
+sarbench_cli_test(report_table2_device EXIT 3 STDERR "/dev/zero: is not a regular file" ARGS report table2 /dev/zero)
+sarbench_cli_test(mission_profile_incomplete EXIT 3 STDERR "bench_report\\.json: front_end: expected an object"
+  ARGS mission --world maze --start 1,1,1 --goal 2,2,1 --profile ${PROJECT_SOURCE_DIR}/tests/data/golden/bench_report.json)
+
 # Front ends and the optimizer from the command line.
 set(SMALL "forest:seed=2,pillars=30,hoops=5,size_x=10,size_y=10,start_x=-4,goal_x=4")
 sarbench_cli_test(planners_list EXIT 0 STDOUT "bidir_astar:.*capabilities: optimal bidirectional.*--param bidir_astar.alternation=smaller_open"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
 #include <tbb/global_control.h>
 
@@ -183,6 +184,97 @@ TEST(CocoLoad, BadInputsAreClearErrors) {
   EXPECT_EQ(rep.unknown_image, 1);
   std::ofstream(tmp.file("nan.json")) << R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":"x"}])";
   EXPECT_THROW(load_coco_results(tmp.file("nan.json"), gt, rep), InputError);
+}
+
+// Expects InputError whose text (where and what) contains `what`.
+template <class F>
+void expect_input_error(F&& f, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected '" << what << "'";
+  } catch (const InputError& e) {
+    const std::string text = e.where() + ": " + e.what();
+    EXPECT_NE(text.find(what), std::string::npos) << text;
+  }
+}
+
+std::string gt_json(const std::string& crowd_flag, const std::string& image_id = "1") {
+  return R"({"images":[{"id":)" + image_id + R"(,"width":100,"height":100}],"categories":[{"id":1}],
+    "annotations":[{"id":1,"image_id":)" +
+         image_id + R"(,"category_id":1,"bbox":[10,10,20,40],"area":800,
+    "iscrowd":0},{"id":2,"image_id":)" +
+         image_id + R"(,"category_id":1,"bbox":[50,10,20,40],"area":800,
+    "iscrowd":)" +
+         crowd_flag + "}]}";
+}
+
+TEST(CocoLoad, BooleanFlagsAreReadAsPycocotoolsTestsThem) {
+  // pycocotools tests iscrowd for truth: true is crowd like 1, false is not like 0.
+  test::TempDir tmp;
+  std::ofstream(tmp.file("res.json")) << R"([{"image_id":1,"category_id":1,"bbox":[10,10,20,40],"score":0.9},
+    {"image_id":1,"category_id":1,"bbox":[50,10,20,40],"score":0.8}])";
+  std::map<std::string, double> ap;
+  for (const std::string f : {"0", "1", "true", "false"}) {
+    std::ofstream(tmp.file(f + ".json")) << gt_json(f);
+    const CocoGroundTruth gt = load_coco_ground_truth(tmp.file(f + ".json"));
+    EXPECT_EQ(gt.annotations[1].iscrowd, f == "1" || f == "true") << f;
+    ResultsReport rep;
+    ap[f] = evaluate_coco(gt, load_coco_results(tmp.file("res.json"), gt, rep), CocoEvalOptions{}).stats[0];
+  }
+  EXPECT_EQ(ap["true"], ap["1"]);
+  EXPECT_EQ(ap["false"], ap["0"]);
+  EXPECT_NE(ap["1"], ap["0"]);  // the crowd box's match is ignored, not a true positive
+}
+
+TEST(CocoLoad, IdsAreExactIntegers) {
+  test::TempDir tmp;
+  const auto gt_file = [&](const std::string& name, const std::string& text) {
+    std::ofstream(tmp.file(name)) << text;
+    return tmp.file(name);
+  };
+  // 2^53 and 2^53 + 1 are two images, not one duplicate (they were read as the same double).
+  const CocoGroundTruth big = load_coco_ground_truth(gt_file(
+      "big.json",
+      R"({"images":[{"id":9007199254740992},{"id":9007199254740993}],"categories":[],"annotations":[]})"));
+  EXPECT_EQ(big.image_ids, (std::vector<std::int64_t>{9007199254740992LL, 9007199254740993LL}));
+  EXPECT_EQ(load_coco_ground_truth(gt_file("one.json", gt_json("0", "1.0"))).image_ids,
+            std::vector<std::int64_t>{1});  // an integral double is the same key in Python
+  expect_input_error([&] { load_coco_ground_truth(gt_file("half.json", gt_json("0", "1.5"))); },
+                     "'id' must be an integer id");
+  expect_input_error([&] { load_coco_ground_truth(gt_file("huge.json", gt_json("0", "1e30"))); },
+                     "'id' must be an integer id");
+  expect_input_error(
+      [&] { load_coco_ground_truth(gt_file("u64.json", gt_json("0", "18446744073709551615"))); },
+      "beyond the 64-bit integer range");
+  expect_input_error([&] { load_coco_ground_truth(gt_file("bool.json", gt_json("0", "true"))); },
+                     "'id' must be an integer id");
+  expect_input_error(
+      [&] {
+        load_coco_ground_truth(gt_file(
+            "w.json", R"({"images":[{"id":1,"width":3e9,"height":10}],"categories":[],"annotations":[]})"));
+      },
+      "'width' must be 0 to 2147483647 pixels");
+  const CocoGroundTruth gt = tiny({});
+  ResultsReport rep;
+  expect_input_error(
+      [&] {
+        load_coco_results(
+            gt_file("r.json", R"([{"image_id":1.5,"category_id":1,"bbox":[0,0,1,1],"score":0.5}])"), gt, rep);
+      },
+      "[0]: 'image_id' must be an integer id");
+  expect_input_error(
+      [&] {
+        load_coco_results(
+            gt_file("c.json", R"([{"image_id":1,"category_id":1.5,"bbox":[0,0,1,1],"score":0.5}])"), gt, rep);
+      },
+      "'category_id' must be an integer id");
+  // A number beyond double range: nlohmann's out_of_range (once an "internal" error) is an input error.
+  expect_input_error(
+      [&] {
+        load_coco_results(
+            gt_file("s.json", R"([{"image_id":1,"category_id":1,"bbox":[0,0,1,1],"score":1e999}])"), gt, rep);
+      },
+      "number overflow parsing '1e999'");
 }
 
 }  // namespace

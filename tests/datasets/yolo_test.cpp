@@ -40,6 +40,22 @@ TEST(ImageSize, PngAndJpegHeaders) {
   fs::remove_all(d);
 }
 
+TEST(DataYaml, NamesAsListOrMapAndBadRootsAreInputErrors) {
+  const fs::path d = temp_dir("yaml");
+  const auto names = [&](const std::string& text) {
+    std::ofstream(d / "data.yaml") << text;
+    return load_data_yaml_names((d / "data.yaml").string());
+  };
+  EXPECT_EQ(names("names: [person, car]\n"), (std::vector<std::string>{"person", "car"}));
+  EXPECT_EQ(names("names:\n  1: car\n  0: person\n"), (std::vector<std::string>{"person", "car"}));
+  // A scalar root once escaped as yaml-cpp's BadSubscript ("internal").
+  EXPECT_THROW(names("just a string\n"), InputError);
+  EXPECT_THROW(names("- a\n- b\n"), InputError);
+  EXPECT_THROW(names("names:\n  0: a\n  2: b\n"), InputError);
+  EXPECT_THROW(names("names:\n  x: a\n"), InputError);
+  EXPECT_THROW(names("names: [a, [b, c]]\n"), InputError);
+}
+
 TEST(YoloLabels, NormalisedBoxesBecomeIntegerPixelCorners) {
   const fs::path d = temp_dir("labels");
   fs::create_directories(d / "labels");

@@ -204,6 +204,33 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
 namespace sarbench::eval {
 namespace {
 
+TEST(Mission, WorkProfilesAreCheckedFieldByField) {
+  EXPECT_NO_THROW(check_work_profile(default_work_profile(), "p.json"));
+  const auto error_of = [](const nlohmann::json& p) -> std::string {
+    try {
+      check_work_profile(p, "p.json");
+    } catch (const InputError& e) {
+      return e.where();
+    }
+    return "no error";
+  };
+  // `{}` once ended in nlohmann's type_error ("internal") when the first plan was costed.
+  EXPECT_EQ(error_of(nlohmann::json::object()), "p.json: front_end");
+  EXPECT_EQ(error_of(nlohmann::json::array()), "p.json: (root)");
+  nlohmann::json p = default_work_profile();
+  p["front_end"].erase("default");
+  EXPECT_EQ(error_of(p), "p.json: front_end.default");
+  p = default_work_profile();
+  p["front_end"]["astar"]["per_expansion_s"] = "fast";
+  EXPECT_EQ(error_of(p), "p.json: front_end.astar.per_expansion_s");
+  p = default_work_profile();
+  p["optimizer"]["fixed_s"] = -1;
+  EXPECT_EQ(error_of(p), "p.json: optimizer.fixed_s");
+  p = default_work_profile();
+  p["optimizer"].erase("per_evaluation_s");
+  EXPECT_EQ(error_of(p), "p.json: optimizer.per_evaluation_s");
+}
+
 TEST(Mission, LogOddsNeedsRepeatedHits) {
   maps::VoxelGrid w = world(10.0);
   const Vec3 p(8.0, 5.0, 1.0);

@@ -55,6 +55,10 @@ struct LatencyModel {
 /// in README "Missions" (2-core AMD EPYC VM).
 nlohmann::json default_work_profile();
 
+/// Throws InputError at `where` (the profile's file or suite field) unless `profile` is a complete work
+/// profile: front_end with a default entry and optimizer, every coefficient a non-negative number.
+void check_work_profile(const nlohmann::json& profile, const std::string& where);
+
 /// A work profile fitted to a benchmark report's successful runs (least squares, coefficients clamped at
 /// zero): each front end's search time on its expansions, the optimizer's time on its evaluations and
 /// segment-search expansions. Throws InputError when the report has too few runs to fit.
