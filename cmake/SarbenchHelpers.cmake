@@ -3,7 +3,9 @@ function(sarbench_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wcast-align -Woverloaded-virtual)
   # GCC 12 reports false -Wrestrict positives inside std::string concatenation (GCC bug 105651).
-  target_compile_options(${target} PRIVATE -Wno-restrict)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(SARBENCH_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

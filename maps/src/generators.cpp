@@ -127,7 +127,8 @@ Options apply(const std::string& gen, const ParamList& overrides) {
   Options o;
   auto t = table(o);
   for (const auto& [k, v] : overrides) {
-    auto it = std::find_if(t.begin(), t.end(), [&](const Entry& e) { return k == e.name; });
+    const std::string& key = k;  // a lambda may not capture a structured binding before C++20 in clang 14
+    auto it = std::find_if(t.begin(), t.end(), [&](const Entry& e) { return key == e.name; });
     if (it == t.end()) {
       std::string names;
       for (const Entry& e : t) names += std::string(names.empty() ? "" : ", ") + e.name;

@@ -397,7 +397,8 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
     if (it == cache.end()) it = cache.emplace(ompl_name, list_params(ompl_name)).first;
     listed = it->second;
   }
-  for (const auto& [k, listed_default] : listed) {
+  for (const auto& [key, listed_default] : listed) {
+    const std::string k = key;  // captured below: clang 14 cannot capture a structured binding
     if (params_.has(k)) continue;
     // SST's radii default to "auto", 5 and 2 voxels of the map (OMPL's 5 m and 3 m prune every route to the
     // goal in maps of a few metres): what is recorded is what runs.

@@ -178,13 +178,7 @@ namespace {
 class Run {
  public:
   Run(const EgoOptions& o, const EgoProblem& p, Planner& search, const Termination& term, EgoStats& stats)
-      : o_(o),
-        p_(p),
-        map_(*p.map),
-        search_(search),
-        term_(term),
-        stats_(stats),
-        res_(map_.geometry().resolution) {}
+      : o_(o), map_(*p.map), search_(search), term_(term), stats_(stats), res_(map_.geometry().resolution) {}
 
   bool blocked(const Vec3& x) const { return map_.blocked_at(x); }
 
@@ -467,7 +461,6 @@ class Run {
 
  private:
   const EgoOptions& o_;
-  const EgoProblem& p_;
   const maps::CollisionMap& map_;
   Planner& search_;
   const Termination& term_;
