@@ -14,6 +14,7 @@ option(SARBENCH_WERROR "Treat warnings in project code as errors" OFF)
 option(SARBENCH_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(SARBENCH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SARBENCH_INSTALL "Generate install rules, the CMake package and the Debian packages" ${PROJECT_IS_TOP_LEVEL})
+option(SARBENCH_FUZZ "Build the libFuzzer targets (tests/fuzz) with AddressSanitizer and UBSan; needs clang" OFF)
 set(SARBENCH_DATA_DIR "" CACHE PATH "Shared data folder (../shared/data); the SARBENCH_DATA environment variable overrides it")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -51,6 +52,16 @@ add_custom_target(sarbench_version_info
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+if(SARBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SARBENCH_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every project library is instrumented for coverage and both sanitizers; third-party libraries are not.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(maps)
 add_subdirectory(maps_io)
@@ -65,6 +76,9 @@ if(SARBENCH_BUILD_TESTS)
 endif()
 if(SARBENCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SARBENCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SARBENCH_INSTALL)
   include(SarbenchPackage)

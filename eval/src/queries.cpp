@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/input_file.hpp"
@@ -69,12 +71,14 @@ std::vector<Query> load_csv(const std::string& path, int map_id) {
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) {
-      try {
-        std::size_t used = 0;
-        f.push_back(std::stod(cell, &used));
-      } catch (...) {
-        throw InputError(at_line(path, n), "expected numbers separated by commas, got '" + cell + "'");
-      }
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      const bool number =
+          end != cell.c_str() && std::string_view(end).find_first_not_of(" \t") == std::string::npos;
+      if (!number || !std::isfinite(v))
+        throw InputError(at_line(path, n),
+                         "expected finite numbers separated by commas, got '" + cell.substr(0, 40) + "'");
+      f.push_back(v);
     }
     const std::size_t expect = forest_gen ? 8 : 6;
     if (f.size() != expect)
@@ -83,6 +87,8 @@ std::vector<Query> load_csv(const std::string& path, int map_id) {
                            (forest_gen ? "trial,map_id,sx,sy,sz,gx,gy,gz" : "sx,sy,sz,gx,gy,gz") + "), got " +
                            std::to_string(f.size()));
     const std::size_t o = forest_gen ? 2 : 0;
+    if (forest_gen && (f[1] != std::floor(f[1]) || std::abs(f[1]) > 1e9))
+      throw InputError(at_line(path, n), "map_id must be a whole number");
     if (forest_gen && map_id >= 0 && static_cast<int>(f[1]) != map_id) continue;
     Query q;
     q.start = maps::Vec3(f[o], f[o + 1], f[o + 2]);

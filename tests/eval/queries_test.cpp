@@ -44,6 +44,28 @@ TEST(Queries, ForestGenCsvHonoursMapId) {
   EXPECT_THROW(load_queries(tmp.file("none.csv"), maps::GridGeometry{}, -1), InputError);
 }
 
+TEST(Queries, CsvCellsMustBeFiniteNumbersAndMapIdsWhole) {
+  test::TempDir tmp;
+  const auto error_of = [&](const std::string& text) -> std::string {
+    std::ofstream(tmp.file("q.csv")) << text;
+    try {
+      load_csv(tmp.file("q.csv"), 1);
+    } catch (const InputError& e) {
+      return e.where() + ": " + e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error_of("1, 2 ,3,4,5,6\n"), "no error");  // spaces around numbers are fine
+  EXPECT_NE(error_of("0,nan,1,1,0,1\n").find("q.csv:1: expected finite numbers"), std::string::npos);
+  EXPECT_NE(error_of("0,0,1,1,0,inf\n").find("got 'inf'"), std::string::npos);
+  EXPECT_NE(error_of("0,0,1,1,0,1.5abc\n").find("got '1.5abc'"), std::string::npos);  // stod took 1.5
+  // A map id of 1e30 was cast to int (undefined behaviour) before it was compared.
+  EXPECT_NE(error_of("trial,map_id,sx,sy,sz,gx,gy,gz\n0,1e30,0,0,1,1,0,1\n").find("q.csv:2: map_id"),
+            std::string::npos);
+  EXPECT_NE(error_of("trial,map_id,sx,sy,sz,gx,gy,gz\n0,1.5,0,0,1,1,0,1\n").find("whole number"),
+            std::string::npos);
+}
+
 TEST(Queries, RandomQueriesAreFreeFarAndDeterministic) {
   maps::GridGeometry g;
   g.size = maps::Index3(30, 30, 5);

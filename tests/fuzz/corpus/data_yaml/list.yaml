@@ -1,0 +1,2 @@
+path: ../data
+names: [person, car]

@@ -1,0 +1,4 @@
+names:
+  0: person
+  1: car
+nc: 2
