@@ -57,8 +57,10 @@ if(SARBENCH_FUZZ)
     message(FATAL_ERROR "SARBENCH_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   # Every project library is instrumented for coverage and both sanitizers; third-party libraries are not.
+  # Assertions stay on (-UNDEBUG): nlohmann's const operator[] on a missing key is undefined behaviour that
+  # no sanitizer sees, but it asserts.
   add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "json_field.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/input_file.hpp"
 #include "sarbench/core/rng.hpp"
@@ -207,8 +208,78 @@ bool is_journal(const std::string& path) {
   return !head.is_discarded() && head.is_object() && head.value("type", "") == "header";
 }
 
+// The fields of the recorded suite that summaries, tables and exports read.
+void check_suite_block(const detail::Field& s) {
+  s["name"].string();
+  s["seed"].count();
+  s["trials"].count();
+  s["time_limit_s"].number();
+  for (const detail::Field& w : s["worlds"].elements()) w["name"].string();
+  for (const detail::Field& c : s["planners"].elements()) {
+    c["label"].string();
+    c["planner"].string();
+    if (!c["optimizer"].json().is_null()) c["optimizer"]["name"].string();
+  }
+  for (const detail::Field& r : s["ratios"].elements()) {
+    r["numerator"].string();
+    r["denominator"].string();
+    r["metric"].string();
+  }
+}
+
+void check_run(const detail::Field& r) {
+  r["run"].count();
+  r["world"].string();
+  r["planner"].string();
+  r["config"].string();
+  r["query"].count();
+  r["trial"].count();
+  r["success"].boolean();
+  r["status"].string();
+  for (const auto& m : r["metrics"].object().json().items())
+    if (!m.value().is_number() && !m.value().is_null())
+      r["metrics"][m.key().c_str()].fail("expected a number (or null)");
+}
+
+// A pair [lo, hi] of numbers, or nulls where no interval exists.
+void check_interval(const detail::Field& f) {
+  const std::vector<detail::Field> e = f.elements();
+  if (e.size() != 2) f.fail("expected [lo, hi]");
+  for (const detail::Field& x : e)
+    if (!x.json().is_null()) x.number();
+}
+
+void check_summary_entry(const detail::Field& s) {
+  s["world"].string();
+  s["config"].string();
+  s["planner"].string();
+  if (!s["optimizer"].json().is_null()) s["optimizer"].string();
+  s["runs"].count();
+  s["successes"].count();
+  s["success_rate"].number();
+  check_interval(s["success_ci95"]);
+  s["statuses"].object();
+  for (const auto& item : s["metrics"].object().json().items()) {
+    const detail::Field metric = s["metrics"][item.key().c_str()];
+    metric["n"].count();
+    for (const char* k : {"median", "mean", "p5", "p95"})
+      if (!metric[k].json().is_null()) metric[k].number();
+    check_interval(metric["median_ci95"]);
+  }
+}
+
+Shard check_shard(const detail::Field& s) {
+  const std::vector<detail::Field> e = s.elements();
+  if (e.size() != 2) s.fail("expected [index, count]");
+  e[0].count();
+  e[1].count();
+  const Shard shard{e[0].json().get<int>(), e[1].json().get<int>()};
+  if (shard.count < 1 || shard.index >= shard.count) s.fail("expected [index, count] with index < count");
+  return shard;
+}
+
 void check_report(const nlohmann::json& r, const std::string& path) {
-  if (!r.is_object() || r.value("kind", "") != "benchmark")
+  if (!r.is_object() || !r.contains("kind") || r["kind"] != "benchmark")
     throw InputError(path, "expected a benchmark report (kind benchmark) or a journal");
   // Schema 3 only added keys (suite.input, endpoint offsets): schema 2 reports read as before.
   const int version = r.contains("schema_version") && r["schema_version"].is_number_integer()
@@ -219,6 +290,33 @@ void check_report(const nlohmann::json& r, const std::string& path) {
                                " (expected 2 or " + std::to_string(kReportSchemaVersion) + ")");
   for (const char* k : {"suite", "matrix", "worlds", "runs", "summary"})
     if (!r.contains(k)) throw InputError(path, std::string("not a complete benchmark report (no ") + k + ")");
+  // Every field a reader of reports relies on, checked once here and named when missing or mistyped.
+  const detail::Field root(r, path);
+  check_suite_block(root["suite"]);
+  root["matrix"]["runs_total"].count();
+  if (root["matrix"].has("shards"))
+    for (const detail::Field& s : root["matrix"]["shards"].elements()) check_shard(s);
+  for (const detail::Field& w : root["worlds"].elements()) w["name"].string();
+  for (const detail::Field& run : root["runs"].elements()) check_run(run);
+  root["matrix"]["runs_present"].count();
+  for (const detail::Field& e : root["summary"].elements()) check_summary_entry(e);
+  if (root.has("ratios"))  // schema 2 reports may lack them
+    for (const detail::Field& q : root["ratios"].elements()) {
+      for (const char* k : {"world", "metric", "numerator", "denominator"}) q[k].string();
+      q["pairs"].count();
+      for (const char* k : {"median", "geometric_mean", "p5", "p95"})
+        if (!q[k].json().is_null()) q[k].number();
+      check_interval(q["median_ci95"]);
+    }
+  if (root.has("provenance")) {  // what tables and exports print from it
+    const detail::Field p = root["provenance"].object();
+    for (const char* k :
+         {"sarbench_version", "git_commit", "build_type", "compiler", "host", "cpu_model", "date"})
+      if (p.has(k)) p[k].string();
+    if (p.has("cores")) p["cores"].count();
+    if (p.has("argv"))
+      for (const detail::Field& a : p["argv"].elements()) a.string();
+  }
 }
 
 }  // namespace
@@ -231,6 +329,10 @@ nlohmann::json read_report(const std::string& path, const nlohmann::json& proven
   }
   nlohmann::json r = read_json_file(path);
   check_report(r, path);
+  // Written by older versions or by hand: no provenance, no shard list (one unsharded run).
+  if (!r.contains("provenance")) r["provenance"] = nlohmann::json::object();
+  if (!r["matrix"].contains("shards")) r["matrix"]["shards"] = nlohmann::json::array({{0, 1}});
+  if (!r.contains("ratios")) r["ratios"] = nlohmann::json::array();
   return r;
 }
 
@@ -238,12 +340,17 @@ ReportInputs read_report_inputs(const std::string& path) {
   ReportInputs in;
   if (is_journal(path)) {
     Journal j = read_journal(path);
+    const detail::Field header(j.header, path, "header");
+    check_suite_block(header["suite"]);
+    header["runs_total"].count();
+    in.shards.push_back(check_shard(header["shard"]));
+    for (std::size_t i = 0; i < j.runs.size(); ++i)
+      check_run(detail::Field(j.runs[i], path, "runs[" + std::to_string(i) + "]"));
     in.suite = j.header["suite"];
     in.fingerprint = j.header.value("suite_fingerprint", "");
     in.worlds = j.worlds;
     in.runs = std::move(j.runs);
     in.runs_total = j.header["runs_total"].get<std::size_t>();
-    in.shards.push_back({j.header["shard"][0].get<int>(), j.header["shard"][1].get<int>()});
     return in;
   }
   const nlohmann::json r = read_json_file(path);
@@ -253,7 +360,11 @@ ReportInputs read_report_inputs(const std::string& path) {
   for (const auto& w : r["worlds"]) in.worlds[w["name"].get<std::string>()] = w;
   in.runs = r["runs"].get<std::vector<nlohmann::json>>();
   in.runs_total = r["matrix"]["runs_total"].get<std::size_t>();
-  for (const auto& s : r["matrix"]["shards"]) in.shards.push_back({s[0].get<int>(), s[1].get<int>()});
+  if (r["matrix"].contains("shards"))
+    for (const auto& s : detail::Field(r["matrix"]["shards"], path, "matrix.shards").elements())
+      in.shards.push_back(check_shard(s));
+  else
+    in.shards.push_back({0, 1});
   in.wall_seconds = r.value("wall_seconds", 0.0);
   return in;
 }

@@ -13,6 +13,7 @@
 #include "sarbench/eval/export.hpp"
 #include "sarbench/eval/gate.hpp"
 #include "tests/eval/report_inputs.hpp"
+#include "tests/test_support.hpp"
 
 namespace sarbench::eval {
 namespace {
@@ -61,6 +62,61 @@ TEST(Report, SchemaMatchesTheGoldenOutput) {
     EXPECT_TRUE(s.contains(k)) << k;
   for (const char* k : {"n", "median", "p5", "p95", "mean", "median_ci95"})
     EXPECT_TRUE(s["metrics"]["cost"].contains(k)) << k;
+}
+
+TEST(Report, ReadersNameTheMissingOrMistypedField) {
+  const test::TempDir tmp;
+  const nlohmann::json good = make_report(golden_suite());
+  const auto error_of = [&](const nlohmann::json& r) -> std::string {
+    std::ofstream(tmp.file("r.json")) << r.dump();
+    try {
+      read_report(tmp.file("r.json"), nlohmann::json::object());
+      (void)read_report_inputs(tmp.file("r.json"));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error_of(good), "no error");
+  // Each once reached a const operator[] on a missing key (undefined behaviour) or a type_error.
+  const std::vector<std::pair<nlohmann::json::json_pointer, std::string>> cases = {
+      {"/matrix/runs_total"_json_pointer, "matrix.runs_total: missing"},
+      {"/runs/1/metrics"_json_pointer, "runs[1].metrics: missing"},
+      {"/runs/0/status"_json_pointer, "runs[0].status: missing"},
+      {"/suite/planners/2/label"_json_pointer, "suite.planners[2].label: missing"},
+      {"/suite/ratios"_json_pointer, "suite.ratios: missing"},
+      {"/suite/seed"_json_pointer, "suite.seed: missing"},
+      {"/worlds/0/name"_json_pointer, "worlds[0].name: missing"},
+      {"/suite/planners/0/optimizer"_json_pointer, "suite.planners[0].optimizer: missing"},
+      {"/summary/1/success_ci95"_json_pointer, "summary[1].success_ci95: missing"},
+      {"/summary/0/metrics/cost/n"_json_pointer, "summary[0].metrics.cost.n: missing"}};
+  for (const auto& [pointer, what] : cases) {
+    nlohmann::json r = good;
+    r[pointer.parent_pointer()].erase(pointer.back());
+    EXPECT_EQ(error_of(r), what) << pointer;
+  }
+  nlohmann::json r = good;
+  r["runs"][2]["success"] = "yes";
+  EXPECT_EQ(error_of(r), "runs[2].success: expected true or false");
+  r = good;
+  r["summary"][0] = "x";  // gate and export indexed it as an object
+  EXPECT_EQ(error_of(r), "summary[0]: expected an object");
+  r = good;
+  r["matrix"]["shards"] = {{2, 2}};
+  EXPECT_EQ(error_of(r), "matrix.shards[0]: expected [index, count] with index < count");
+  r = good;
+  r["runs"][0]["run"] = -1;
+  EXPECT_EQ(error_of(r), "runs[0].run: expected a non-negative integer");
+  // A report without provenance or shard list (the golden file) reads as one unsharded run.
+  r = good;
+  r.erase("provenance");
+  r["matrix"].erase("shards");
+  std::ofstream(tmp.file("old.json")) << r.dump();
+  const nlohmann::json read = read_report(tmp.file("old.json"), nlohmann::json::object());
+  EXPECT_EQ(read["provenance"], nlohmann::json::object());
+  EXPECT_EQ(read["matrix"]["shards"], nlohmann::json::array({{0, 1}}));
+  EXPECT_EQ(read_report_inputs(tmp.file("old.json")).shards.size(), 1u);
+  EXPECT_FALSE(table2_markdown(read).empty());
 }
 
 TEST(Report, FailuresAreRunsAndBudgetsAreRecorded) {

@@ -1,5 +1,6 @@
-// Benchmark reports and journals, read as `report merge` and `replay` read them; gate rules; work profiles.
+// Benchmark reports and journals (read, merged, tabled and gated); gate rules; work profiles.
 #include "fuzz_support.hpp"
+#include "sarbench/eval/export.hpp"
 #include "sarbench/eval/gate.hpp"
 #include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/report.hpp"
@@ -11,8 +12,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       sarbench::fuzz::write_input(data, size, what == "journal" ? "run.journal.jsonl" : "in.json");
   return sarbench::fuzz::run([&] {
     namespace eval = sarbench::eval;
-    if (what == "report") {
-      (void)eval::read_report_inputs(path);
+    if (what == "report") {  // read as merge, table2 and gate read it
+      eval::ReportInputs in = eval::read_report_inputs(path);
+      (void)eval::build_report(std::move(in));
+      const nlohmann::json r = eval::read_report(path, nlohmann::json::object());
+      (void)eval::table2_markdown(r);
+      (void)eval::run_gate(r, r, eval::default_gate_rules());
     } else if (what == "journal") {
       (void)eval::read_journal(path);
     } else if (what == "gate_rules") {
