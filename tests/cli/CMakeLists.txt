@@ -55,6 +55,12 @@ sarbench_cli_test(report_table2_device EXIT 3 STDERR "/dev/zero: is not a regula
 sarbench_cli_test(mission_profile_incomplete EXIT 3 STDERR "bench_report\\.json: front_end: expected an object"
   ARGS mission --world maze --start 1,1,1 --goal 2,2,1 --profile ${PROJECT_SOURCE_DIR}/tests/data/golden/bench_report.json)
 
+# No images is an input error, not every statistic -1 and exit 0.
+file(MAKE_DIRECTORY ${OUT}/empty_labels)
+sarbench_cli_test(detect_eval_empty_labels EXIT 3 STDERR "empty_labels: no images" NO_FILE ${OUT}/empty_eval.json
+  ARGS detect-eval --gt ${OUT}/empty_labels --pred ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_pred.json -o ${OUT}/empty_eval.json)
+sarbench_cli_test(dataset_stats_empty_labels EXIT 3 STDERR "empty_labels: no images" ARGS dataset stats --labels ${OUT}/empty_labels)
+
 # Front ends and the optimizer from the command line.
 set(SMALL "forest:seed=2,pillars=30,hoops=5,size_x=10,size_y=10,start_x=-4,goal_x=4")
 sarbench_cli_test(planners_list EXIT 0 STDOUT "bidir_astar:.*capabilities: optimal bidirectional.*--param bidir_astar.alternation=smaller_open"
