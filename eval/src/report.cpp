@@ -193,7 +193,10 @@ nlohmann::json build_report(ReportInputs in) {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  nlohmann::json j = nlohmann::json::parse(read_input_file(path), nullptr, false);
+  const std::string text = read_input_file(path);
+  if (json_nesting_depth(text) > kMaxJsonDepth)
+    throw InputError(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw InputError(path, "invalid JSON");
   return j;
 }

@@ -47,5 +47,13 @@ TEST(InputFile, RefusesWhatIsNotARegularFile) {
   EXPECT_NE(error_of(tmp.file("fifo.json")).find("is not a regular file"), std::string::npos);
 }
 
+TEST(InputFile, JsonNestingDepthIgnoresBracketsInStrings) {
+  EXPECT_EQ(json_nesting_depth("{}"), 1u);
+  EXPECT_EQ(json_nesting_depth(R"({"a": [1, {"b": []}]})"), 4u);
+  EXPECT_EQ(json_nesting_depth(R"({"s": "[[[{\"[[" })"), 1u);  // brackets and an escaped quote in a string
+  EXPECT_EQ(json_nesting_depth(std::string(100000, '[') + std::string(100000, ']')), 100000u);
+  EXPECT_EQ(json_nesting_depth("plain text"), 0u);
+}
+
 }  // namespace
 }  // namespace sarbench

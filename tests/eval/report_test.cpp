@@ -119,6 +119,22 @@ TEST(Report, ReadersNameTheMissingOrMistypedField) {
   EXPECT_FALSE(table2_markdown(read).empty());
 }
 
+TEST(Report, DeeplyNestedJsonIsRefusedBeforeParsing) {
+  // A million levels inside a valid report overflowed the stack in report merge and replay.
+  const test::TempDir tmp;
+  nlohmann::json r = make_report(golden_suite());
+  r["deep"] = "@";
+  std::string text = r.dump();
+  text.replace(text.find("\"@\""), 3, std::string(300, '[') + std::string(300, ']'));
+  std::ofstream(tmp.file("deep.json")) << text;
+  try {
+    (void)read_report_inputs(tmp.file("deep.json"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "JSON nested deeper than 256 levels");
+  }
+}
+
 TEST(Report, FailuresAreRunsAndBudgetsAreRecorded) {
   const nlohmann::json r = make_report(golden_suite());
   int budget = 0;

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <string>
+#include <string_view>
 
 namespace sarbench {
 
@@ -17,5 +18,13 @@ std::ifstream open_input_file(const std::string& path, const std::string& kind =
 
 /// The whole content of a checked regular file.
 std::string read_input_file(const std::string& path, const std::string& kind = "file");
+
+/// The deepest nesting of [] and {} in JSON text (brackets inside strings not counted). Readers refuse
+/// documents nested deeper than they need before parsing: copying or destroying a JSON value a million
+/// levels deep overflows the stack.
+std::size_t json_nesting_depth(std::string_view text);
+
+/// The nesting every JSON file sarbench reads stays far within.
+inline constexpr std::size_t kMaxJsonDepth = 256;
 
 }  // namespace sarbench
