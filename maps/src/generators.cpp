@@ -24,6 +24,10 @@ GridGeometry box_geometry(const Vec3& origin, const Vec3& extent, double res) {
   g.resolution = res;
   for (int k = 0; k < 3; ++k) {
     if (!(extent[k] > 0.0)) throw UsageError("size", "map extents must be positive");
+    if (!(extent[k] / res <= GridGeometry::kMaxSize) ||
+        !std::isfinite(origin[k]))  // 1e300 m, or 1e-300 m voxels
+      throw UsageError(std::string("size_") + "xyz"[k], "at most " + std::to_string(GridGeometry::kMaxSize) +
+                                                            " voxels along an axis (size / resolution)");
     g.size[k] = std::max(1, static_cast<int>(std::lround(extent[k] / res)));
   }
   return g;

@@ -98,6 +98,10 @@ TEST(Generators, SpecParsingAndErrors) {
   EXPECT_THROW(generate_from_spec("forest:bogus=1"), UsageError);
   EXPECT_THROW(generate_from_spec("forest:pillars=abc"), UsageError);
   EXPECT_THROW(generate_from_spec("forest:seed=-1"), UsageError);
+  // Sizes whose voxel count does not fit an axis were cast to int (undefined behaviour).
+  EXPECT_THROW(generate_from_spec("forest:size_x=1e300"), UsageError);
+  EXPECT_THROW(generate_from_spec("perlin:size_y=1e12"), UsageError);
+  EXPECT_THROW(generate_from_spec("forest:resolution=1e-300"), UsageError);
   EXPECT_TRUE(is_generator_spec("maze"));
   EXPECT_FALSE(is_generator_spec("maze.bt"));
 }
