@@ -56,4 +56,9 @@ std::size_t json_nesting_depth(std::string_view text) {
   return deepest;
 }
 
+void check_json_depth(const std::string& where, std::string_view text) {
+  if (json_nesting_depth(text) > kMaxJsonDepth)
+    throw InputError(where, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+}
+
 }  // namespace sarbench

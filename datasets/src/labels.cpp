@@ -224,21 +224,6 @@ std::string image_stem(const CocoGroundTruth& gt, std::int64_t image_id) {
 
 namespace {
 
-LabelSet load_label_set_any(const LabelSource& src);
-
-}  // namespace
-
-LabelSet load_label_set(const LabelSource& src) {
-  LabelSet out = load_label_set_any(src);
-  // An empty or mistyped folder would evaluate to -1 everywhere and exit 0.
-  if (out.gt.image_ids.empty())
-    throw InputError(src.path, "no images: the " + out.format +
-                                   " labels list none (an empty folder, or labels of another format?)");
-  return out;
-}
-
-namespace {
-
 LabelSet load_label_set_any(const LabelSource& src) {
   LabelSet out;
   out.format = resolve_label_format(src);
@@ -354,6 +339,15 @@ LabelSet load_label_set_any(const LabelSource& src) {
 }
 
 }  // namespace
+
+LabelSet load_label_set(const LabelSource& src) {
+  LabelSet out = load_label_set_any(src);
+  // An empty or mistyped folder would evaluate to -1 everywhere and exit 0.
+  if (out.gt.image_ids.empty())
+    throw InputError(src.path, "no images: the " + out.format +
+                                   " labels list none (an empty folder, or labels of another format?)");
+  return out;
+}
 
 std::vector<Detection> load_predictions(const LabelSource& src, const CocoGroundTruth& gt,
                                         ResultsReport& report) {

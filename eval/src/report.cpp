@@ -194,8 +194,7 @@ nlohmann::json build_report(ReportInputs in) {
 
 nlohmann::json read_json_file(const std::string& path) {
   const std::string text = read_input_file(path);
-  if (json_nesting_depth(text) > kMaxJsonDepth)
-    throw InputError(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  check_json_depth(path, text);
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw InputError(path, "invalid JSON");
   return j;

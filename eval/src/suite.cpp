@@ -468,8 +468,7 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
 
 Suite load_suite_file(const std::string& path) {
   const std::string text = read_input_file(path, "suite file");
-  if (json_nesting_depth(text) > kMaxJsonDepth)
-    throw InputError(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  check_json_depth(path, text);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);

@@ -106,9 +106,7 @@ Journal read_journal(const std::string& path) {
       break;
     }
     const std::string line = text.substr(pos, nl - pos);
-    if (json_nesting_depth(line) > kMaxJsonDepth)
-      throw InputError(at_line(path, line_no),
-                       "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    check_json_depth(at_line(path, line_no), line);
     nlohmann::json l = nlohmann::json::parse(line, nullptr, false);
     if (l.is_discarded() || !l.is_object() || !l.contains("type"))
       throw InputError(at_line(path, line_no), "expected a journal line (a JSON object with a type)");

@@ -180,8 +180,9 @@ void check_pcd_data(const std::string& path, std::ifstream& in, const PcdHeader&
 VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, LoadReport& report) {
   std::optional<GridGeometry> recorded;
   long long expected_points = -1;
-  if (format_from_path(path) == WorldFormat::kPly) internal::check_ply(path);
-  if (format_from_path(path) == WorldFormat::kPcd) {
+  const auto format = format_from_path(path);
+  if (format == WorldFormat::kPly) internal::check_ply(path);
+  if (format == WorldFormat::kPcd) {
     std::ifstream in = open_input_file(path, "world file");
     const PcdHeader h = parse_pcd_header(path, in);
     in.clear();

@@ -191,31 +191,36 @@ void check_ply(const std::string& path) {
     return InputError(path, "the data ends inside row " + std::to_string(row) + " of element '" + e.name +
                                 "' (the header announces " + std::to_string(e.count) + " rows)");
   };
-  auto need = [&](long long bytes, const PlyElement& e, long long row) {
+  // The data is walked front to back: skipped bytes are ignored in the stream's buffer, never sought.
+  in.seekg(data_start);
+  const auto check_room = [&](long long bytes, const PlyElement& e, long long row) {
     if (bytes > file_size - pos) throw ends_inside(e, row);
     pos += bytes;
+  };
+  const auto skip = [&](long long bytes, const PlyElement& e, long long row) {
+    check_room(bytes, e, row);
+    in.ignore(bytes);
   };
   for (const PlyElement& e : elements) {
     const bool fixed = std::all_of(e.properties.begin(), e.properties.end(),
                                    [](const PlyProperty& p) { return p.count_size == 0; });
-    if (fixed) {  // one check for the whole element
+    if (fixed) {  // one check and one seek for the whole element
       long long row_bytes = 0;
       for (const PlyProperty& p : e.properties) row_bytes += p.size;
       if (row_bytes > 0 && e.count > (file_size - pos) / row_bytes)
         throw ends_inside(e, (file_size - pos) / row_bytes);
       pos += row_bytes * e.count;
+      in.seekg(pos);
       continue;
     }
     for (long long row = 0; row < e.count; ++row)
       for (const PlyProperty& p : e.properties) {
         if (p.count_size == 0) {
-          need(p.size, e, row);
+          skip(p.size, e, row);
           continue;
         }
-        const long long at = pos;
-        need(p.count_size, e, row);
+        check_room(p.count_size, e, row);
         unsigned char b[4] = {0, 0, 0, 0};
-        in.seekg(at);
         in.read(reinterpret_cast<char*>(b), p.count_size);
         if (big_endian) std::reverse(b, b + p.count_size);
         std::uint32_t u = 0;
@@ -229,7 +234,7 @@ void check_ply(const std::string& path) {
         if (n < 0)
           throw InputError(path, "list '" + p.name + "' in row " + std::to_string(row) + " of element '" +
                                      e.name + "' has a negative length");
-        need(n * p.size, e, row);
+        skip(n * p.size, e, row);
       }
   }
   if (pos != file_size)

@@ -19,16 +19,17 @@ namespace sarbench::fuzz {
 
 /// A folder of this process's own, removed at exit.
 inline const std::filesystem::path& work_dir() {
-  static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / ("sarbench-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
+  static const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("sarbench-fuzz-" + std::to_string(::getpid()));
+  static const bool made = [] {
+    std::filesystem::create_directories(dir);
     std::atexit([] {
       std::error_code ec;
-      std::filesystem::remove_all(
-          std::filesystem::temp_directory_path() / ("sarbench-fuzz-" + std::to_string(::getpid())), ec);
+      std::filesystem::remove_all(dir, ec);
     });
-    return d;
+    return true;
   }();
+  (void)made;
   return dir;
 }
 

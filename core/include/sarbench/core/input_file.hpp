@@ -27,4 +27,7 @@ std::size_t json_nesting_depth(std::string_view text);
 /// The nesting every JSON file sarbench reads stays far within.
 inline constexpr std::size_t kMaxJsonDepth = 256;
 
+/// Throws InputError at `where` when `text` is nested deeper than kMaxJsonDepth.
+void check_json_depth(const std::string& where, std::string_view text);
+
 }  // namespace sarbench
