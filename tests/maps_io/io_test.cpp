@@ -268,14 +268,18 @@ TEST(WorldIo, PlyAsciiAndBinaryRead) {
   const LoadedWorld a = load_world(tmp.file("a.ply"));
   EXPECT_EQ(a.report.points_read, 3);
   EXPECT_EQ(a.grid.counts().occupied, 3);
+  std::vector<VoxelGrid> grids;
   for (bool big : {false, true}) {
     const std::string f = tmp.file(big ? "be.ply" : "le.ply");
     write_text(f, binary_ply(big));
     const LoadedWorld b = load_world(f);
     EXPECT_EQ(b.report.points_read, 2) << f;
     EXPECT_EQ(b.grid.counts().occupied, 2) << f;
-    EXPECT_TRUE(b.grid.occupied_at(Vec3(1.05, 0.55, 0.25)) || b.grid.occupied_at(Vec3(1.0, 0.5, 0.2))) << f;
+    EXPECT_TRUE(b.grid.occupied_at(Vec3(0.05, 0.05, 0.05))) << f;
+    EXPECT_TRUE(b.grid.occupied_at(Vec3(1.05, 0.55, 0.25))) << f;
+    grids.push_back(b.grid);
   }
+  EXPECT_EQ(grids[0], grids[1]);  // both byte orders give the same world
 }
 
 TEST(WorldIoErrors, PlyStructureIsCheckedBeforeOpen3D) {
