@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -174,7 +175,8 @@ void check_ply(const std::string& path) {
             continue;
           }
           const double n = next(e, row);
-          if (!(n >= 0) || n != static_cast<double>(static_cast<long long>(n)) || n > 1e9)
+          // The range test comes first: casting a value beyond long long is undefined.
+          if (!(n >= 0 && n <= 1e9) || n != std::floor(n))
             throw InputError(path, "list '" + p.name + "' in row " + std::to_string(row) + " of element '" +
                                        e.name + "' has a bad length");
           for (long long k = 0; k < static_cast<long long>(n); ++k) next(e, row);

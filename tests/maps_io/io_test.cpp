@@ -309,6 +309,10 @@ TEST(WorldIoErrors, PlyStructureIsCheckedBeforeOpen3D) {
   expect("short.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 1\n", "ends inside row 1");
   expect("long.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 1 1\n2\n", "data continues");
   expect("nan.ply", "ply\nformat ascii 1.0\n" + vtx + "end_header\n0 0 0\n1 one 1\n", "not a number");
+  // Found by scripts/fuzz: a list length beyond long long was cast before its range was tested.
+  for (const char* n : {"8.88889e36", "-1", "1.5", "2e9"})
+    expect("len.ply", std::string(kPlyHeader) + "0 0 0\n1 1 1\n2 0.5 0\n" + n + " 0 1 2\n",
+           "'vertex_indices' in row 0 of element 'face' has a bad length");
   expect("empty.ply",
          "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
          "property float z\nend_header\n",
