@@ -186,6 +186,12 @@ eval::Shard shard_of(const BenchArgs& a) {
   }
 }
 
+/// The CSV twin of the --table2 Markdown file: same folder and stem.
+std::string table2_csv_path(const std::string& table2) {
+  const std::filesystem::path p(table2);
+  return (p.parent_path() / (p.stem().string() + ".csv")).string();
+}
+
 void log_summary(const nlohmann::json& report) {
   for (const auto& s : report["summary"]) {
     const auto& m = s["metrics"];
@@ -249,6 +255,9 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   so.journal_path = default_journal ? a.output + ".journal.jsonl" : a.journal;
   if (a.resume && so.journal_path.empty())
     throw UsageError("--resume", "needs --journal or -o (the journal is OUT.journal.jsonl)");
+  // Every output is checked before the first run: a bad --table2 must not be found after an hour's sweep.
+  const std::string table2_csv = a.table2.empty() ? std::string() : table2_csv_path(a.table2);
+  check_outputs({a.output, a.table2, table2_csv, so.journal_path});
   Progress progress(!a.no_progress);
   so.progress = [&](const eval::SweepProgress& p) { progress(p); };
   so.stop = &g_stop;
@@ -293,8 +302,7 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   write_json(a.output, report);
   if (!a.table2.empty()) {
     write_output(a.table2, eval::table2_markdown(report));
-    const std::filesystem::path p(a.table2);
-    write_output(p.parent_path() / (p.stem().string() + ".csv"), eval::table2_csv(report));
+    write_output(table2_csv, eval::table2_csv(report));
   }
   if (default_journal) std::filesystem::remove(so.journal_path);  // the report holds every run now
   log_summary(report);

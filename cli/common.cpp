@@ -31,6 +31,13 @@ void write_output(const std::string& path, const std::string& text) {
   write_file_atomic(path, text);
 }
 
+void check_outputs(const std::vector<std::string>& files, const std::vector<std::string>& folders) {
+  for (const std::string& f : files)
+    if (!f.empty()) check_output_path(f);
+  for (const std::string& d : folders)
+    if (!d.empty()) check_output_folder(d);
+}
+
 void write_json(const std::string& path, const nlohmann::json& report) {
   write_output(path, eval::dump_report(report));
 }

@@ -35,6 +35,9 @@ void write_json(const std::string& path, const nlohmann::json& report);
 /// The JSON report to `path` and the readable summary to stdout, or, when `path` is empty or "-", the
 /// report to stdout and the summary to stderr.
 void emit_report(const std::string& path, const nlohmann::json& report, const std::string& summary);
+/// Checks every output of a command before it does any work (empty or "-": stdout), so that a bad second
+/// path fails the command before the first output is written.
+void check_outputs(const std::vector<std::string>& files, const std::vector<std::string>& folders = {});
 
 /// Options every command that loads a world shares (the command-line form of eval::WorldSpec).
 struct WorldOptions {

@@ -55,6 +55,7 @@ struct SplitArgs {
 };
 
 void run_split(const SplitArgs& a) {
+  check_outputs({}, {a.out});
   const datasets::LabelSet l = datasets::load_label_set(a.src.source());
   log_load(a.src, l);
   const std::vector<datasets::Split> splits = datasets::split_images(l.gt, a.ratios, a.seed, a.names);
@@ -170,6 +171,10 @@ struct ConvertArgs {
 };
 
 void run_convert(const ConvertArgs& a) {
+  if (a.to == "coco")
+    check_outputs({a.out});  // one JSON file
+  else
+    check_outputs({}, {a.out});  // a folder of label files
   const datasets::LabelSet l = datasets::load_label_set(a.src.source());
   log_load(a.src, l);
   const datasets::WriteReport r = datasets::write_label_set(l.gt, a.to, a.out);

@@ -39,6 +39,8 @@ double median(std::vector<double> v) {
 }
 
 void run_detect(DetectArgs a) {
+  // Every output is checked before the detector runs: a bad --report must not follow a written -o.
+  check_outputs({a.output, a.report}, {a.draw});
   a.o.input_width = a.o.input_height = a.input_size;
   a.o.haar_cascade = a.cascade;
   if (!a.names.empty()) {

@@ -332,6 +332,7 @@ void run_detect_eval(const DetectEvalArgs& a) {
       throw UsageError("--iou-thresholds", "expected IoU thresholds in (0, 1], got " + std::to_string(t));
   if (!(a.iou > 0 && a.iou <= 1)) throw UsageError("--iou", "expected an IoU threshold in (0, 1]");
   if (!(a.conf >= 0 && a.conf <= 1)) throw UsageError("--conf", "expected a confidence in [0, 1]");
+  check_outputs({a.output}, {a.draw});  // before any work, and before --draw writes into its folder
   const bool voc = a.metric == "voc07" || a.metric == "voc";
   const auto t0 = std::chrono::steady_clock::now();
   datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes, a.txt_boxes, a.relative};

@@ -42,6 +42,7 @@ void register_report_command(CLI::App& app) {
   table2->add_option("-o,--output", t->output, "Markdown output (default stdout)");
   table2->add_option("--csv", t->csv, "Also write the CSV here");
   table2->callback([t] {
+    check_outputs({t->output, t->csv});
     const nlohmann::json r = eval::read_report(t->input, eval::provenance(process_argv()));
     const std::string md = eval::table2_markdown(r);
     const std::string csv = eval::table2_csv(r);
@@ -63,6 +64,7 @@ void register_report_command(CLI::App& app) {
   exp->callback([e] {
     if (e->plannerarena.empty() && e->gbench.empty())
       throw UsageError("report export", "give --plannerarena FILE and/or --gbench FILE");
+    check_outputs({e->plannerarena, e->gbench});
     const nlohmann::json r = eval::read_report(e->input, eval::provenance(process_argv()));
     if (!e->plannerarena.empty()) eval::export_plannerarena(r, e->plannerarena);
     if (!e->gbench.empty()) write_json(e->gbench, eval::export_gbench(r));

@@ -49,6 +49,36 @@ std::string create_parent_folders(const std::string& path) {
   return top.string();
 }
 
+namespace {
+
+// `dir` (which need not exist yet) could be made and written in: its nearest existing ancestor, or itself,
+// is a folder this process may write in.
+void check_folder_writable(const std::string& path, std::filesystem::path dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (dir.empty()) dir = ".";
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  if (!fs::is_directory(dir, ec))
+    throw InputError(path, "cannot be written: " + dir.string() + " is not a folder");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError(path, "cannot be written: no permission to write in " + dir.string());
+}
+
+}  // namespace
+
+void check_output_path(const std::string& path) {
+  if (path == "-") return;
+  if (path.empty()) throw InputError("output", "the path is empty");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not an output file");
+  check_folder_writable(path, std::filesystem::path(path).parent_path());
+}
+
+void check_output_folder(const std::string& path) {
+  if (path.empty()) throw InputError("output", "the folder is empty");
+  check_folder_writable(path, path);
+}
+
 void write_file_atomic(const std::string& path, std::string_view content) {
   write_file_atomic(path, [&](std::ostream& os) {
     os.write(content.data(), static_cast<std::streamsize>(content.size()));

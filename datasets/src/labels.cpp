@@ -119,7 +119,9 @@ void write_folder_atomic(const std::string& out, const std::function<void(const 
     throw InputError(out, "exists and is not an empty folder: remove it or choose another output");
   const fs::path tmp = temp_sibling(out);
   fs::remove_all(tmp, ec);
-  if (!fs::create_directories(tmp, ec) || ec) throw InputError(tmp.string(), "cannot create the folder");
+  // The error names the output the user gave, not the temporary folder beside it.
+  if (!fs::create_directories(tmp, ec) || ec)
+    throw InputError(out, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
   try {
     fill(tmp);
   } catch (...) {

@@ -148,6 +148,15 @@ sarbench_cli_test(detect_eval_voc_xml EXIT 0 STDOUT "person: AP = 1.0000 .1 posi
 sarbench_cli_test(detect_eval_voc_xml_bad EXIT 3 STDERR "img2.xml: object 1: expected a number in <ymin>" NO_FILE ${OUT}/voc_bad.json
   ARGS detect-eval --metric voc --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)
 
+# Every output is checked before any work: a bad second path leaves no first output behind.
+set(NOT_A_FOLDER ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_gt.json)
+sarbench_cli_test(detect_bad_report_path EXIT 3 STDERR "x\\.json: cannot be written: .*tiny_coco_gt\\.json is not a folder"
+  NO_FILE ${OUT}/early_preds.json
+  ARGS detect --detector hog --images ${PROJECT_SOURCE_DIR}/tests/data/onnx_images -o ${OUT}/early_preds.json --report ${NOT_A_FOLDER}/x.json)
+sarbench_cli_test(bench_bad_table2_path EXIT 3 STDERR "t\\.md: cannot be written" NO_FILE ${OUT}/early_bench.json
+  ARGS bench ${PROJECT_SOURCE_DIR}/tests/data/suites/tiny.json --no-progress --table2 ${NOT_A_FOLDER}/t.md -o ${OUT}/early_bench.json)
+sarbench_cli_test(dataset_convert_bad_output EXIT 3 STDERR "tiny_coco_gt\\.json/out: cannot be written"
+  ARGS dataset convert --labels ${PROJECT_SOURCE_DIR}/tests/data/voc_xml --to yolo -o ${NOT_A_FOLDER}/out)
 # Detection: every metric, dataset tools, detectors.
 sarbench_cli_test(detect_eval_ultralytics EXIT 0 STDOUT "Ultralytics-style metrics.*all +2 +2" FILE ${OUT}/ul.json
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric ultralytics -o ${OUT}/ul.json)

@@ -57,5 +57,29 @@ TEST(AtomicFile, AFileInTheWayIsAnInputErrorNamingThePath) {
   }
 }
 
+TEST(AtomicFile, OutputPathsAreCheckedWithoutCreatingAnything) {
+  TempDir tmp;
+  std::ofstream(tmp.file("plain")) << "x";
+  const auto refused = [](const std::string& path) -> std::string {
+    try {
+      check_output_path(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refused(tmp.file("new/deeper/report.json")), "");  // missing folders can be made
+  EXPECT_EQ(refused(tmp.file("plain")), "");                   // an existing file is replaced
+  EXPECT_EQ(refused("-"), "");
+  EXPECT_FALSE(fs::exists(tmp.file("new")));
+  EXPECT_NE(refused(tmp.file("plain/sub/report.json")).find("plain is not a folder"), std::string::npos);
+  EXPECT_NE(refused(tmp.path()).find("is a folder"), std::string::npos);
+  EXPECT_NE(refused("").find("empty"), std::string::npos);
+  EXPECT_NO_THROW(check_output_folder(tmp.path()));
+  EXPECT_NO_THROW(check_output_folder(tmp.file("new/drawn")));
+  EXPECT_THROW(check_output_folder(tmp.file("plain")), InputError);
+  EXPECT_THROW(check_output_folder(tmp.file("plain/drawn")), InputError);
+}
+
 }  // namespace
 }  // namespace sarbench

@@ -14,6 +14,14 @@ namespace sarbench {
 /// InputError naming `path` when it cannot, or when a parent exists and is not a folder.
 std::string create_parent_folders(const std::string& path);
 
+/// Checks, before any work is done, that `path` could be written: it is not a folder, and the nearest of its
+/// ancestors that exists is a folder this process may write in. Commands writing several outputs check them
+/// all first, so that a bad second path never follows a first output already written. "-" (stdout) passes.
+/// Throws InputError naming `path`.
+void check_output_path(const std::string& path);
+/// The same for an output folder (`--draw DIR`): it is a folder, or could be made, and may be written in.
+void check_output_folder(const std::string& path);
+
 /// Writes `content` to `path` atomically. Throws InputError naming `path` when it cannot.
 void write_file_atomic(const std::string& path, std::string_view content);
 
