@@ -30,7 +30,7 @@ struct DetectEvalArgs {
   std::vector<int> max_dets = {1, 10, 100};
   std::vector<double> iou_thresholds;
   std::vector<std::string> area_ranges, classes;
-  bool fix_zero_id = false, fix_stat0 = false;
+  bool fix_zero_id = false, fix_stat0 = false, ignore_difficult = false;
   std::string gt_format = "auto", pred_format = "auto", images, names, pred_names, draw, sizes;
   std::string txt_boxes = "xywh";
   bool relative = false;
@@ -143,6 +143,7 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
   o.max_dets = a.max_dets;
   o.fix_zero_annotation_id = a.fix_zero_id;
   o.fix_stat0_max_dets = a.fix_stat0;
+  o.ignore_difficult = a.ignore_difficult;
   o.iou_thresholds = a.iou_thresholds;
   for (const std::string& s : a.area_ranges) {
     const auto [name, range] = parse_area_range(s);
@@ -155,6 +156,13 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
     }
   }
   const datasets::CocoEvalResult r = datasets::evaluate_coco(gt, dets, o);
+  const auto difficult = std::count_if(gt.annotations.begin(), gt.annotations.end(),
+                                       [](const datasets::GtAnnotation& g) { return g.difficult; });
+  if (difficult > 0 && !a.ignore_difficult)
+    spdlog::warn(
+        "{}: {} ground truths are marked difficult; like pycocotools, the COCO metric counts them as plain "
+        "ground truths (--ignore-difficult ignores them as VOC does)",
+        a.gt, difficult);
   if (r.zero_annotation_id_seen && !a.fix_zero_id)
     spdlog::warn(
         "{}: an annotation has id 0; like pycocotools, its matches count as false positives "
@@ -224,7 +232,8 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
                  {{"max_dets", a.max_dets},
                   {"iou_thresholds", r.iou_thresholds},
                   {"fix_zero_annotation_id", a.fix_zero_id},
-                  {"fix_stat0_max_dets", a.fix_stat0}}},
+                  {"fix_stat0_max_dets", a.fix_stat0},
+                  {"ignore_difficult", a.ignore_difficult}}},
                 {"stats", stats},
                 {"per_area", per_area},
                 {"per_class", per_class}};
@@ -351,6 +360,11 @@ void run_detect_eval(const DetectEvalArgs& a) {
                  labels.images_without_labels);
   if (labels.labels_without_image)
     spdlog::warn("{}: {} label files have no image in {}", a.gt, labels.labels_without_image, a.images);
+  if (rep.joined_by_file_name)
+    spdlog::warn(
+        "{}: {} predictions name the file of another image than their image_id and were joined by "
+        "file name (first: {})",
+        a.pred, rep.joined_by_file_name, rep.first_joined_by_file_name);
   if (rep.unknown_image)
     spdlog::warn("{}: {} predictions on images not in the ground truth were dropped", a.pred,
                  rep.unknown_image);
@@ -494,6 +508,8 @@ void register_detect_eval_command(CLI::App& app) {
                 "positive)");
   cmd->add_flag("--fix-stat0-max-dets", a->fix_stat0,
                 "Stat 0 (AP) uses the last --max-dets value (pycocotools hard-codes 100)");
+  cmd->add_flag("--ignore-difficult", a->ignore_difficult,
+                "COCO: ignore difficult ground truths as VOC does (pycocotools counts them as plain ones)");
   cmd->add_option(
          "--bootstrap", a->bootstrap,
          "COCO: image-level bootstrap resamples for 95 % intervals of the stats and per-class AP (0: none)")

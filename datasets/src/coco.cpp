@@ -124,7 +124,7 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
         ig.resize(G);
         for (std::size_t n = 0; n < G; ++n) {
           const GtAnnotation& g = gt.annotations[g_idx[g0 + n]];
-          ig[n] = g.iscrowd || g.difficult || g.area < rng[0] || g.area > rng[1];
+          ig[n] = g.iscrowd || (o.ignore_difficult && g.difficult) || g.area < rng[0] || g.area > rng[1];
           npig[static_cast<std::size_t>(a)] += ig[n] == 0;
         }
         g_order.resize(G);

@@ -242,8 +242,10 @@ std::vector<Detection> load_coco_results(const std::string& path, const CocoGrou
       else if (const auto st = by_stem.find(stem_of(name)); st != by_stem.end())
         joined = st->second;
       if (joined != d.image_id) {
+        if (report.joined_by_file_name++ == 0)
+          report.first_joined_by_file_name = "[" + std::to_string(index - 1) + "]: '" + name + "' is image " +
+                                             std::to_string(joined) + ", not " + std::to_string(d.image_id);
         d.image_id = joined;
-        ++report.joined_by_file_name;
       }
     }
     if (!images.count(d.image_id)) {

@@ -80,6 +80,24 @@ TEST(CocoEval, AnnotationIdZeroQuirkAndItsFix) {
   EXPECT_DOUBLE_EQ(evaluate_coco(gt, d, fixed).stats[0], 1.0);
 }
 
+TEST(CocoEval, DifficultIsAPlainGroundTruthUnlessIgnoredAsVocDoes) {
+  // Two boxes, the second difficult and not detected. pycocotools knows no difficult flag, so its answer is
+  // that of the same boxes without it: recall 0.5, AP = 51 / 101 (precision 1 at the recall thresholds
+  // 0, 0.01, ..., 0.5).
+  std::vector<GtAnnotation> anns = {{1, 1, 1, {0, 0, 10, 10}, 100, false},
+                                    {2, 1, 1, {50, 50, 10, 10}, 100, false}};
+  const std::vector<Detection> d = {det(1, {0, 0, 10, 10}, 0.9)};
+  const double plain = evaluate_coco(tiny(anns), d, CocoEvalOptions{}).stats[0];
+  EXPECT_DOUBLE_EQ(plain, 51.0 / 101.0);
+  anns[1].difficult = true;
+  EXPECT_EQ(evaluate_coco(tiny(anns), d, CocoEvalOptions{}).stats[0], plain);
+  CocoEvalOptions voc;
+  voc.ignore_difficult = true;
+  const CocoEvalResult ignored = evaluate_coco(tiny(anns), d, voc);
+  EXPECT_DOUBLE_EQ(ignored.stats[0], 1.0);  // the difficult box is neither a miss nor a match
+  EXPECT_DOUBLE_EQ(ignored.stats[8], 1.0);  // AR@100
+}
+
 TEST(CocoEval, EmptyResultsGiveZeroAndMissingCategoriesAreExcluded) {
   CocoGroundTruth gt = tiny({{1, 1, 1, {0, 0, 10, 10}, 100, false}});
   gt.category_ids = {1, 2};  // category 2 has no ground truth: excluded (-1), not zero
@@ -206,6 +224,24 @@ std::string gt_json(const std::string& crowd_flag, const std::string& image_id =
          image_id + R"(,"category_id":1,"bbox":[50,10,20,40],"area":800,
     "iscrowd":)" +
          crowd_flag + "}]}";
+}
+
+TEST(CocoLoad, FileNameJoinsAreCountedWithTheirFirstExample) {
+  test::TempDir tmp;
+  const std::string data = SARBENCH_SOURCE_DIR "/tests/data/";
+  const CocoGroundTruth gt = load_coco_ground_truth(data + "tiny_coco_gt.json");  // 1: a.jpg, 2: b.jpg
+  std::ofstream(tmp.file("res.json")) << R"([
+    {"image_id":1,"file_name":"a.jpg","category_id":1,"bbox":[10,10,20,40],"score":0.9},
+    {"image_id":0,"file_name":"dir/b.png","category_id":1,"bbox":[50,20,30,30],"score":0.8},
+    {"image_id":5,"file_name":"a.jpg","category_id":1,"bbox":[0,0,5,5],"score":0.7}])";
+  ResultsReport rep;
+  const std::vector<Detection> d = load_coco_results(tmp.file("res.json"), gt, rep);
+  ASSERT_EQ(d.size(), 3U);
+  EXPECT_EQ(d[0].image_id, 1);  // file_name and image_id agree: not a join
+  EXPECT_EQ(d[1].image_id, 2);  // by stem
+  EXPECT_EQ(d[2].image_id, 1);
+  EXPECT_EQ(rep.joined_by_file_name, 2);
+  EXPECT_EQ(rep.first_joined_by_file_name, "[1]: 'dir/b.png' is image 2, not 0");
 }
 
 TEST(CocoLoad, BooleanFlagsAreReadAsPycocotoolsTestsThem) {

@@ -20,8 +20,9 @@ struct GtAnnotation {
   Box bbox;
   double area = 0;  ///< the file's `area` field (used for area ranges, not the box area)
   bool iscrowd = false;
-  /// VOC's `difficult`: an ignored ground truth (a detection matching it is neither TP nor FP). COCO files
-  /// have no such field (sarbench reads and writes a `difficult` key), so pycocotools' results are unchanged.
+  /// VOC's `difficult`. COCO has no such field: pycocotools counts such a box as a plain ground truth, and
+  /// so does evaluate_coco unless CocoEvalOptions::ignore_difficult is set. sarbench reads and writes a
+  /// `difficult` key in COCO files so that VOC -> COCO -> VOC keeps the flag.
   bool difficult = false;
 };
 
@@ -49,8 +50,9 @@ struct ResultsReport {
   std::int64_t read = 0;
   std::int64_t unknown_image =
       0;  ///< dropped: image id not in the ground truth (pycocotools refuses the file)
-  std::int64_t unknown_category = 0;  ///< kept but not evaluated (pycocotools ignores them too)
-  std::int64_t joined_by_file_name = 0;
+  std::int64_t unknown_category = 0;         ///< kept but not evaluated (pycocotools ignores them too)
+  std::int64_t joined_by_file_name = 0;      ///< entries whose file_name named another image than image_id
+  std::string first_joined_by_file_name;     ///< the first of them, e.g. "[3]: 'b.jpg' is image 7, not 2"
   std::int64_t mapped_by_category_name = 0;  ///< `category_name` given and found among the categories
 };
 
@@ -74,6 +76,9 @@ struct CocoEvalOptions {
   /// counts as a false positive; stat 0 uses maxDets = 100 whatever max_dets holds.
   bool fix_zero_annotation_id = false;
   bool fix_stat0_max_dets = false;
+  /// VOC's rule in the COCO metric: a difficult ground truth is ignored like a crowd (a detection matching
+  /// it is neither TP nor FP, and it is never a miss). Off by default, as pycocotools knows no such flag.
+  bool ignore_difficult = false;
 };
 
 struct CocoEvalResult {
