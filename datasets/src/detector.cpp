@@ -11,6 +11,7 @@
 #include <opencv2/objdetect.hpp>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/input_file.hpp"
 
 namespace sarbench::datasets {
 namespace {
@@ -66,6 +67,20 @@ class HogDetector final : public Detector {
   cv::HOGDescriptor hog_;
 };
 
+/// OpenCV's own log is silent while it lives: a failed load is reported once, by sarbench, as an InputError.
+class QuietOpenCv {
+ public:
+  QuietOpenCv() : level_(cv::utils::logging::getLogLevel()) {
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  }
+  ~QuietOpenCv() { cv::utils::logging::setLogLevel(level_); }
+  QuietOpenCv(const QuietOpenCv&) = delete;
+  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
+
+ private:
+  cv::utils::logging::LogLevel level_;
+};
+
 std::string default_cascade() {
   for (const char* dir : {"/usr/share/opencv4/haarcascades", "/usr/share/opencv/haarcascades",
                           "/usr/local/share/opencv4/haarcascades"}) {
@@ -81,7 +96,15 @@ class HaarDetector final : public Detector {
     const std::string file = o.haar_cascade.empty() ? default_cascade() : o.haar_cascade;
     if (file.empty())
       throw InputError("haarcascade_fullbody.xml", "not found: install opencv-data or give --cascade FILE");
-    if (!cascade_.load(file)) throw InputError(file, "cannot load the Haar cascade");
+    require_regular_file(file, "Haar cascade file");
+    bool loaded = false;
+    try {
+      const QuietOpenCv quiet;
+      loaded = cascade_.load(file);
+    } catch (const cv::Exception& e) {
+      throw InputError(file, "cannot load the Haar cascade: " + e.err);
+    }
+    if (!loaded) throw InputError(file, "cannot load the Haar cascade (expected an OpenCV cascade XML file)");
   }
   std::vector<LabeledBox> detect(const cv::Mat& bgr) override {
     cv::Mat gray;
@@ -116,12 +139,10 @@ class OnnxDetector final : public Detector {
  public:
   OnnxDetector(const std::string& model, const DetectorOptions& o) : o_(o), model_(model) {
     if (!fs::exists(model)) throw InputError(model, "no such ONNX model file");
-    const auto level = cv::utils::logging::getLogLevel();
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     try {
+      const QuietOpenCv quiet;
       net_ = cv::dnn::readNetFromONNX(model);
     } catch (const cv::Exception& e) {
-      cv::utils::logging::setLogLevel(level);
       const std::string op = operator_in(e.what());
       if (!op.empty())
         throw InputError(model,
@@ -131,7 +152,6 @@ class OnnxDetector final : public Detector {
                              "and evaluate them with `sarbench detect-eval --pred bbox.json`");
       throw InputError(model, std::string("OpenCV dnn cannot import this ONNX model: ") + e.err);
     }
-    cv::utils::logging::setLogLevel(level);
     outputs_ = net_.getUnconnectedOutLayersNames();
     detr_ = o.decoder == "detr" || (o.decoder == "auto" && outputs_.size() >= 2);
   }

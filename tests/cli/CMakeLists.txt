@@ -164,6 +164,13 @@ sarbench_cli_test(bench_bad_table2_path EXIT 3 STDERR "t\\.md: cannot be written
   ARGS bench ${PROJECT_SOURCE_DIR}/tests/data/suites/tiny.json --no-progress --table2 ${NOT_A_FOLDER}/t.md -o ${OUT}/early_bench.json)
 sarbench_cli_test(dataset_convert_bad_output EXIT 3 STDERR "tiny_coco_gt\\.json/out: cannot be written"
   ARGS dataset convert --labels ${PROJECT_SOURCE_DIR}/tests/data/voc_xml --to yolo -o ${NOT_A_FOLDER}/out)
+# A missing or broken cascade is sarbench's one line, not OpenCV's log first.
+sarbench_cli_test(detect_haar_missing_cascade EXIT 3 STDERR "^sarbench: error: .*nope\\.xml: no such Haar cascade file"
+  ARGS detect --detector haar --cascade ${OUT}/nope.xml --images ${PROJECT_SOURCE_DIR}/tests/data/onnx_images -o ${OUT}/haar.json)
+sarbench_cli_test(detect_haar_bad_cascade EXIT 3 STDERR "^sarbench: error: .*tiny_coco_gt\\.json: cannot load the Haar cascade"
+  NO_FILE ${OUT}/haar.json
+  ARGS detect --detector haar --cascade ${NOT_A_FOLDER} --images ${PROJECT_SOURCE_DIR}/tests/data/onnx_images -o ${OUT}/haar.json)
+
 # Detection: every metric, dataset tools, detectors.
 sarbench_cli_test(detect_eval_ultralytics EXIT 0 STDOUT "Ultralytics-style metrics.*all +2 +2" FILE ${OUT}/ul.json
   ARGS detect-eval --gt ${DATA}/tiny_coco_gt.json --pred ${DATA}/tiny_coco_pred.json --metric ultralytics -o ${OUT}/ul.json)
