@@ -17,10 +17,15 @@
 
 namespace sarbench::fuzz {
 
-/// A folder of this process's own, removed at exit.
+/// A folder of this process's own, removed at exit. Its name has the same length in every process (the
+/// pid in ten digits): readers put the path in their messages, and a path one character longer would change
+/// the coverage libFuzzer sees, so that `scripts/fuzz ci` with a fixed seed would not repeat itself.
 inline const std::filesystem::path& work_dir() {
-  static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("sarbench-fuzz-" + std::to_string(::getpid()));
+  static const std::filesystem::path dir = [] {
+    char name[32];
+    std::snprintf(name, sizeof name, "sarbench-fuzz-%010d", static_cast<int>(::getpid()));
+    return std::filesystem::temp_directory_path() / name;
+  }();
   static const bool made = [] {
     std::filesystem::create_directories(dir);
     std::atexit([] {
