@@ -1,5 +1,6 @@
 // sarbench detect-eval: detector metrics on a labelled image set: COCO (pycocotools-exact), VOC 2007 and
 // all-point, and Ultralytics-style; counts at a confidence threshold and the per-image error listing.
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -245,18 +246,23 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
     block["bootstrap"] = {
         {"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
   }
-  const char* labels[12] = {"Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets=100 ]",
-                            "Average Precision  (AP) @[ IoU=0.50      | area=   all ]",
-                            "Average Precision  (AP) @[ IoU=0.75      | area=   all ]",
-                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area= small ]",
-                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area=medium ]",
-                            "Average Precision  (AP) @[ IoU=0.50:0.95 | area= large ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[0] ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[1] ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=   all | maxDets[2] ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area= small ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium ]",
-                            "Average Recall     (AR) @[ IoU=0.50:0.95 | area= large ]"};
+  // pycocotools' summarize() lines, with the maxDets and IoU range each stat used.
+  const std::vector<int>& md = a.max_dets;
+  const int md2 = md.size() > 2 ? md[2] : md.back();
+  const int stat_max_dets[12] = {a.fix_stat0 ? md.back() : 100,     md2, md2, md2, md2, md2, md[0],
+                                 md.size() > 1 ? md[1] : md.back(), md2, md2, md2, md2};
+  const std::string all_ious =
+      fmt::format("{:0.2f}:{:0.2f}", r.iou_thresholds.front(), r.iou_thresholds.back());
+  const char* stat_ious[12] = {"", "0.50", "0.75", "", "", "", "", "", "", "", "", ""};
+  const char* stat_areas[12] = {"all", "all", "all", "small", "medium", "large",
+                                "all", "all", "all", "small", "medium", "large"};
+  std::string labels[12];
+  for (int i = 0; i < 12; ++i) {
+    const std::string iou = *stat_ious[i] ? stat_ious[i] : all_ious;
+    labels[i] = fmt::format("{:<18} {} @[ IoU={:<9} | area={:>6s} | maxDets={:>3d} ]",
+                            i < 6 ? "Average Precision" : "Average Recall", i < 6 ? "(AP)" : "(AR)", iou,
+                            stat_areas[i], stat_max_dets[i]);
+  }
   for (int i = 0; i < 12; ++i) {
     os << " " << labels[i] << " = " << std::fixed << std::setprecision(3)
        << r.stats[static_cast<std::size_t>(i)];

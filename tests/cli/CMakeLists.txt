@@ -149,11 +149,14 @@ sarbench_cli_test(detect_eval_voc_xml_bad EXIT 3 STDERR "img2.xml: object 1: exp
   ARGS detect-eval --metric voc --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_bad --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/voc_bad.json)
 
 # COCO mode counts VOC difficult boxes as pycocotools does; --ignore-difficult ignores them (AP50 0.505 -> 1).
-sarbench_cli_test(detect_eval_coco_difficult_counts EXIT 0 STDOUT "IoU=0\\.50 +. area= +all . = 0\\.505"
+sarbench_cli_test(detect_eval_coco_difficult_counts EXIT 0 STDOUT "IoU=0\\.50 +. area= +all . maxDets=100 . = 0\\.505"
   STDERR "1 ground truths are marked difficult"
   ARGS detect-eval --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred -o ${OUT}/coco_diff.json)
-sarbench_cli_test(detect_eval_coco_ignore_difficult EXIT 0 STDOUT "IoU=0\\.50 +. area= +all . = 1\\.000"
+sarbench_cli_test(detect_eval_coco_ignore_difficult EXIT 0 STDOUT "IoU=0\\.50 +. area= +all . maxDets=100 . = 1\\.000"
   ARGS detect-eval --gt ${PROJECT_SOURCE_DIR}/tests/data/voc_xml --pred ${PROJECT_SOURCE_DIR}/tests/data/voc_xml_pred --ignore-difficult -o ${OUT}/coco_igdiff.json)
+# The summary is pycocotools' own lines, with the maxDets each stat used.
+sarbench_cli_test(detect_eval_coco_summary_lines EXIT 0 STDOUT "AR. @. IoU=0\\.50:0\\.95 . area=   all . maxDets=  2 . = "
+  ARGS detect-eval --gt ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_gt.json --pred ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_pred.json --max-dets 2 20 200 -o ${OUT}/coco_lines.json)
 
 # Every output is checked before any work: a bad second path leaves no first output behind.
 set(NOT_A_FOLDER ${PROJECT_SOURCE_DIR}/tests/data/tiny_coco_gt.json)
