@@ -43,7 +43,7 @@ void log_load(const SourceArgs& s, const datasets::LabelSet& l) {
     spdlog::info("{}: {} images have no label file (images without objects)", s.path,
                  l.images_without_labels);
   if (l.labels_without_image)
-    spdlog::warn("{}: {} label files have no image in {}", s.path, l.labels_without_image, s.images);
+    spdlog::warn("{}: {} label files have no image in {}", s.path, l.labels_without_image, l.images_dir);
 }
 
 struct SplitArgs {
@@ -64,13 +64,14 @@ void run_split(const SplitArgs& a) {
   if (!fs::is_directory(a.out)) throw InputError(a.out, "cannot create the output folder");
   json summary = json::array();
   std::ostringstream os;
+  // Lines are image paths in the images folder used (given, or found beside YOLO labels); bare file names
+  // only when no folder is known (a COCO file's file_name).
+  const std::string images = a.src.images.empty() ? l.images_dir : a.src.images;
   for (const auto& s : splits) {
     std::string lines;
     for (const std::int64_t id : s.images) {
       const std::string f = l.gt.image_files.count(id) ? l.gt.image_files.at(id) : std::to_string(id);
-      lines +=
-          (a.src.images.empty() ? fs::path(f) : fs::path(a.src.images) / fs::path(f).filename()).string() +
-          "\n";
+      lines += (images.empty() ? fs::path(f) : fs::path(images) / fs::path(f).filename()).string() + "\n";
     }
     const std::string file = (fs::path(a.out) / (s.name + ".txt")).string();
     write_file_atomic(file, lines);
@@ -82,15 +83,18 @@ void run_split(const SplitArgs& a) {
     os << " " << s.name << ": " << s.images.size() << " images (" << s.with_objects << " with objects, "
        << s.without_objects << " without) -> " << file << "\n";
   }
-  const json report = {
-      {"schema_version", 1},
-      {"kind", "dataset_split"},
-      {"provenance", eval::provenance(process_argv())},
-      {"labels", {{"source", a.src.path}, {"format", l.format}, {"images", l.gt.image_ids.size()}}},
-      {"ratios", a.ratios},
-      {"seed", a.seed},
-      {"stratified_by", "whether an image has objects"},
-      {"splits", summary}};
+  const json report = {{"schema_version", 1},
+                       {"kind", "dataset_split"},
+                       {"provenance", eval::provenance(process_argv())},
+                       {"labels",
+                        {{"source", a.src.path},
+                         {"format", l.format},
+                         {"images", l.gt.image_ids.size()},
+                         {"images_dir", images}}},
+                       {"ratios", a.ratios},
+                       {"seed", a.seed},
+                       {"stratified_by", "whether an image has objects"},
+                       {"splits", summary}};
   write_json((fs::path(a.out) / "split.json").string(), report);
   std::cout << os.str();
 }

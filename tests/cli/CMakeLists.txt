@@ -4,12 +4,12 @@ set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
 set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${OUT})
 
-# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path] [ENV VAR=value...]
-#                   [NEEDS_DATA] ARGS ...)
+# sarbench_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [NO_FILE path] [FILE path [FILE_MATCHES regex]]
+#                   [ENV VAR=value...] [NEEDS_DATA] ARGS ...)
 # NEEDS_DATA: @DATA@ in ARGS is the shared data folder, read when the test runs ($SARBENCH_DATA, else the folder
 # found at configure time); without it the test reports itself skipped.
 function(sarbench_cli_test name)
-  cmake_parse_arguments(ARG "NEEDS_DATA" "EXIT;STDOUT;STDERR;NO_FILE;FILE" "ARGS;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "NEEDS_DATA" "EXIT;STDOUT;STDERR;NO_FILE;FILE;FILE_MATCHES" "ARGS;ENV" ${ARGN})
   string(REPLACE ";" "|" args "${ARG_ARGS}")
   set(prefix "")
   if(ARG_ENV)
@@ -19,6 +19,7 @@ function(sarbench_cli_test name)
   add_test(NAME cli.${name}
            COMMAND ${CMAKE_COMMAND} "-DCMD=${prefix}${SB}|${args}" -DEXIT=${ARG_EXIT} "-DSTDOUT=${ARG_STDOUT}"
                    "-DSTDERR=${ARG_STDERR}" "-DNO_FILE=${ARG_NO_FILE}" "-DFILE=${ARG_FILE}"
+                   "-DFILE_MATCHES=${ARG_FILE_MATCHES}"
                    "-DNEEDS_DATA=${ARG_NEEDS_DATA}" "-DDATA_DEFAULT=${SARBENCH_DATA_DIR}" -P ${CHECK})
   if(ARG_NEEDS_DATA)
     set_tests_properties(cli.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
@@ -216,6 +217,10 @@ sarbench_cli_test(coco128_detect_eval_person NEEDS_DATA EXIT 0 STDOUT "Average P
   ARGS detect-eval --gt ${DET}/coco128/labels/train2017 --pred ${OUT}/c128_hog.json --classes person --conf 0
        --draw ${OUT}/c128_drawn -o ${OUT}/c128_eval.json)
 set_tests_properties(cli.coco128_detect_eval_person PROPERTIES FIXTURES_REQUIRED c128_hog)
+# Without --images, the split lists the images where it found them (YOLO's images/ beside labels/).
+sarbench_cli_test(coco128_split_image_paths NEEDS_DATA EXIT 0 FILE ${OUT}/c128_split/train.txt
+  FILE_MATCHES "^[^ ]*/images/train2017/0000000000[0-9]+\\.jpg"
+  ARGS dataset split --labels ${DET}/coco128/labels/train2017 -o ${OUT}/c128_split)
 sarbench_cli_test(coco128_stats NEEDS_DATA EXIT 0 STDOUT "128 images .2 without objects., 929 boxes" ARGS dataset stats --labels ${DET}/coco128/labels/train2017 -o ${OUT}/c128_stats.json)
 sarbench_cli_test(voc_toy_voc07_from_yolo NEEDS_DATA EXIT 0 STDOUT "cat: AP = 0\\.8864"
   ARGS detect-eval --metric voc07 --gt ${DET}/voc-toy/gts_vocpascal_format --pred ${DET}/voc-toy/dets_classid_rel_xcycwh
