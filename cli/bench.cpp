@@ -192,23 +192,32 @@ std::string table2_csv_path(const std::string& table2) {
   return (p.parent_path() / (p.stem().string() + ".csv")).string();
 }
 
+/// A duration for the log: milliseconds below a second, seconds above ("0.412 ms", "2.13 s").
+std::string readable_seconds(double s) {
+  return s < 1 ? fmt::format("{:.3g} ms", 1e3 * s) : fmt::format("{:.3g} s", s);
+}
+
 void log_summary(const nlohmann::json& report) {
   for (const auto& s : report["summary"]) {
     const auto& m = s["metrics"];
-    const auto median_ms = [&](const char* k) {
-      return m.contains(k) && m[k]["median"].is_number()
-                 ? fmt::format("{:.3g} ms", 1e3 * m[k]["median"].get<double>())
-                 : std::string("-");
+    const auto median = [&](const char* k) {
+      return m.contains(k) && m[k]["median"].is_number() ? readable_seconds(m[k]["median"].get<double>())
+                                                         : std::string("-");
     };
-    spdlog::info("{} / {}: {}/{} succeeded, median time {}{}{}", s["world"].get<std::string>(),
-                 s["config"].get<std::string>(), s["successes"].get<std::int64_t>(),
-                 s["runs"].get<std::int64_t>(), median_ms("time_s"),
-                 m.contains("front_end_time_s") && !s["optimizer"].is_null()
-                     ? ", front end " + median_ms("front_end_time_s")
-                     : "",
-                 s.contains("matched_reference") ? fmt::format(", {:.4f} matched the reference cost",
-                                                               s["matched_reference"].get<double>())
-                                                 : std::string());
+    // A mission's time_s is the simulator's wall time; its flight time is the simulated mission duration.
+    const bool mission = m.contains("mission_duration_s") && m.contains("simulation_wall_seconds");
+    const std::string times = mission ? "median mission duration " + median("mission_duration_s") +
+                                            " (simulated in " + median("simulation_wall_seconds") + ")"
+                                      : "median time " + median("time_s") +
+                                            (m.contains("front_end_time_s") && !s["optimizer"].is_null()
+                                                 ? ", front end " + median("front_end_time_s")
+                                                 : "");
+    spdlog::info(
+        "{} / {}: {}/{} succeeded, {}{}", s["world"].get<std::string>(), s["config"].get<std::string>(),
+        s["successes"].get<std::int64_t>(), s["runs"].get<std::int64_t>(), times,
+        s.contains("matched_reference")
+            ? fmt::format(", {:.4f} matched the reference cost", s["matched_reference"].get<double>())
+            : std::string());
   }
 }
 

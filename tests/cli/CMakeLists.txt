@@ -288,6 +288,10 @@ sarbench_cli_test(world_info_unknown_occupied_no_warning NEEDS_DATA EXIT 0 STDER
 # Every example of the README's command table, as written (about 90 s, most of it the DA1 example).
 add_test(NAME cli.readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.sh ${SB} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.readme_examples PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+# A mission's log line gives the simulated mission duration and the simulator's wall time, in seconds.
+sarbench_cli_test(bench_mission_summary_line EXIT 0 FILE ${OUT}/mission_tiny.json
+  STDERR "1/1 succeeded, median mission duration [0-9.]+ s .simulated in [0-9.]+ m?s."
+  ARGS bench ${PROJECT_SOURCE_DIR}/tests/data/suites/mission_tiny.json --no-progress -o ${OUT}/mission_tiny.json)
 # Safe defaults: without --inflate a mission inflates by the vehicle's radius and reaches the goal (with
 # --inflate 0 this crossing collides); --optimizer ego is accepted.
 sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_source\": \"radius_m \\(default\\)\".*\"inflate_m\": 0\\.15"
