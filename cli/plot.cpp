@@ -95,6 +95,7 @@ void run_plot(const PlotArgs& a) {
       throw UsageError("--format", "expected pdf, png or svg, got '" + f + "'");
   // Extract every figure's data first: a bad report fails before anything is written.
   std::vector<nlohmann::json> figures;
+  std::vector<std::string> skipped;
   for (const std::string& path : a.reports) {
     const nlohmann::json report = eval::read_json_file(path);
     const std::string stem = fs::path(path).stem().string();
@@ -106,10 +107,22 @@ void run_plot(const PlotArgs& a) {
           fits = fits || (fk.name == k && report.value("kind", "") == fk.report_kind);
         if (!fits) continue;
       }
-      for (auto& f : eval::figure_data(k, report, stem, path)) figures.push_back(std::move(f));
+      if (a.kind != "all") {
+        for (auto& f : eval::figure_data(k, report, stem, path)) figures.push_back(std::move(f));
+        continue;
+      }
+      // `all` draws what this report allows and says what it skipped and why.
+      try {
+        for (auto& f : eval::figure_data(k, report, stem, path)) figures.push_back(std::move(f));
+      } catch (const InputError& e) {
+        skipped.push_back(e.what());
+        spdlog::warn("skipped the {} figure: {}", k, e.what());
+      }
     }
-    if (figures.size() == before)
+    if (figures.size() == before) {
+      if (!skipped.empty()) throw InputError(path, "no figure can be drawn from it (" + skipped.back() + ")");
       throw InputError(path, "no figure reads a '" + report.value("kind", "?") + "' report");
+    }
   }
   const fs::path data_dir = fs::path(a.output) / "data";
   fs::create_directories(data_dir);

@@ -102,28 +102,43 @@ const nlohmann::json& plan_trajectory(const nlohmann::json& r, const std::string
 std::vector<nlohmann::json> trajectory_figure(const nlohmann::json& r, const std::string& stem,
                                               const std::string& where) {
   need_kind(r, "plan", where, "trajectory");
-  const auto& tr = plan_trajectory(r, where);
-  std::vector<maps::Vec3> pts;
-  nlohmann::json samples = nlohmann::json::array();
-  for (const auto& s : tr["samples"]) {
-    pts.emplace_back(s["p"][0].get<double>(), s["p"][1].get<double>(), s["p"][2].get<double>());
-    const double v = std::hypot(s["v"][0].get<double>(), s["v"][1].get<double>(), s["v"][2].get<double>());
-    samples.push_back({{"t", s["t"]}, {"p", s["p"]}, {"speed", v}});
-  }
-  need(!pts.empty(), where, "the trajectory has no samples");
+  // The front-end path: result.front_end.waypoints after the optimizer, result.waypoints without it (a plan
+  // without the optimizer draws its path alone).
+  const bool optimized = r.contains("result") && r["result"].contains("trajectory");
   nlohmann::json path = nlohmann::json::array();
-  if (r["result"].contains("front_end") && r["result"]["front_end"].contains("waypoints"))
-    path = r["result"]["front_end"]["waypoints"];
+  if (r.contains("result")) {
+    const auto& res = r["result"];
+    if (optimized && res.contains("front_end") && res["front_end"].contains("waypoints"))
+      path = res["front_end"]["waypoints"];
+    else if (!optimized && res.contains("waypoints"))
+      path = res["waypoints"];
+  }
+  if (!optimized && path.empty()) plan_trajectory(r, where);  // neither: the error says what to run
+  std::vector<maps::Vec3> pts;
+  nlohmann::json samples = nlohmann::json::array(), control_points = nlohmann::json::array();
+  if (optimized) {
+    const auto& tr = plan_trajectory(r, where);
+    for (const auto& s : tr["samples"]) {
+      pts.emplace_back(s["p"][0].get<double>(), s["p"][1].get<double>(), s["p"][2].get<double>());
+      const double v = std::hypot(s["v"][0].get<double>(), s["v"][1].get<double>(), s["v"][2].get<double>());
+      samples.push_back({{"t", s["t"]}, {"p", s["p"]}, {"speed", v}});
+    }
+    need(!pts.empty(), where, "the trajectory has no samples");
+    control_points = tr["control_points"];
+  } else {
+    for (const auto& p : path) pts.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  }
+  const std::string label = r["planner"]["label"].get<std::string>();
   return {{{"figure", "trajectory"},
            {"name", stem + "_trajectory"},
-           {"title", r["planner"]["label"].get<std::string>() + " + EGO"},
+           {"title", optimized ? label + " + EGO" : label + " (front end only)"},
            {"map", map_projection(r["world"], pts, where)},
            {"path", path},
-           {"control_points", tr["control_points"]},
+           {"control_points", control_points},
            {"samples", samples},
            {"start", r["problem"]["start"]},
            {"goal", r["problem"]["goal"]},
-           {"max_vel", param_number(r, "max_vel", where)}}};
+           {"max_vel", optimized ? nlohmann::json(param_number(r, "max_vel", where)) : nlohmann::json()}}};
 }
 
 std::vector<nlohmann::json> profiles_figure(const nlohmann::json& r, const std::string& stem,

@@ -138,6 +138,15 @@ add_test(NAME cli.plot_every_kind_deterministic
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.cmake)
 sarbench_cli_test(plot_missing_matplotlib EXIT 1 STDERR "matplotlib is missing: install python3-matplotlib"
   ENV SARBENCH_PYTHON=/bin/false ARGS plot bidir ${PROJECT_SOURCE_DIR}/tests/data/reports/bench_ego.json -o ${OUT}/plots_nompl)
+# `plot all` on a plan without the optimizer draws the front-end path and says it skipped the profiles.
+sarbench_cli_test(plan_front_end_only EXIT 0 FILE ${OUT}/plan_noopt.json
+  ARGS plan --world forest:seed=1 --start=-5,0,1 --goal=5,0,1 --planner astar -o ${OUT}/plan_noopt.json)
+set_tests_properties(cli.plan_front_end_only PROPERTIES FIXTURES_SETUP plan_noopt)
+sarbench_cli_test(plot_all_front_end_only EXIT 0 STDERR "skipped the profiles figure: no optimized trajectory"
+  FILE ${OUT}/plots_noopt/data/plan_noopt_trajectory.json
+  FILE_MATCHES "\"path\": .. +.. +-?[0-9].*\"samples\": ..,.*\"title\": \"astar .front end only.\""
+  ARGS plot all ${OUT}/plan_noopt.json --format png -o ${OUT}/plots_noopt)
+set_tests_properties(cli.plot_all_front_end_only PROPERTIES FIXTURES_REQUIRED plan_noopt)
 sarbench_cli_test(plot_wrong_report EXIT 3 STDERR "plan_ego.json: the bidir figure reads a 'benchmark' report, this is 'plan'"
   ARGS plot bidir ${PROJECT_SOURCE_DIR}/tests/data/reports/plan_ego.json -o ${OUT}/plots_wrong)
 sarbench_cli_test(plot_unknown_kind EXIT 2 STDERR "unknown figure kind 'pie'"
