@@ -30,7 +30,7 @@ TEST(RadixHeap, PopsInFThenTieOrderLastPushedFirst) {
     while (!ref.empty()) {
       ASSERT_FALSE(heap.empty());
       const OpenEntry top = heap.top();
-      const auto& [f, tie, neg_index] = *ref.begin();
+      const auto [f, tie, neg_index] = *ref.begin();  // a copy: the entry is erased below
       ASSERT_EQ(top.f, f);
       ASSERT_EQ(top.tie, tie);
       ASSERT_EQ(top.slot, static_cast<std::uint32_t>(-neg_index)) << "plateau " << plateau;
