@@ -14,6 +14,7 @@ option(SARBENCH_WERROR "Treat warnings in project code as errors" OFF)
 option(SARBENCH_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(SARBENCH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SARBENCH_INSTALL "Generate install rules, the CMake package and the Debian packages" ${PROJECT_IS_TOP_LEVEL})
+option(SARBENCH_SANITIZE "Build project code with AddressSanitizer and UBSan (scripts/sanitize)" OFF)
 option(SARBENCH_FUZZ "Build the libFuzzer targets (tests/fuzz) with AddressSanitizer and UBSan; needs clang" OFF)
 set(SARBENCH_DATA_DIR "" CACHE PATH "Shared data folder (../shared/data); the SARBENCH_DATA environment variable overrides it")
 
@@ -61,6 +62,12 @@ if(SARBENCH_FUZZ)
   # no sanitizer sees, but it asserts.
   add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -g -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SARBENCH_SANITIZE)
+  # The unit tests and the CLI under both sanitizers (scripts/sanitize); a finding aborts the test.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
