@@ -313,6 +313,83 @@ PlanResult decode(const std::string& s) {
 
 // The planner's OMPL parameters with their defaults, listed in a child so that the parent never creates an
 // OMPL random number generator (which would spoil the children's seeding).
+// What OMPL's planner parameters mean (from OMPL's planner documentation), with units in sarbench's state
+// space: positions in metres, R^3. The same name means the same thing in every planner that has it.
+const std::map<std::string, std::string>& ompl_param_meanings() {
+  static const std::map<std::string, std::string> m = {
+      {"range", "longest motion added to a tree in one step, metres (0: OMPL picks a fraction of the space)"},
+      {"goal_bias", "probability of sampling the goal instead of a random state [0, 1]"},
+      {"intermediate_states", "also add the states along each motion to the tree (0|1)"},
+      {"use_k_nearest", "rewire among the k nearest neighbours instead of those within a radius (0|1)"},
+      {"rewire_factor", "scale of the rewiring radius or k over its asymptotic-optimality minimum (>= 1)"},
+      {"delay_collision_checking",
+       "sort neighbours by cost and check their edges in that order until a parent is valid (0|1)"},
+      {"informed_sampling", "sample only the ellipsoid that can improve the current solution (0|1)"},
+      {"sample_rejection", "reject samples that cannot improve the current solution (0|1)"},
+      {"new_state_rejection", "reject new states that cannot improve the current solution (0|1)"},
+      {"use_admissible_heuristic",
+       "judge states by cost-to-come plus an admissible cost-to-go, not by current cost (0|1)"},
+      {"tree_pruning", "remove tree states that cannot improve the current solution (0|1)"},
+      {"prune_threshold", "relative cost improvement that triggers pruning [0, 1]"},
+      {"pruned_measure",
+       "size the rewiring radius by the informed subset's measure, not the whole space's (0|1)"},
+      {"ordered_sampling", "draw samples in batches ordered by their heuristic cost (0|1)"},
+      {"ordering_batch_size", "samples per ordered batch"},
+      {"focus_search", "informed sampling and pruning together (0|1)"},
+      {"number_sampling_attempts", "attempts to draw an informed sample before giving up"},
+      {"min_valid_path_fraction", "shortest valid prefix of a motion that is still added [0, 1]"},
+      {"border_fraction", "share of expansions spent on the border of the explored region [0, 1]"},
+      {"failed_expansion_score_factor", "factor a cell's score is multiplied by after a failed expansion"},
+      {"samples_per_batch", "states sampled per batch"},
+      {"use_graph_pruning", "remove samples and edges that cannot improve the solution (0|1)"},
+      {"prune_threshold_as_fractional_cost_change",
+       "cost change, as a fraction, that triggers pruning [0, 1]"},
+      {"delay_rewiring_to_first_solution", "rewire only once a first solution exists (0|1)"},
+      {"use_just_in_time_sampling", "sample only as far as the current search needs (0|1)"},
+      {"drop_unconnected_samples_on_prune", "drop samples not yet in the tree when pruning (0|1)"},
+      {"stop_on_each_solution_improvement", "return after every improved solution (0|1)"},
+      {"use_strict_queue_ordering", "re-sort the edge queue after every rewiring (0|1)"},
+      {"find_approximate_solutions", "return the closest path found when none reaches the goal (0|1)"},
+      {"num_samples", "states sampled up front"},
+      {"radius_multiplier", "scale of the connection radius over its theoretical minimum (>= 1)"},
+      {"nearest_k", "connect to the k nearest neighbours instead of those within a radius (0|1)"},
+      {"cache_cc", "cache collision checks of edges (0|1)"},
+      {"heuristics", "order the search by a cost-to-go heuristic (0|1)"},
+      {"extended_fmt", "sample more states when the first batch finds no path (0|1)"},
+      {"balanced", "expand the two trees in turn (0: the tree with the lower cost to go) (0|1)"},
+      {"optimality", "keep searching for the optimal path once the trees meet (0|1)"},
+      {"max_nearest_neighbors", "neighbours each roadmap state tries to connect to"},
+      {"epsilon", "allowed suboptimality: the path costs at most (1 + epsilon) times the optimum"},
+      {"selection_radius", "radius within which the best-cost node is selected for expansion, metres"},
+      {"pruning_radius", "radius within which dominated nodes are pruned, metres"},
+      {"temp_change_factor", "factor the temperature rises by after a failed transition test"},
+      {"init_temperature", "initial temperature of the transition test"},
+      {"frontier_threshold", "distance beyond which a new state counts as frontier, metres"},
+      {"frontier_node_ratio", "allowed ratio of non-frontier to frontier states"},
+      {"cost_threshold", "states costlier than this are rejected (inf: none)"},
+      {"degree", "target degree of the geometric near-neighbour tree"},
+      {"max_degree", "largest degree of a tree node"},
+      {"min_degree", "smallest degree of a tree node"},
+      {"max_pts_per_leaf", "states per leaf of the near-neighbour tree"},
+      {"estimated_dimension", "estimated dimension of the free space, for density estimates"},
+      {"use_projected_distance", "measure density in a projection rather than the full space (0|1)"},
+      {"update_children", "propagate cost changes to the children after a rewiring (0|1)"},
+      {"rejection_variant",
+       "which states are rejected: 0 none, 1-3 increasingly aggressive (OMPL's variants)"},
+      {"rejection_variant_alpha", "weight of the rejection variant's cost bound [0, 1]"},
+      {"initial_inflation_factor", "initial inflation of the heuristic (anytime search, >= 1)"},
+      {"inflation_scaling_parameter", "how fast the inflation falls to 1 with more samples"},
+      {"truncation_scaling_parameter", "how fast the search's truncation falls to 1 with more samples"},
+  };
+  return m;
+}
+
+std::string ompl_meaning(const std::string& key) {
+  const auto& m = ompl_param_meanings();
+  const auto it = m.find(key);
+  return it == m.end() ? "OMPL parameter (see OMPL's documentation of the planner)" : it->second;
+}
+
 std::vector<std::pair<std::string, std::string>> list_params(const std::string& name) {
   const ChildResult c = run_in_child(
       [&] {
@@ -404,11 +481,10 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
     // goal in maps of a few metres): what is recorded is what runs.
     const bool sst_radius = ompl_name == "SST" && (k == "selection_radius" || k == "pruning_radius");
     const std::string v = sst_radius ? "auto" : listed_default;
-    const std::string doc =
-        sst_radius
-            ? std::string("OMPL parameter of SST, metres; auto = ") + (k == "selection_radius" ? "5" : "2") +
-                  " voxels of the map (OMPL's default: " + listed_default + ")"
-            : "OMPL parameter of " + ompl_name + " (OMPL's default " + listed_default + ")";
+    const std::string doc = sst_radius ? std::string("OMPL parameter of SST, metres; auto = ") +
+                                             (k == "selection_radius" ? "5" : "2") +
+                                             " voxels of the map (OMPL's default: " + listed_default + ")"
+                                       : ompl_meaning(k) + " (OMPL's default " + listed_default + ")";
     params_.declare_string(k, v, doc, [this, k, sst_radius](const std::string& text) {
       if (!(sst_radius && text == "auto") && !ompl_accepts(ompl_name_, k, text)) return false;
       for (auto& [name, val] : ompl_params_)
