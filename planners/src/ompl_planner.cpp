@@ -481,10 +481,10 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
     // goal in maps of a few metres): what is recorded is what runs.
     const bool sst_radius = ompl_name == "SST" && (k == "selection_radius" || k == "pruning_radius");
     const std::string v = sst_radius ? "auto" : listed_default;
-    const std::string doc = sst_radius ? std::string("OMPL parameter of SST, metres; auto = ") +
-                                             (k == "selection_radius" ? "5" : "2") +
-                                             " voxels of the map (OMPL's default: " + listed_default + ")"
-                                       : ompl_meaning(k) + " (OMPL's default " + listed_default + ")";
+    const std::string doc = sst_radius
+                                ? ompl_meaning(k) + "; auto = " + (k == "selection_radius" ? "5" : "2") +
+                                      " voxels of the map (OMPL's default: " + listed_default + ")"
+                                : ompl_meaning(k) + " (OMPL's default " + listed_default + ")";
     params_.declare_string(k, v, doc, [this, k, sst_radius](const std::string& text) {
       if (!(sst_radius && text == "auto") && !ompl_accepts(ompl_name_, k, text)) return false;
       for (auto& [name, val] : ompl_params_)

@@ -35,6 +35,23 @@ TEST(Registry, SettingsByNameAndErrors) {
   EXPECT_THROW(apply_setting(*p, "weight=2"), UsageError);
 }
 
+// Every parameter of every planner says what it means: OMPL's too (they were listed as "OMPL parameter of
+// RRT" with no meaning or unit).
+TEST(Registry, EveryParameterHasAMeaning) {
+  const auto& reg = default_registry();
+  int ompl_params = 0;
+  for (const std::string& name : reg.names()) {
+    const auto p = reg.create(name);
+    for (const auto& info : p->params().all()) {
+      EXPECT_GT(info.doc.size(), 20U) << name << "." << info.name;
+      EXPECT_EQ(info.doc.find("see OMPL's documentation"), std::string::npos) << name << "." << info.name;
+      EXPECT_EQ(info.doc.find("OMPL parameter of"), std::string::npos) << name << "." << info.name;
+      if (name.rfind("ompl:", 0) == 0) ++ompl_params;
+    }
+  }
+  EXPECT_GT(ompl_params, 100);
+}
+
 // A copy of a planner would share the ParamSet's setters with the original (they point into it): copies
 // are refused at compile time, for planners and for the ParamSet itself.
 static_assert(!std::is_copy_constructible_v<Planner> && !std::is_copy_assignable_v<Planner>);
