@@ -58,6 +58,7 @@ sarbench_test(eval_tests
     eval/mission_test.cpp
     eval/replay_test.cpp
     eval/verify_test.cpp
+    eval/figures_test.cpp
   LIBS sarbench::eval SQLite::SQLite3 TBB::tbb)
 # The sweep tests interrupt and resume the real binary.
 target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarbench>")

@@ -181,15 +181,26 @@ std::vector<nlohmann::json> planners_figure(const nlohmann::json& r, const std::
       const std::string label = s["config"].get<std::string>();
       nlohmann::json times = nlohmann::json::array(), lengths = nlohmann::json::array(),
                      durations = nlohmann::json::array();
+      bool mission = false;
       for (const auto& run : r["runs"]) {
         if (run["config"] != label || (world != "*" && run["world"] != world) || !run["success"].get<bool>())
           continue;
         const auto& m = run["metrics"];
+        if (m.contains("mission_duration_s")) {
+          // A mission: its planning time (wall, summed over the replans), the distance flown and the mission
+          // duration; time_s would be the simulator's wall time.
+          mission = true;
+          if (m.contains("wall_planning_seconds")) times.push_back(m["wall_planning_seconds"]);
+          if (m.contains("distance_m")) lengths.push_back(m["distance_m"]);
+          durations.push_back(m["mission_duration_s"]);
+          continue;
+        }
         times.push_back(m["time_s"]);
         if (m.contains("length_m")) lengths.push_back(m["length_m"]);
         if (m.contains("duration_s")) durations.push_back(m["duration_s"]);
       }
       configs.push_back({{"label", label},
+                         {"mode", mission ? "mission" : "plan"},
                          {"success_rate", s["success_rate"]},
                          {"success_ci95", s["success_ci95"]},
                          {"runs", s["runs"]},
@@ -224,6 +235,11 @@ std::vector<nlohmann::json> table2_figure(const nlohmann::json& r, const std::st
                       {"kinematic_mission_time_s", stat(s, "kinematic_mission_time_s")},
                       {"plan_time_s", stat(s, "plan_time_s")},
                       {"mean_speed_mps", stat(s, "mean_speed_mps")},
+                      // Closed-loop mission rows: the simulated mission, not a plan.
+                      {"mission_duration_s", stat(s, "mission_duration_s")},
+                      {"hover_before_motion_s", stat(s, "hover_before_motion_s")},
+                      {"wall_planning_seconds", stat(s, "wall_planning_seconds")},
+                      {"average_speed_mps", stat(s, "average_speed_mps")},
                       {"paper", paper ? nlohmann::json{{"name", paper->name},
                                                        {"time_s", paper->time_s},
                                                        {"speed_mps", paper->speed_mps}}

@@ -113,13 +113,22 @@ def planners(plt, d):
     cs = d["configs"]
     labels = [c["label"] for c in cs]
     second = "duration_s" if any(c["duration_s"] for c in cs) else "length_m"
+    # Missions: planning time summed over the mission's replans, and the mission's duration.
+    modes = {c.get("mode", "plan") for c in cs}
+    plans, missions = modes == {"plan"}, modes == {"mission"}
     fig, axes = plt.subplots(1, 3, figsize=(DOUBLE, 2.4))
     data = [[1e3 * t for t in c["time_s"]] or [math.nan] for c in cs]
     axes[0].boxplot(data, labels=labels, showfliers=True, flierprops={"markersize": 2})
     axes[0].set_yscale("log")
-    axes[0].set_ylabel("planning time (ms, log)")
+    axes[0].set_ylabel("planning time (ms, log)" if plans else "planning per mission (ms, log)" if missions
+                       else "planning time (ms, log;\nmissions: per mission)")
     axes[1].boxplot([c[second] or [math.nan] for c in cs], labels=labels, flierprops={"markersize": 2})
-    axes[1].set_ylabel("trajectory duration (s)" if second == "duration_s" else "path length (m)")
+    if second == "length_m":
+        axes[1].set_ylabel("path length (m)" if plans else "distance flown (m)" if missions
+                           else "path length or distance flown (m)")
+    else:
+        axes[1].set_ylabel("trajectory duration (s)" if plans else "mission duration (s)" if missions
+                           else "trajectory or mission duration (s)")
     rates = [c["success_rate"] for c in cs]
     err = [[r - c["success_ci95"][0] for r, c in zip(rates, cs)], [c["success_ci95"][1] - r for r, c in zip(rates, cs)]]
     axes[2].bar(range(len(cs)), rates, yerr=err, color=OKABE_ITO[0], capsize=2)
@@ -143,25 +152,33 @@ def table2(plt, d):
 
     def bars(ax, series, width):
         for i, (key, name, colour) in enumerate(series):
-            med = [r[key]["median"] if r[key] else math.nan for r in rows]
-            lo = [m - r[key]["ci95"][0] if r[key] else 0 for m, r in zip(med, rows)]
-            hi = [r[key]["ci95"][1] - m if r[key] else 0 for m, r in zip(med, rows)]
+            med = [r[key]["median"] if r.get(key) else math.nan for r in rows]
+            lo = [m - r[key]["ci95"][0] if r.get(key) else 0 for m, r in zip(med, rows)]
+            hi = [r[key]["ci95"][1] - m if r.get(key) else 0 for m, r in zip(med, rows)]
             ax.bar(x + (i - (len(series) - 1) / 2) * width, med, width, yerr=[lo, hi], capsize=2, color=colour, label=name)
 
-    width = 0.22
-    bars(axes[0], [("plan_time_s", "planning", OKABE_ITO[5]), ("kinematic_mission_time_s", "planning + L/v_max", OKABE_ITO[0]),
-                   ("mission_time_s", "planning + flight", OKABE_ITO[2])], width)
+    def present(series):  # only the series some row has: plan rows and closed-loop mission rows differ
+        return [s for s in series if any(r.get(s[0]) for r in rows)]
+
+    times = present([("plan_time_s", "planning", OKABE_ITO[5]), ("kinematic_mission_time_s", "planning + L/v_max", OKABE_ITO[0]),
+                     ("mission_time_s", "planning + flight", OKABE_ITO[2]),
+                     ("wall_planning_seconds", "mission: planning", OKABE_ITO[6]),
+                     ("hover_before_motion_s", "mission: hover at start", OKABE_ITO[4]),
+                     ("mission_duration_s", "mission: duration", OKABE_ITO[1])])
+    bars(axes[0], times, 0.8 / max(len(times), 1))
     paper_t = [r["paper"]["time_s"] if r["paper"] else math.nan for r in rows]
     axes[0].scatter(x, paper_t, marker="D", color=OKABE_ITO[3], zorder=3, s=14, label="paper (time)")
     axes[0].set_ylabel("time (s)")
-    bars(axes[1], [("mean_speed_mps", "sarbench: length / duration", OKABE_ITO[0])], 0.5)
+    speeds = present([("mean_speed_mps", "sarbench: length / duration", OKABE_ITO[0]),
+                      ("average_speed_mps", "mission: distance / duration", OKABE_ITO[1])])
+    bars(axes[1], speeds, 0.5 if len(speeds) == 1 else 0.35)
     paper_v = [r["paper"]["speed_mps"] if r["paper"] else math.nan for r in rows]
     axes[1].scatter(x, paper_v, marker="D", color=OKABE_ITO[3], zorder=3, s=14, label="paper (speed)")
     axes[1].set_ylabel("mean speed (m/s)")
     for ax in axes:
         ax.set_xticks(x, labels, rotation=45, ha="right")
         ax.set_ylim(0, 1.7 * ax.get_ylim()[1])  # headroom for the legend
-        ax.legend(loc="upper right", ncol=2)
+        ax.legend(loc="upper right", ncol=2 if len(ax.get_legend_handles_labels()[0]) > 3 else 1)
     fig.suptitle("Table II: %s (medians, bootstrap 95 %% intervals)" % d["title"], fontsize=8)
     return fig
 
