@@ -210,12 +210,31 @@ def detection(plt, d):
     curves = [c for c in d["pr_curves"] if c["iou"] == 0.5]
     ap = {c["name"]: c["AP"] for c in d["per_class"] if c["AP"] is not None and c["AP"] >= 0}
     top = sorted(ap, key=lambda n: -ap[n])[:8]
-    fig, axes = plt.subplots(1, 3, figsize=(DOUBLE, 2.5))
+    fig = plt.figure(figsize=(DOUBLE, 2.7))
+    grid = fig.add_gridspec(1, 3)
+    # Per class (IoU 0.50, all sizes) as small multiples: on one axes, curves at precision 1 hid one another.
+    cells = grid[0].subgridspec(2, 4)
     for i, name in enumerate(top):
+        ax = fig.add_subplot(cells[i // 4, i % 4])
         c = next(c for c in curves if c["name"] == name and c["area"] == "all")
-        axes[0].plot(rec, [math.nan if p is None else p for p in c["precision"]], color=OKABE_ITO[i % 8], lw=0.9,
-                     label="%s (AP %.2f)" % (name, ap[name]))
-    axes[0].set_title("per class, IoU 0.50, all sizes")
+        prec = [math.nan if p is None else p for p in c["precision"]]
+        ap50 = sum(0.0 if p is None else p for p in c["precision"]) / len(c["precision"])
+        ax.plot(rec, prec, color=OKABE_ITO[i % 8], lw=0.9)
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1.05)
+        ax.set_xticks([0, 1])
+        ax.set_yticks([0, 1])
+        ax.tick_params(labelsize=5, length=2, pad=1)
+        if i % 4:
+            ax.set_yticklabels([])
+        else:
+            ax.set_ylabel("precision", fontsize=6, labelpad=1)
+        if i < 4:
+            ax.set_xticklabels([])
+        else:
+            ax.set_xlabel("recall", fontsize=6, labelpad=1)
+        ax.set_title("%s\nAP50 %.2f" % (name[:10], ap50), fontsize=5, pad=2)
+    axes = [None, fig.add_subplot(grid[1]), fig.add_subplot(grid[2])]
     for i, area in enumerate(["all", "small", "medium", "large"]):
         cs = [c for c in curves if c["area"] == area]
         mean = []
@@ -224,12 +243,11 @@ def detection(plt, d):
             mean.append(sum(vals) / len(vals) if vals else math.nan)
         axes[1].plot(rec, mean, color=OKABE_ITO[i], label=area)
     axes[1].set_title("mean over classes, IoU 0.50, by size")
-    for ax in axes[:2]:
-        ax.set_xlabel("recall")
-        ax.set_ylabel("precision")
-        ax.set_xlim(0, 1)
-        ax.set_ylim(0, 1.02)
-        ax.legend(loc="lower left", fontsize=6)
+    axes[1].set_xlabel("recall")
+    axes[1].set_ylabel("precision")
+    axes[1].set_xlim(0, 1)
+    axes[1].set_ylim(0, 1.02)
+    axes[1].legend(loc="lower left", fontsize=6)
     names = sorted(ap, key=lambda n: -ap[n])[:20]
     ci = {c["name"]: c["AP_ci95"] for c in d["per_class"] if c.get("AP_ci95")}
     xerr = None
