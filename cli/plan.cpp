@@ -21,7 +21,12 @@ struct PlanArgs {
   std::uint64_t seed = 1;
   std::string optimizer = "none", segment_search, init = "frontend";
   double sample_rate_hz = 20.0;
+  bool inflate_given = false;  ///< --inflate on the command line
 };
+
+/// EGO's map inflation in its reference configuration (0.099 m: one voxel at 0.1 m), the default of a plan
+/// into the optimizer, as of the built-in suite's worlds: its trajectory keeps a voxel from the obstacles.
+constexpr double kEgoDefaultInflationM = 0.099;
 
 // The configuration the flags describe: the same construction path as bench's suites (eval::make_planner,
 // eval::make_ego), so a plan and a one-query bench run the same settings.
@@ -48,9 +53,14 @@ eval::PlannerConfig plan_config(const PlanArgs& a) {
   return c;
 }
 
-int run_plan(const PlanArgs& a) {
+int run_plan(PlanArgs a) {
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
   const eval::PlannerConfig config = plan_config(a);
+  // A plan into the optimizer is not flown into obstacles by default: without --inflate it uses EGO's.
+  if (config.ego() && !a.inflate_given) a.world.inflate_m = kEgoDefaultInflationM;
+  const std::string inflation_source = a.inflate_given ? "--inflate"
+                                       : config.ego()  ? "EGO's 0.099 m (default with --optimizer ego)"
+                                                       : "none (default without the optimizer)";
   const auto planner = eval::make_planner(config);
   const auto ego = config.ego() ? eval::make_ego(config) : nullptr;
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
@@ -71,6 +81,7 @@ int run_plan(const PlanArgs& a) {
                            {"kind", "plan"},
                            {"provenance", eval::provenance(process_argv())},
                            {"world", world_json(w, &map, a.world)},
+                           {"inflation_source", inflation_source},
                            {"planner", planner_json},
                            {"problem",
                             {{"start", {start.x(), start.y(), start.z()}},
@@ -138,7 +149,15 @@ void register_plan_command(CLI::App& app) {
       ->capture_default_str();
   add_world_options(*cmd, a->world, true);
   cmd->add_option("-o,--output", a->output, "Write the JSON here (atomically) instead of stdout");
-  cmd->callback([a] { run_plan(*a); });
+  cmd->get_option("--inflate")
+      ->description(
+          "Inflate obstacles by this radius, metres, rounded up to whole voxels (default: 0, or "
+          "EGO's 0.099 with --optimizer ego)")
+      ->default_str("");
+  cmd->callback([a, cmd] {
+    a->inflate_given = cmd->get_option("--inflate")->count() > 0;
+    run_plan(*a);
+  });
 }
 
 }  // namespace sarbench::cli

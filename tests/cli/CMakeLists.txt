@@ -305,6 +305,14 @@ sarbench_cli_test(bench_mission_summary_line EXIT 0 FILE ${OUT}/mission_tiny.jso
 # --inflate 0 this crossing collides); --optimizer ego is accepted.
 sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_source\": \"radius_m \\(default\\)\".*\"inflate_m\": 0\\.15"
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --optimizer ego)
+# A plan into the optimizer inflates by EGO's 0.099 m unless --inflate says otherwise; the map that ran
+# (its blocked voxels) changes with it.
+sarbench_cli_test(plan_ego_default_inflation EXIT 0
+  STDOUT "\"inflation_source\": \"EGO's 0\\.099 m.*\"blocked_voxels\": 450281,.*\"requested_m\": 0\\.099"
+  ARGS plan --world forest:seed=1 --start=-5,0,1 --goal=5,0,1 --planner astar --optimizer ego)
+sarbench_cli_test(plan_ego_no_inflation EXIT 0
+  STDOUT "\"inflation_source\": \"--inflate\".*\"blocked_voxels\": 144001,.*\"requested_m\": 0\\.0"
+  ARGS plan --world forest:seed=1 --start=-5,0,1 --goal=5,0,1 --planner astar --optimizer ego --inflate 0)
 sarbench_cli_test(mission_no_inflation_collides EXIT 1 STDERR "mission: collision"
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --inflate 0)
 # Did you mean: a misspelt command or planner names the nearest ones.
