@@ -77,6 +77,7 @@ void run_mission_command(MissionArgs& a) {
   eval::PlannerConfig c;
   c.name = c.label = a.planner;
   c.optimizer = "ego";
+  c.mode = "mission";
   c.init = a.init;
   for (const std::string& s : a.params) (s.rfind("ego.", 0) == 0 ? c.ego_settings : c.settings).push_back(s);
   eval::validate_config(c);

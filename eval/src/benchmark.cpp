@@ -52,6 +52,15 @@ planners::Termination run_termination(const WorldRuns& w, const PlannerConfig& c
 
 std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
   auto p = planners::default_registry().create(c.name);
+  // A sampling front end flies missions with its path simplified unless the configuration says otherwise:
+  // raw RRT paths wander metres off the line, and the replanning vehicle chased them past the goal until it
+  // was stuck. Set here, on the one construction path, so that the recorded parameters are the ones flown.
+  if (c.mission() && p->spec().sampling && p->params().has("simplify")) {
+    const std::string key = c.name + ".simplify=";
+    if (std::none_of(c.settings.begin(), c.settings.end(),
+                     [&](const std::string& s) { return s.rfind(key, 0) == 0; }))
+      planners::apply_setting(*p, key + "true");
+  }
   for (const std::string& s : c.settings)
     if (!planners::apply_setting(*p, s))
       throw UsageError(c.label + ": " + s, "the prefix names another planner than '" + c.name + "'");

@@ -305,6 +305,13 @@ sarbench_cli_test(bench_mission_summary_line EXIT 0 FILE ${OUT}/mission_tiny.jso
 # --inflate 0 this crossing collides); --optimizer ego is accepted.
 sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_source\": \"radius_m \\(default\\)\".*\"inflate_m\": 0\\.15"
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --optimizer ego)
+# One mission per front-end family (grid: mission_default_inflation_reaches). A sampling front end flies
+# with its path simplified by default (raw RRT paths wander), recorded among its parameters.
+sarbench_cli_test(mission_kinodynamic_reaches EXIT 0 STDOUT "\"planner\": \"kino_astar\".*\"status\": \"reached\""
+  ARGS mission --world forest:seed=1 --start=-18,0,1 --goal=-8,0,1 --planner kino_astar)
+sarbench_cli_test(mission_sampling_simplifies_and_reaches EXIT 0
+  STDOUT "\"simplify\": \"true\".*\"status\": \"reached\""
+  ARGS mission --world forest:seed=1 --start=-18,0,1 --goal=-8,0,1 --planner ompl:RRTConnect)
 # A plan into the optimizer inflates by EGO's 0.099 m unless --inflate says otherwise; the map that ran
 # (its blocked voxels) changes with it.
 sarbench_cli_test(plan_ego_default_inflation EXIT 0
