@@ -76,29 +76,62 @@ class Progress {
     if (!enabled_) return;
     const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
     const bool last = p.done == p.total;
+    if (!started_) {  // resumed runs took no time here
+      started_ = true;
+      done_ = p.done;
+    }
+    if (p.done > done_) {  // a run finished: the time since the last one goes to its kind
+      (p.finished_mission ? mission_ : plan_).add(el - event_, p.done - done_);
+      done_ = p.done;
+    }
+    event_ = el;
     if (!last && el - last_ < (tty_ ? 0.2 : 10.0)) return;
     if (last && printed_last_) return;
     printed_last_ = last;
     last_ = el;
     const std::size_t here = p.done - p.resumed;
     const double rate = el > 0 ? static_cast<double>(here) / el : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0.0;
+    const std::string eta = eta_text(p);
     const int width = 24;
     const int filled = p.total ? static_cast<int>(width * p.done / p.total) : width;
     std::string bar = tty_ ? "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] " : "";
-    std::fprintf(stderr, "%sbench: %s%zu/%zu runs (%.1f %%%s), %s, %.1f runs/s, ETA %.0f s%s",
-                 tty_ ? "\r\033[K" : "", bar.c_str(), p.done, p.total,
+    std::fprintf(stderr, "%sbench: %s%zu/%zu runs (%.1f %%%s), %s, %.1f runs/s, %s%s", tty_ ? "\r\033[K" : "",
+                 bar.c_str(), p.done, p.total,
                  100.0 * static_cast<double>(p.done) / static_cast<double>(std::max<std::size_t>(1, p.total)),
                  p.resumed ? (", " + std::to_string(p.resumed) + " resumed").c_str() : "", p.world.c_str(),
-                 rate, eta, tty_ && !last ? "" : "\n");
+                 rate, eta.c_str(), tty_ && !last ? "" : "\n");
   }
 
  private:
+  /// Seconds per run of one kind (plans, missions), from the time between finished runs.
+  struct Cost {
+    double seconds = 0;
+    std::size_t runs = 0;
+    void add(double s, std::size_t n) {
+      seconds += s;
+      runs += n;
+    }
+    double per_run() const { return runs ? seconds / static_cast<double>(runs) : 0.0; }
+  };
+
+  // The ETA prices the plans and the missions left at their own rates (a mission costs seconds, a plan
+  // milliseconds); missions not yet timed are said to be left out.
+  std::string eta_text(const eval::SweepProgress& p) const {
+    const std::size_t left = p.total - p.done, missions = std::min(p.missions_left, left);
+    const double eta = static_cast<double>(left - missions) * plan_.per_run() +
+                       static_cast<double>(missions) * mission_.per_run();
+    std::string text = fmt::format("ETA {:.0f} s", eta);
+    if (missions > 0 && mission_.runs == 0) text += fmt::format(" + {} missions not yet timed", missions);
+    return text;
+  }
+
   using Clock = std::chrono::steady_clock;
   bool enabled_, tty_;
   Clock::time_point t0_;
-  double last_ = -1e9;
-  bool printed_last_ = false;
+  double last_ = -1e9, event_ = 0;
+  bool printed_last_ = false, started_ = false;
+  std::size_t done_ = 0;
+  Cost plan_, mission_;
 };
 
 eval::Suite suite_from_flags(const BenchArgs& a) {

@@ -187,6 +187,18 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
   progress.resumed = out.resumed;
   progress.done = done.size();
   const std::size_t nt = static_cast<std::size_t>(suite.trials);
+  const auto is_mission = [&](std::size_t wi, std::size_t local) {
+    const std::vector<int> cs = suite.configs_of(wi);
+    return suite.configs[static_cast<std::size_t>(cs[(local / nt) % cs.size()])].mission();
+  };
+  for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
+    const std::size_t count = (wi + 1 < offsets.size() ? offsets[wi + 1] : out.runs_total) - offsets[wi];
+    if (suite.configs_of(wi).empty()) continue;
+    for (std::size_t local = 0; local < count; ++local) {
+      const std::size_t index = offsets[wi] + local;
+      if (in_shard(index) && !done.count(index) && is_mission(wi, local)) ++progress.missions_left;
+    }
+  }
   for (std::size_t wi = 0; wi < suite.worlds.size() && !(o.stop && o.stop->load()); ++wi) {
     const WorldSpec& spec = suite.worlds[wi];
     const std::vector<int> world_configs = suite.configs_of(wi);
@@ -238,9 +250,12 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
         [&](nlohmann::json&& rec) {
           journal_line({{"type", "run"}, {"record", rec}});
           const std::size_t idx = rec["run"].get<std::size_t>();
+          progress.finished_mission = is_mission(wi, idx - offsets[wi]);
+          if (progress.finished_mission && progress.missions_left > 0) --progress.missions_left;
           done.emplace(idx, std::move(rec));
           ++progress.done;
           if (o.progress) o.progress(progress);
+          progress.finished_mission = false;
         },
         o.stop);
   }

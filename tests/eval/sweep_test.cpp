@@ -285,7 +285,19 @@ TEST(Sweep, WorldsRunTheirOwnPlannersAndMissionsAreRuns) {
   std::size_t total = 0;
   world_offsets(s, &total);
   EXPECT_EQ(total, 5U);
-  const SweepResult r = run_sweep(s, {});
+  // Progress counts the missions left (the ETA prices them apart from the plans) and says which finished.
+  SweepOptions o;
+  std::vector<std::size_t> missions_left;
+  int finished_missions = 0;
+  o.progress = [&](const SweepProgress& p) {
+    missions_left.push_back(p.missions_left);
+    finished_missions += p.finished_mission;
+  };
+  const SweepResult r = run_sweep(s, o);
+  ASSERT_FALSE(missions_left.empty());
+  EXPECT_EQ(missions_left.front(), 2U);
+  EXPECT_EQ(missions_left.back(), 0U);
+  EXPECT_EQ(finished_missions, 2);
   ASSERT_EQ(r.runs.size(), 5U);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(r.runs[i]["config"], "astar");
   for (std::size_t i = 3; i < 5; ++i) {

@@ -35,6 +35,10 @@ struct SweepProgress {
   std::size_t total = 0;    ///< runs of this shard
   std::size_t resumed = 0;  ///< taken from the journal
   std::string world;        ///< the world being run
+  /// Closed-loop mission runs of this shard not yet finished: they cost far more than plans, so an ETA
+  /// from the plans' rate alone is minutes short (the Table II suite flies its missions last).
+  std::size_t missions_left = 0;
+  bool finished_mission = false;  ///< the run that just finished was a mission (false: a plan, or none)
 };
 
 struct SweepOptions {
