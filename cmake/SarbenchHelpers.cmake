@@ -33,11 +33,13 @@ endfunction()
 
 # Executables that link both OMPL and Open3D must find OMPL's own Eigen template instances first: Open3D's
 # shared library exports Eigen symbols compiled differently, and OMPL's informed samplers (BIT*, ABIT*,
-# Informed RRT*) crash inside them when the dynamic linker resolves to Open3D. Linking OMPL before anything
-# else puts libompl ahead of libOpen3D in the lookup order.
+# Informed RRT*) crash inside them when the dynamic linker resolves to Open3D. CMake orders a shared library
+# after the static libraries that use it (libompl after libsarbench_planners.a, itself after maps_io's
+# Open3D), so the order of LINK_LIBRARIES cannot put it first; a link option placed before the objects
+# does: libompl becomes the first DT_NEEDED entry and leads the symbol lookup order (checked by the test
+# cli.ompl_first_in_lookup_order and by cli.plan_bitstar).
 function(sarbench_link_ompl_first target)
   target_link_libraries(${target} PRIVATE sarbench_ompl)
-  get_target_property(libs ${target} LINK_LIBRARIES)
-  list(REMOVE_ITEM libs sarbench_ompl)
-  set_property(TARGET ${target} PROPERTY LINK_LIBRARIES sarbench_ompl ${libs})
+  target_link_options(${target} BEFORE PRIVATE "LINKER:--push-state,--no-as-needed" ${OMPL_LIBRARIES}
+                      "LINKER:--pop-state")
 endfunction()

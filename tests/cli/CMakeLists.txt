@@ -299,12 +299,18 @@ add_test(NAME cli.readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readm
 set_tests_properties(cli.readme_examples PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 # A mission's log line gives the simulated mission duration and the simulator's wall time, in seconds.
 sarbench_cli_test(bench_mission_summary_line EXIT 0 FILE ${OUT}/mission_tiny.json
-  STDERR "1/1 succeeded, median mission duration [0-9.]+ s .simulated in [0-9.]+ m?s."
+  STDERR "mission: 2/2 succeeded, median mission duration [0-9.]+ s .simulated in [0-9.]+ m?s."
   ARGS bench ${PROJECT_SOURCE_DIR}/tests/data/suites/mission_tiny.json --no-progress -o ${OUT}/mission_tiny.json)
 # Safe defaults: without --inflate a mission inflates by the vehicle's radius and reaches the goal (with
 # --inflate 0 this crossing collides); --optimizer ego is accepted.
 sarbench_cli_test(mission_default_inflation_reaches EXIT 0 STDOUT "\"inflation_source\": \"radius_m \\(default\\)\".*\"inflate_m\": 0\\.15"
   ARGS mission --world forest:seed=2 --start=-18,0,1 --goal=19,0,1 --planner bidir_astar --optimizer ego)
+# OMPL's informed samplers run inside Eigen code that Open3D also exports: libompl must lead the lookup
+# order (cmake/SarbenchHelpers.cmake), or BIT* crashes in its first call (signal 11, every run).
+sarbench_cli_test(plan_bitstar EXIT 0 STDERR "ompl:BITstar: solved"
+  ARGS plan --world forest:seed=2 --start=-5,0,1 --goal=-2,1,1 --snap-radius 1 --planner ompl:BITstar -o ${OUT}/bitstar.json)
+add_test(NAME cli.ompl_first_in_lookup_order
+         COMMAND sh -c "readelf -d \"$1\" | grep -m1 NEEDED | grep -q libompl" sh $<TARGET_FILE:sarbench>)
 # One mission per front-end family (grid: mission_default_inflation_reaches). A sampling front end flies
 # with its path simplified by default (raw RRT paths wander), recorded among its parameters.
 sarbench_cli_test(mission_kinodynamic_reaches EXIT 0 STDOUT "\"planner\": \"kino_astar\".*\"status\": \"reached\""
