@@ -130,7 +130,9 @@ def planners(plt, d):
         axes[1].set_ylabel("trajectory duration (s)" if plans else "mission duration (s)" if missions
                            else "trajectory or mission duration (s)")
     rates = [c["success_rate"] for c in cs]
-    err = [[r - c["success_ci95"][0] for r, c in zip(rates, cs)], [c["success_ci95"][1] - r for r, c in zip(rates, cs)]]
+    # Clamped at 0: a Wilson bound computed in floating point can lie a rounding error inside the rate.
+    err = [[max(0.0, r - c["success_ci95"][0]) for r, c in zip(rates, cs)],
+           [max(0.0, c["success_ci95"][1] - r) for r, c in zip(rates, cs)]]
     axes[2].bar(range(len(cs)), rates, yerr=err, color=OKABE_ITO[0], capsize=2)
     axes[2].set_xticks(range(len(cs)), labels)
     axes[2].set_ylim(0, 1.05)
@@ -153,8 +155,8 @@ def table2(plt, d):
     def bars(ax, series, width):
         for i, (key, name, colour) in enumerate(series):
             med = [r[key]["median"] if r.get(key) else math.nan for r in rows]
-            lo = [m - r[key]["ci95"][0] if r.get(key) else 0 for m, r in zip(med, rows)]
-            hi = [r[key]["ci95"][1] - m if r.get(key) else 0 for m, r in zip(med, rows)]
+            lo = [max(0.0, m - r[key]["ci95"][0]) if r.get(key) else 0 for m, r in zip(med, rows)]
+            hi = [max(0.0, r[key]["ci95"][1] - m) if r.get(key) else 0 for m, r in zip(med, rows)]
             ax.bar(x + (i - (len(series) - 1) / 2) * width, med, width, yerr=[lo, hi], capsize=2, color=colour, label=name)
 
     def present(series):  # only the series some row has: plan rows and closed-loop mission rows differ
