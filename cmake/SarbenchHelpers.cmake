@@ -38,8 +38,8 @@ endfunction()
 # Open3D), so the order of LINK_LIBRARIES cannot put it first; a link option placed before the objects
 # does: libompl becomes the first DT_NEEDED entry and leads the symbol lookup order (checked by the test
 # cli.ompl_first_in_lookup_order and by cli.plan_bitstar).
+# The option is a usage requirement of sarbench_ompl (planners/CMakeLists.txt), so that an embedding
+# program linking sarbench::planners gets it too; this links it directly.
 function(sarbench_link_ompl_first target)
   target_link_libraries(${target} PRIVATE sarbench_ompl)
-  target_link_options(${target} BEFORE PRIVATE "LINKER:--push-state,--no-as-needed" ${OMPL_LIBRARIES}
-                      "LINKER:--pop-state")
 endfunction()

@@ -19,6 +19,8 @@ trap cleanup EXIT
 consumer() {  # consumer PREFIX LABEL: configure, build and run examples/consumer against PREFIX
   cmake -S "${SRC}/examples/consumer" -B "${WORK}/consumer-$2" -DCMAKE_PREFIX_PATH="$1" >/dev/null
   cmake --build "${WORK}/consumer-$2" -j"$(nproc)" >/dev/null
+  # libompl leads the lookup order (sarbench::ompl's link option), or OMPL's informed samplers crash.
+  readelf -d "${WORK}/consumer-$2/plan_forest" | grep -m1 NEEDED | grep -q libompl
   "${WORK}/consumer-$2/plan_forest" | tee "${WORK}/consumer-$2.out"
   grep -q "free over the full length: yes" "${WORK}/consumer-$2.out"
 }
