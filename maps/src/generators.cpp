@@ -4,10 +4,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numeric>
 #include <sstream>
+#include <unordered_map>
 #include <variant>
+#include <vector>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
@@ -204,17 +207,33 @@ VoxelGrid generate_forest(const ForestOptions& o) {
     const Index3 i = g.index_of(p);
     if (g.in_bounds(i)) grid.set_state(i, VoxelState::kOccupied);
   };
-  std::vector<Vec3> centres;
+  // Accepted centres in a spatial hash of cells twice the minimum distance wide: a centre closer than that
+  // distance lies in the same or a neighbouring cell, so the test sees exactly the centres a scan of all of
+  // them would reject on (the same worlds, byte for byte), in O(1) per attempt instead of O(pillars).
+  // (At least a voxel wide: cell indices stay within the grid's 2^24 voxels per axis.)
+  const double cell = std::max(2.0 * o.min_pillar_distance_m, res);
+  std::unordered_map<std::int64_t, std::vector<Vec3>> centres;
+  const auto cell_of = [&](double v) { return static_cast<std::int64_t>(std::floor(v / cell)); };
+  const auto key = [](std::int64_t cx, std::int64_t cy) { return cx * 4294967311LL + cy; };
+  const auto too_close = [&](double x, double y) {
+    if (!(o.min_pillar_distance_m > 0)) return false;  // nothing is closer than a distance <= 0
+    const std::int64_t cx = cell_of(x), cy = cell_of(y);
+    for (std::int64_t i = cx - 1; i <= cx + 1; ++i)
+      for (std::int64_t j = cy - 1; j <= cy + 1; ++j) {
+        const auto it = centres.find(key(i, j));
+        if (it == centres.end()) continue;
+        for (const Vec3& c : it->second)
+          if (std::hypot(c.x() - x, c.y() - y) < o.min_pillar_distance_m) return true;
+      }
+    return false;
+  };
   for (int n = 0; n < o.pillars; ++n) {
     for (int attempt = 0; attempt < 1000; ++attempt) {
       const double x = snap(rng.uniform(-o.size_x_m / 2, o.size_x_m / 2), 0);
       const double y = snap(rng.uniform(-o.size_y_m / 2, o.size_y_m / 2), 1);
       if (near_ends(x, y)) continue;
-      bool close = false;
-      for (const Vec3& c : centres)
-        close = close || std::hypot(c.x() - x, c.y() - y) < o.min_pillar_distance_m;
-      if (close) continue;
-      centres.emplace_back(x, y, 0.0);
+      if (too_close(x, y)) continue;
+      centres[o.min_pillar_distance_m > 0 ? key(cell_of(x), cell_of(y)) : 0].emplace_back(x, y, 0.0);
       const double w = rng.uniform(o.width_min_m, o.width_max_m);
       const double k = rng.uniform(o.width_scale_min, o.width_scale_max);
       const int cells = static_cast<int>(std::ceil(w * k / res));

@@ -47,6 +47,33 @@ TEST(Generators, ForestGeometryAndClearZone) {
       }
 }
 
+// FNV-1a over the linear indices of the occupied voxels, in index order.
+std::uint64_t occupied_hash(const VoxelGrid& g) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const std::int64_t n = g.geometry().num_voxels();
+  for (std::int64_t i = 0; i < n; ++i)
+    if (g.occupied(g.geometry().unlinear(i))) {
+      for (int b = 0; b < 8; ++b)
+        h = (h ^ ((static_cast<std::uint64_t>(i) >> (8 * b)) & 0xff)) * 1099511628211ULL;
+    }
+  return h;
+}
+
+// The pillar spacing test uses a spatial hash since 2026-12-22; these worlds are the ones the scan over
+// every accepted centre made (checked byte for byte on 13 specs up to 12800 pillars with `world convert`):
+// the defaults, a saturated forest (most attempts rejected), spacing 0 and a spacing below a voxel.
+TEST(Generators, ForestSpacingTestKeepsTheWorldsOfTheFullScan) {
+  const struct {
+    const char* spec;
+    std::uint64_t hash;
+  } cases[] = {
+      {"forest:seed=1", 18345145686780443391ULL},
+      {"forest:seed=11,pillars=5000,size_x=20,size_y=20,hoops=0", 5728593640783498985ULL},
+      {"forest:seed=5,min_pillar_distance=0,size_x=20,size_y=20", 14162612340596100177ULL},
+      {"forest:seed=9,min_pillar_distance=0.05,pillars=500,size_x=20,size_y=20", 1908497569590345662ULL}};
+  for (const auto& c : cases) EXPECT_EQ(occupied_hash(generate_from_spec(c.spec)), c.hash) << c.spec;
+}
+
 TEST(Generators, ForestDefaultsMatchTheReferenceWorld) {
   const VoxelGrid g = generate_forest(ForestOptions{});
   EXPECT_EQ(g.geometry().size, Index3(400, 400, 30));
