@@ -479,6 +479,9 @@ Suite load_suite_file(const std::string& path) {
     throw InputError(
         at_line(path, line),
         "invalid JSON (" + std::string(e.what()).substr(std::string(e.what()).rfind(':') + 2) + ")");
+  } catch (const nlohmann::json::exception& e) {  // out_of_range 406: a number beyond double, e.g. 1e999
+    const std::string what = e.what();
+    throw InputError(path, "invalid JSON (" + what.substr(what.find(']') + 2) + ")");
   }
   return parse_suite(j, path, std::filesystem::path(path).parent_path().string());
 }

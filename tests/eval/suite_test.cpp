@@ -89,6 +89,15 @@ TEST(Suite, FilesAllowCommentsAndResolvePathsAgainstTheirDirectory) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), path.string() + ":3");
   }
+  // A number beyond double is an input error too (nlohmann throws out_of_range, not parse_error).
+  std::ofstream(path) << "{\"seed\": 1e999, \"worlds\": []}\n";
+  try {
+    load_suite_file(path.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), path.string());
+    EXPECT_NE(std::string(e.what()).find("number overflow"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 
