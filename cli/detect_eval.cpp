@@ -247,10 +247,6 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
         {"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
   }
   // pycocotools' summarize() lines, with the maxDets and IoU range each stat used.
-  const std::vector<int>& md = a.max_dets;
-  const int md2 = md.size() > 2 ? md[2] : md.back();
-  const int stat_max_dets[12] = {a.fix_stat0 ? md.back() : 100,     md2, md2, md2, md2, md2, md[0],
-                                 md.size() > 1 ? md[1] : md.back(), md2, md2, md2, md2};
   const std::string all_ious =
       fmt::format("{:0.2f}:{:0.2f}", r.iou_thresholds.front(), r.iou_thresholds.back());
   const char* stat_ious[12] = {"", "0.50", "0.75", "", "", "", "", "", "", "", "", ""};
@@ -261,7 +257,7 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
     const std::string iou = *stat_ious[i] ? stat_ious[i] : all_ious;
     labels[i] = fmt::format("{:<18} {} @[ IoU={:<9} | area={:>6s} | maxDets={:>3d} ]",
                             i < 6 ? "Average Precision" : "Average Recall", i < 6 ? "(AP)" : "(AR)", iou,
-                            stat_areas[i], stat_max_dets[i]);
+                            stat_areas[i], r.stat_max_dets[static_cast<std::size_t>(i)]);
   }
   for (int i = 0; i < 12; ++i) {
     os << " " << labels[i] << " = " << std::fixed << std::setprecision(3)

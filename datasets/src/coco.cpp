@@ -260,18 +260,24 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
     return n ? sum / static_cast<double>(n) : -1.0;
   };
   const int md2 = o.max_dets.size() > 2 ? o.max_dets[2] : o.max_dets.back();
-  res.stats[0] = summarize(true, -1, "all", o.fix_stat0_max_dets ? o.max_dets.back() : 100);
-  res.stats[1] = summarize(true, 0.5, "all", md2);
-  res.stats[2] = summarize(true, 0.75, "all", md2);
-  res.stats[3] = summarize(true, -1, "small", md2);
-  res.stats[4] = summarize(true, -1, "medium", md2);
-  res.stats[5] = summarize(true, -1, "large", md2);
-  res.stats[6] = summarize(false, -1, "all", o.max_dets[0]);
-  res.stats[7] = summarize(false, -1, "all", o.max_dets.size() > 1 ? o.max_dets[1] : o.max_dets.back());
-  res.stats[8] = summarize(false, -1, "all", md2);
-  res.stats[9] = summarize(false, -1, "small", md2);
-  res.stats[10] = summarize(false, -1, "medium", md2);
-  res.stats[11] = summarize(false, -1, "large", md2);
+  res.stat_max_dets = {o.fix_stat0_max_dets ? o.max_dets.back() : 100,
+                       md2,
+                       md2,
+                       md2,
+                       md2,
+                       md2,
+                       o.max_dets[0],
+                       o.max_dets.size() > 1 ? o.max_dets[1] : o.max_dets.back(),
+                       md2,
+                       md2,
+                       md2,
+                       md2};
+  // pycocotools' twelve: AP at IoU .50:.95, .50, .75, then by area; AR at three maxDets, then by area.
+  const double stat_iou[12] = {-1, 0.5, 0.75, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+  const char* stat_area[12] = {"all", "all", "all", "small", "medium", "large",
+                               "all", "all", "all", "small", "medium", "large"};
+  for (std::size_t i = 0; i < 12; ++i)
+    res.stats[i] = summarize(i < 6, stat_iou[i], stat_area[i], res.stat_max_dets[i]);
   // Per-category AP@[.50:.95], area all, last maxDets.
   const int aa = find_area("all"), mm = M - 1;
   for (int k = 0; k < K; ++k) {

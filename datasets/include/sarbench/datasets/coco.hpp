@@ -83,6 +83,7 @@ struct CocoEvalOptions {
 
 struct CocoEvalResult {
   std::array<double, 12> stats{};
+  std::array<int, 12> stat_max_dets{};  ///< the maxDets each stat was summarised at (pycocotools' summarize)
   std::vector<double> iou_thresholds, recall_thresholds;
   /// precision[t][r][k][a][m] and recall[t][k][a][m], -1 where undefined (pycocotools' layout, flattened).
   std::vector<double> precision, recall;
