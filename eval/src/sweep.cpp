@@ -187,13 +187,17 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
   progress.resumed = out.resumed;
   progress.done = done.size();
   const std::size_t nt = static_cast<std::size_t>(suite.trials);
+  // Per world, whether each of its configurations flies missions (run `local` uses (local / nt) % nc).
+  std::vector<std::vector<bool>> mission_of(suite.worlds.size());
+  for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
+    for (const int c : suite.configs_of(wi))
+      mission_of[wi].push_back(suite.configs[static_cast<std::size_t>(c)].mission());
   const auto is_mission = [&](std::size_t wi, std::size_t local) {
-    const std::vector<int> cs = suite.configs_of(wi);
-    return suite.configs[static_cast<std::size_t>(cs[(local / nt) % cs.size()])].mission();
+    return mission_of[wi][(local / nt) % mission_of[wi].size()];
   };
   for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
     const std::size_t count = (wi + 1 < offsets.size() ? offsets[wi + 1] : out.runs_total) - offsets[wi];
-    if (suite.configs_of(wi).empty()) continue;
+    if (mission_of[wi].empty()) continue;
     for (std::size_t local = 0; local < count; ++local) {
       const std::size_t index = offsets[wi] + local;
       if (in_shard(index) && !done.count(index) && is_mission(wi, local)) ++progress.missions_left;

@@ -233,7 +233,7 @@ VoxelGrid generate_forest(const ForestOptions& o) {
       const double y = snap(rng.uniform(-o.size_y_m / 2, o.size_y_m / 2), 1);
       if (near_ends(x, y)) continue;
       if (too_close(x, y)) continue;
-      centres[o.min_pillar_distance_m > 0 ? key(cell_of(x), cell_of(y)) : 0].emplace_back(x, y, 0.0);
+      if (o.min_pillar_distance_m > 0) centres[key(cell_of(x), cell_of(y))].emplace_back(x, y, 0.0);
       const double w = rng.uniform(o.width_min_m, o.width_max_m);
       const double k = rng.uniform(o.width_scale_min, o.width_scale_max);
       const int cells = static_cast<int>(std::ceil(w * k / res));

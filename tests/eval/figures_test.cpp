@@ -26,13 +26,17 @@ const nlohmann::json& config(const nlohmann::json& fig, const std::string& label
   throw std::runtime_error("no " + label);
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 // Median of the run metric `key` over the successful runs of `label`.
 double run_metric(const nlohmann::json& r, const std::string& label, const char* key) {
   std::vector<double> v;
   for (const auto& run : r["runs"])
     if (run["config"] == label && run["success"].get<bool>()) v.push_back(run["metrics"][key].get<double>());
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return median(v);
 }
 
 TEST(Figures, Table2MissionRowsDrawTheMissionsNotOnlyThePaper) {
@@ -70,9 +74,7 @@ TEST(Figures, PlannersFigureGivesMissionsTheirPlanningTimeAndDuration) {
       EXPECT_FALSE((*c)[k].empty()) << (*c)["label"] << " " << k;
   // A mission's planning panel is its planning time, not the simulator's wall time (seconds, was drawn
   // as "planning time (ms)").
-  std::vector<double> t = mission["time_s"].get<std::vector<double>>();
-  std::sort(t.begin(), t.end());
-  const double median_t = t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+  const double median_t = median(mission["time_s"].get<std::vector<double>>());
   EXPECT_DOUBLE_EQ(median_t, run_metric(r, "bidir_astar mission", "wall_planning_seconds"));
   EXPECT_LT(median_t, run_metric(r, "bidir_astar mission", "time_s"));
 }
