@@ -205,18 +205,16 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
   return s;
 }
 
+/// --shard, or one unsharded run. Inside a Slurm array task the shard is not guessed from the array's
+/// variables: a resubmitted index or a stepped array (--array=1, --array=0-6:2) would give the wrong count.
 eval::Shard shard_of(const BenchArgs& a) {
   if (!a.shard.empty()) return eval::parse_shard(a.shard, "--shard");
-  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  if (!id || !count) return {};
-  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-  try {
-    const int i = std::stoi(id) - (min ? std::stoi(min) : 0);
-    return eval::parse_shard(std::to_string(i) + "/" + count, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
-  } catch (const std::logic_error&) {
-    throw UsageError("SLURM_ARRAY_TASK_ID", "expected integers in SLURM_ARRAY_TASK_ID/COUNT/MIN");
-  }
+  if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID"))
+    spdlog::warn(
+        "SLURM_ARRAY_TASK_ID is {} but --shard is not given: this task runs the whole suite (give --shard "
+        "$SLURM_ARRAY_TASK_ID/N, as examples/slurm_sweep.sh does)",
+        id);
+  return {};
 }
 
 /// The CSV twin of the --table2 Markdown file: same folder and stem.
@@ -330,6 +328,8 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
                            ? " (no journal: give -o or --journal to resume)"
                            : "; the journal " + so.journal_path + " is consistent: rerun with --resume")};
   }
+  if (r.resumed > 0)
+    spdlog::info("{} of {} runs came from the journal {}", r.resumed, r.runs_in_shard, so.journal_path);
   eval::ReportInputs in;
   in.suite = eval::suite_json(suite);
   in.fingerprint = eval::suite_fingerprint(suite);
@@ -367,9 +367,9 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--jobs", a->jobs, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option(
-      "--shard", a->shard,
-      "Run slice i/N of the run matrix (runs with index % N == i); default from SLURM_ARRAY_TASK_ID/COUNT");
+  cmd->add_option("--shard", a->shard,
+                  "Run slice i/N of the run matrix (runs with index % N == i); in a Slurm array: --shard "
+                  "$SLURM_ARRAY_TASK_ID/N");
   cmd->add_option("--journal", a->journal,
                   "Stream finished runs to this JSON Lines file (default with -o: OUT.journal.jsonl, removed "
                   "when the report is written)");

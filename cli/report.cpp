@@ -10,12 +10,14 @@
 
 namespace sarbench::cli {
 void register_report_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("report", "Work with benchmark reports: merge, table2, export, compare");
+  CLI::App* cmd =
+      app.add_subcommand("report", "Work with benchmark reports: merge, table2, export, compare, diff");
   cmd->require_subcommand(1);
 
   struct MergeArgs {
     std::vector<std::string> inputs;
     std::string output;
+    bool allow_partial = false;
   };
   auto m = std::make_shared<MergeArgs>();
   CLI::App* merge =
@@ -23,10 +25,22 @@ void register_report_command(CLI::App& app) {
   merge->add_option("inputs", m->inputs, "Reports (.json) and journals (.jsonl) of the same suite")
       ->required();
   merge->add_option("-o,--output", m->output, "Write the merged report here (atomically) instead of stdout");
+  merge->add_flag("--allow-partial", m->allow_partial,
+                  "Write the report even when runs are missing (matrix.complete false); without it an "
+                  "incomplete sweep fails");
   merge->callback([m] {
+    check_outputs({m->output});
     std::vector<std::string> warnings;
     eval::ReportInputs in = eval::merge_inputs(m->inputs, &warnings);
     for (const auto& w : warnings) spdlog::warn("{}", w);
+    if (const std::string missing = eval::missing_runs(in); !missing.empty()) {
+      if (!m->allow_partial)
+        throw Failure{kExitFailed, "report merge",
+                      missing +
+                          ": finish those shards (bench --shard i/N --resume) and merge again, or give "
+                          "--allow-partial"};
+      spdlog::warn("{} (matrix.complete is false)", missing);
+    }
     in.provenance = eval::provenance(process_argv());
     in.provenance["merged_from"] = m->inputs;
     write_json(m->output, eval::build_report(std::move(in)));
@@ -82,6 +96,30 @@ void register_report_command(CLI::App& app) {
     write_output(c->output, eval::compare_markdown(eval::read_report(c->a, eval::provenance(process_argv())),
                                                    eval::read_report(c->b, eval::provenance(process_argv())),
                                                    c->a, c->b));
+  });
+
+  struct DiffArgs {
+    std::string a, b;
+    std::size_t lines = 20;
+  };
+  auto d = std::make_shared<DiffArgs>();
+  CLI::App* diff = cmd->add_subcommand(
+      "diff", "Check that two reports agree in every deterministic field (timings and provenance aside)");
+  diff->add_option("a", d->a, "First report or journal")->required();
+  diff->add_option("b", d->b, "Second report or journal")->required();
+  diff->add_option("--lines", d->lines, "Print at most this many differences")->capture_default_str();
+  diff->callback([d] {
+    const nlohmann::json prov = eval::provenance(process_argv());
+    const eval::ReportDifferences r =
+        eval::report_differences(eval::read_report(d->a, prov), eval::read_report(d->b, prov), d->lines);
+    if (r.count == 0) {
+      fmt::print("{} and {} agree in every deterministic field\n", d->a, d->b);
+      return;
+    }
+    for (const auto& line : r.first) fmt::print("{}\n", line);
+    if (r.count > r.first.size()) fmt::print("... and {} more\n", r.count - r.first.size());
+    throw Failure{kExitFailed, "report diff",
+                  std::to_string(r.count) + " differences between " + d->a + " (a) and " + d->b + " (b)"};
   });
 }
 

@@ -407,9 +407,33 @@ ReportInputs merge_inputs(const std::vector<std::string>& paths, std::vector<std
   }
   for (const auto& [i, n] : shards) out.shards.push_back({i, n});
   for (auto& [idx, r] : runs) out.runs.push_back(std::move(r));
-  if (warnings && out.runs.size() < out.runs_total)
-    warnings->push_back(std::to_string(out.runs_total - out.runs.size()) + " of " +
-                        std::to_string(out.runs_total) + " runs are missing (matrix.complete is false)");
+  return out;
+}
+
+std::string missing_runs(const ReportInputs& in) {
+  if (in.runs.size() >= in.runs_total) return "";
+  std::string out = std::to_string(in.runs_total - in.runs.size()) + " of " + std::to_string(in.runs_total) +
+                    " runs are missing";
+  std::set<int> counts;
+  for (const Shard& s : in.shards) counts.insert(s.count);
+  if (counts.size() != 1 || *counts.begin() < 2) return out;
+  // Shard i of N holds the runs with index % N == i.
+  const std::size_t n = static_cast<std::size_t>(*counts.begin());
+  std::vector<std::size_t> present(n, 0);
+  for (const auto& r : in.runs) ++present[r["run"].get<std::size_t>() % n];
+  std::vector<std::string> parts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t expected = i < in.runs_total ? (in.runs_total - i + n - 1) / n : 0;
+    if (present[i] >= expected) continue;
+    const std::string shard = "shard " + std::to_string(i) + "/" + std::to_string(n);
+    parts.push_back(present[i] == 0
+                        ? shard + " none"
+                        : shard + " has " + std::to_string(present[i]) + " of " + std::to_string(expected));
+  }
+  constexpr std::size_t kListed = 6;
+  out += ": ";
+  for (std::size_t i = 0; i < std::min(parts.size(), kListed); ++i) out += (i ? ", " : "") + parts[i];
+  if (parts.size() > kListed) out += " and " + std::to_string(parts.size() - kListed) + " more shards";
   return out;
 }
 
@@ -429,6 +453,30 @@ nlohmann::json strip_timings(const nlohmann::json& j) {
   for (const auto& [k, v] : j.items()) {
     if (is_timing_key(k) || k == "provenance" || k == "shards") continue;
     out[k] = strip_timings(v);
+  }
+  return out;
+}
+
+ReportDifferences report_differences(const nlohmann::json& a, const nlohmann::json& b,
+                                     std::size_t max_lines) {
+  const nlohmann::json sa = strip_timings(a), sb = strip_timings(b);
+  const nlohmann::json patch = nlohmann::json::diff(sa, sb);
+  const auto shown = [](const nlohmann::json& v) {
+    std::string t = v.dump();
+    return t.size() > 80 ? t.substr(0, 77) + "..." : t;
+  };
+  ReportDifferences out;
+  out.count = patch.size();
+  for (const auto& op : patch) {
+    if (out.first.size() >= max_lines) break;
+    const std::string path = op["path"].get<std::string>();
+    const std::string kind = op["op"].get<std::string>();
+    if (kind == "replace") {
+      const nlohmann::json::json_pointer p(path);
+      out.first.push_back(path + ": " + shown(sa.at(p)) + " vs " + shown(op["value"]));
+    } else {
+      out.first.push_back(path + (kind == "add" ? ": only in b" : ": only in a"));
+    }
   }
   return out;
 }

@@ -129,8 +129,20 @@ sarbench_cli_test(bench_missing_suite EXIT 3 STDERR "nope.json: no such suite fi
 sarbench_cli_test(bench_print_suite EXIT 0 STDOUT "\"name\": \"table2\"" ARGS bench --print-suite)
 sarbench_cli_test(bench_bad_shard EXIT 2 STDERR "--shard: expected i/N with 0 <= i < N" ARGS bench ${SUITES}/tiny.json --shard 2/2)
 sarbench_cli_test(bench_suite_and_world EXIT 2 STDERR "give a SUITE or --world, not both" ARGS bench ${SUITES}/tiny.json --world maze)
-sarbench_cli_test(bench_slurm_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*1,[^0-9]*3" ENV SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3
-  ARGS bench ${SUITES}/tiny.json --no-progress)
+# Inside a Slurm array the shard comes from --shard alone (a resubmitted index must keep its count).
+sarbench_cli_test(bench_slurm_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*1,[^0-9]*4" ENV SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=1
+  ARGS bench ${SUITES}/tiny.json --shard 1/4 --no-progress)
+sarbench_cli_test(bench_slurm_no_shard EXIT 0 STDOUT "\"shards\": .[^0-9]*0,[^0-9]*1" STDERR "SLURM_ARRAY_TASK_ID is 2 but --shard is not given"
+  ENV SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3 ARGS bench ${SUITES}/tiny.json --no-progress)
+sarbench_cli_test(report_merge_partial EXIT 1 STDERR "report merge: 12 of 24 runs are missing: shard 1/2 none: finish those shards" NO_FILE ${OUT}/merged_partial.json
+  ARGS report merge ${OUT}/shard0.json -o ${OUT}/merged_partial.json)
+sarbench_cli_test(report_merge_allow_partial EXIT 0 STDERR "12 of 24 runs are missing: shard 1/2 none .matrix.complete is false" STDOUT "\"complete\": false"
+  ARGS report merge ${OUT}/shard0.json --allow-partial)
+sarbench_cli_test(report_diff_same EXIT 0 STDOUT "agree in every deterministic field" ARGS report diff ${OUT}/suite.json ${OUT}/merged.json)
+sarbench_cli_test(report_diff_other EXIT 1 STDOUT "/runs/0/metrics/expansions: [0-9]+ vs 100" STDERR "report diff: .* differences between"
+  ARGS report diff ${OUT}/suite.json ${OUT}/budget.json)
+set_tests_properties(cli.report_merge_partial cli.report_merge_allow_partial PROPERTIES FIXTURES_REQUIRED suite_shards)
+set_tests_properties(cli.report_diff_same cli.report_diff_other PROPERTIES FIXTURES_REQUIRED "suite_merged;suite_report;suite_budget")
 
 # Figures (matplotlib through /usr/bin/python3).
 add_test(NAME cli.plot_every_kind_deterministic

@@ -120,11 +120,17 @@ TEST(Sweep, ShardsMergedEqualTheUnshardedRun) {
   EXPECT_TRUE(m["matrix"]["complete"].get<bool>());
   EXPECT_EQ(m["matrix"]["shards"].size(), 3U);
   expect_same(strip_timings(m), strip_timings(report_of(s, full)));
-  // A missing shard is reported, not hidden.
-  warnings.clear();
-  ReportInputs partial = merge_inputs({paths[0], paths[1]}, &warnings);
-  ASSERT_EQ(warnings.size(), 1U);
-  EXPECT_NE(warnings[0].find("missing"), std::string::npos);
+  EXPECT_EQ(missing_runs(merge_inputs(paths, nullptr)), "");
+  // A missing shard is reported, not hidden, and so is a shard cut short.
+  ReportInputs partial = merge_inputs({paths[0], paths[1]}, nullptr);
+  const std::size_t total = full.runs_total;
+  EXPECT_EQ(missing_runs(partial), std::to_string(total - partial.runs.size()) + " of " +
+                                       std::to_string(total) + " runs are missing: shard 2/3 none");
+  EXPECT_EQ(total - partial.runs.size(), total / 3);  // shard 2/3: indices 2, 5, ...
+  partial.runs.erase(partial.runs.begin());           // run 0, of shard 0
+  EXPECT_NE(missing_runs(partial).find(": shard 0/3 has " + std::to_string((total + 2) / 3 - 1) + " of " +
+                                       std::to_string((total + 2) / 3) + ", shard 2/3 none"),
+            std::string::npos);
   EXPECT_FALSE(build_report(std::move(partial))["matrix"]["complete"].get<bool>());
   fs::remove_all(dir);
 }

@@ -51,6 +51,11 @@ nlohmann::json read_report(const std::string& path, const nlohmann::json& proven
 /// twice is kept once. Throws InputError when fingerprints differ or a run index has two different keys.
 ReportInputs merge_inputs(const std::vector<std::string>& paths, std::vector<std::string>* warnings);
 
+/// What `in` lacks of its sweep, in one line, or "" when every run is present: the count, and per shard
+/// (when the inputs name one shard count N) how many of its runs are there, e.g. "103 of 410 runs are
+/// missing: shard 1/4 has 50 of 103, shard 3/4 none".
+std::string missing_runs(const ReportInputs& in);
+
 /// True for the keys that hold wall-clock measurements (docs/reports.md: "time_s", "*_time_s", "*seconds",
 /// "times_s", "*per_second", "peak_rss_bytes"): what differs between two runs of the same suite.
 bool is_timing_key(const std::string& key);
@@ -58,6 +63,15 @@ bool is_timing_key(const std::string& key);
 /// The report without timings, provenance or anything else that differs between identical sweeps
 /// (ratios of timing metrics included): two reports of the same suite compare equal after this.
 nlohmann::json strip_timings(const nlohmann::json& report);
+
+/// Where two reports differ once stripped of timings (strip_timings): `count` differences (JSON Patch
+/// operations from a to b), the first `max_lines` of them as "PATH: A vs B", "PATH: only in a" or
+/// "PATH: only in b".
+struct ReportDifferences {
+  std::size_t count = 0;
+  std::vector<std::string> first;
+};
+ReportDifferences report_differences(const nlohmann::json& a, const nlohmann::json& b, std::size_t max_lines);
 
 /// Reads a JSON file; throws InputError naming it.
 nlohmann::json read_json_file(const std::string& path);
