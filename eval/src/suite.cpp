@@ -295,6 +295,12 @@ maps::LoadOptions WorldSpec::load_options() const {
   return l;
 }
 
+std::string WorldSpec::load_key() const {
+  return nlohmann::json({source, resolution_m ? nlohmann::json(*resolution_m) : nlohmann::json(nullptr),
+                         margin_m, memory_budget_mib, inflate_m, kernel, unknown})
+      .dump();
+}
+
 maps::InflationOptions WorldSpec::inflation() const {
   maps::InflationOptions i;
   i.radius_m = inflate_m;

@@ -203,6 +203,10 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
       if (in_shard(index) && !done.count(index) && is_mission(wi, local)) ++progress.missions_left;
     }
   }
+  // One loaded world is held at a time: the next entry that runs on the same world, loaded the same way
+  // (WorldSpec::load_key), reuses it; an entry on another world frees it before loading its own.
+  std::unique_ptr<LoadedSuiteWorld> held;
+  std::string held_key;
   for (std::size_t wi = 0; wi < suite.worlds.size() && !(o.stop && o.stop->load()); ++wi) {
     const WorldSpec& spec = suite.worlds[wi];
     const std::vector<int> world_configs = suite.configs_of(wi);
@@ -223,10 +227,18 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
     if (keys.empty()) continue;
     progress.world = spec.name;
     if (o.progress) o.progress(progress);
-    const LoadedSuiteWorld world = load_suite_world(spec);
+    if (!held || held_key != spec.load_key()) {
+      held.reset();
+      held = std::make_unique<LoadedSuiteWorld>(load_suite_world(spec));
+      held_key = spec.load_key();
+      ++out.worlds_loaded;
+    }
+    const LoadedSuiteWorld& world = *held;
     if (!out.worlds.contains(spec.name)) {
-      out.worlds[spec.name] = world.info;
-      journal_line({{"type", "world"}, {"name", spec.name}, {"info", world.info}});
+      nlohmann::json info = world.info;
+      info["name"] = spec.name;
+      journal_line({{"type", "world"}, {"name", spec.name}, {"info", info}});
+      out.worlds[spec.name] = std::move(info);
     }
     const std::vector<Query> queries = make_queries(spec, *world.map, suite.seed);
     if (queries.size() * nc * nt != count)

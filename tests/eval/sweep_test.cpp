@@ -135,6 +135,56 @@ TEST(Sweep, ShardsMergedEqualTheUnshardedRun) {
   fs::remove_all(dir);
 }
 
+// The runs of one world entry without their place in the matrix: what must not depend on how the world
+// was loaded (shared with the entry before, or alone).
+std::vector<nlohmann::json> entry_runs(const SweepResult& r, const std::string& world) {
+  std::vector<nlohmann::json> out;
+  for (const auto& run : r.runs)
+    if (run["world"] == world) {
+      nlohmann::json j = strip_timings(run);
+      j.erase("run");
+      j.erase("world");
+      out.push_back(j);
+    }
+  return out;
+}
+
+TEST(Sweep, ConsecutiveEntriesOfOneWorldShareOneLoad) {
+  const std::string a = R"("source": "maze:cells_x=4,cells_y=4,cells_z=1,resolution=0.2")";
+  const std::string b = R"("source": "maze:cells_x=3,cells_y=3,cells_z=2,resolution=0.2,seed=2")";
+  const auto suite = [](const std::string& worlds) {
+    return parse_suite(
+        nlohmann::json::parse(R"({"name": "share", "seed": 5, "worlds": [)" + worlds +
+                              R"(], "planners": [{"planner": "astar"}, {"planner": "dijkstra"}]})"),
+        "test");
+  };
+  const auto entry = [](const std::string& name, const std::string& source, const std::string& rest) {
+    return R"({"name": ")" + name + R"(", )" + source + ", " + rest + "}";
+  };
+  const std::string a1 = entry("a1", a, R"("queries": {"random": 4})");
+  const std::string a2 = entry("a2", a, R"("queries": {"random": 3, "seed": 9})");
+  const std::string a3 = entry("a3", a, R"("inflate_m": 0.2, "queries": {"random": 3})");
+  const std::string a4 = entry("a4", a, R"("queries": {"random": 4})");
+  const SweepResult shared = run_sweep(
+      suite(a1 + "," + a2 + "," + entry("b", b, R"("queries": {"random": 3})") + "," + a4 + "," + a3), {});
+  // a1 and a2 share a load; b is another world; a4 (a1 again, after b) reloads; a3 inflates otherwise.
+  EXPECT_EQ(shared.worlds_loaded, 4U);
+  for (const std::string name : {"a1", "a2", "a3"}) {
+    const std::string alone = name == "a1" ? a1 : name == "a2" ? a2 : a3;
+    const SweepResult one = run_sweep(suite(alone), {});
+    EXPECT_EQ(one.worlds_loaded, 1U);
+    EXPECT_EQ(entry_runs(shared, name), entry_runs(one, name)) << name;
+    EXPECT_FALSE(entry_runs(one, name).empty());
+    EXPECT_EQ(strip_timings(shared.worlds[name]), strip_timings(one.worlds[name])) << name;
+  }
+  // A run's seed derives from its world's name; the rest of a4's runs are a1's.
+  auto a4_runs = entry_runs(shared, "a4"), a1_runs = entry_runs(shared, "a1");
+  for (auto* runs : {&a4_runs, &a1_runs})
+    for (auto& r : *runs) r.erase("seed");
+  EXPECT_EQ(a4_runs, a1_runs);
+  EXPECT_NE(shared.worlds["a3"]["inflation"], shared.worlds["a1"]["inflation"]);
+}
+
 TEST(Sweep, MergeRefusesAnotherSuite) {
   const fs::path dir = temp_dir("merge_other");
   Suite a = small_suite(), b = small_suite();

@@ -47,6 +47,9 @@ struct WorldSpec {
   maps::LoadOptions load_options() const;
   maps::InflationOptions inflation() const;    ///< throws UsageError for a bad kernel
   maps::UnknownPolicy unknown_policy() const;  ///< throws UsageError for a bad policy
+  /// Everything that decides the loaded world and its collision map (source, resolution, margin, memory
+  /// budget, inflation, kernel, unknown policy): two entries with the same key share one load.
+  std::string load_key() const;
 };
 
 /// A ratio summarised in reports: metric of `numerator` / metric of `denominator`, per query.
