@@ -184,14 +184,30 @@ class Perlin {
   std::array<int, 512> perm_{};
 };
 
+GridGeometry forest_geometry(const ForestOptions& o) {
+  return box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
+                      o.resolution_m);
+}
+GridGeometry perlin_geometry(const PerlinOptions& o) {
+  return box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
+                      o.resolution_m);
+}
+GridGeometry maze_geometry(const MazeOptions& o) {
+  const Index3 cells(o.cells_x, o.cells_y, o.cells_z);
+  if (cells.minCoeff() < 1) throw UsageError("maze.cells_x", "cell counts must be at least 1");
+  if (!(o.corridor_m > 0) || !(o.wall_m > 0))
+    throw UsageError("maze.corridor", "corridor and wall must be positive");
+  const Vec3 extent = cells.cast<double>() * (o.corridor_m + o.wall_m) + Vec3::Constant(o.wall_m);
+  return box_geometry(Vec3::Zero(), extent, o.resolution_m);
+}
+
 }  // namespace
 
 // Draw order (forest): for each pillar, up to 1000 attempts of {x, y}; on acceptance {w, k}, then one
 // height per voxel column (columns x-major within y, i.e. for dy { for dx }). Then for each hoop, up to
 // 1000 attempts of {x, y}; on acceptance {z, horizontal radius, vertical radius, yaw}.
 VoxelGrid generate_forest(const ForestOptions& o) {
-  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0),
-                                      Vec3(o.size_x_m, o.size_y_m, o.size_z_m), o.resolution_m);
+  const GridGeometry g = forest_geometry(o);
   if (o.pillars < 0 || o.hoops < 0) throw UsageError("forest.pillars", "counts must be non-negative");
   VoxelGrid grid(g, VoxelState::kFree);
   Rng rng(o.seed);
@@ -270,8 +286,7 @@ VoxelGrid generate_forest(const ForestOptions& o) {
 
 // Draw order (perlin): 255 draws of the Fisher-Yates shuffle of the permutation table; nothing else.
 VoxelGrid generate_perlin(const PerlinOptions& o) {
-  const GridGeometry g = box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0),
-                                      Vec3(o.size_x_m, o.size_y_m, o.size_z_m), o.resolution_m);
+  const GridGeometry g = perlin_geometry(o);
   if (!(o.fill >= 0.0 && o.fill <= 1.0)) throw UsageError("perlin.fill", "must be in [0, 1]");
   if (o.fractal < 1) throw UsageError("perlin.fractal", "must be at least 1");
   Rng rng(o.seed);
@@ -313,13 +328,9 @@ VoxelGrid generate_perlin(const PerlinOptions& o) {
 // Draw order (maze): the depth-first carving draws one below(#unvisited neighbours) per step; then, with
 // loop_fraction > 0, one uniform per remaining interior wall in (axis, z, y, x) order.
 VoxelGrid generate_maze(const MazeOptions& o) {
+  const GridGeometry g = maze_geometry(o);
   const Index3 cells(o.cells_x, o.cells_y, o.cells_z);
-  if (cells.minCoeff() < 1) throw UsageError("maze.cells_x", "cell counts must be at least 1");
-  if (!(o.corridor_m > 0) || !(o.wall_m > 0))
-    throw UsageError("maze.corridor", "corridor and wall must be positive");
   const double period = o.corridor_m + o.wall_m;
-  const Vec3 extent = cells.cast<double>() * period + Vec3::Constant(o.wall_m);
-  const GridGeometry g = box_geometry(Vec3::Zero(), extent, o.resolution_m);
   const auto cell_id = [&](const Index3& c) {
     return (static_cast<std::size_t>(c.z()) * cells.y() + c.y()) * cells.x() + c.x();
   };
@@ -429,10 +440,25 @@ VoxelGrid generate_named(const std::string& name, const ParamList& overrides, Pa
   return grid;
 }
 
-VoxelGrid generate_from_spec(const std::string& spec, ParamList* params_out) {
+GeneratorFootprint generator_footprint(const std::string& name, const ParamList& overrides) {
+  GeneratorFootprint f;
+  if (name == "forest") {
+    f.geometry = forest_geometry(apply<ForestOptions>(name, overrides));
+  } else if (name == "perlin") {
+    const auto o = apply<PerlinOptions>(name, overrides);
+    f.geometry = perlin_geometry(o);
+    if (o.fill > 0.0) f.planes += 64;  // a float per voxel, and a sorted copy of them
+  } else if (name == "maze") {
+    f.geometry = maze_geometry(apply<MazeOptions>(name, overrides));
+  } else {
+    throw UsageError(name, "unknown generator (known: forest, perlin, maze)");
+  }
+  return f;
+}
+
+std::pair<std::string, ParamList> parse_generator_spec(const std::string& spec) {
   const std::size_t colon = spec.find(':');
-  const std::string name = spec.substr(0, colon);
-  ParamList kv;
+  std::pair<std::string, ParamList> out{spec.substr(0, colon), {}};
   if (colon != std::string::npos) {
     std::stringstream ss(spec.substr(colon + 1));
     std::string item;
@@ -440,9 +466,14 @@ VoxelGrid generate_from_spec(const std::string& spec, ParamList* params_out) {
       if (item.empty()) continue;
       const std::size_t eq = item.find('=');
       if (eq == std::string::npos) throw UsageError(spec, "expected key=value, got '" + item + "'");
-      kv.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+      out.second.emplace_back(item.substr(0, eq), item.substr(eq + 1));
     }
   }
+  return out;
+}
+
+VoxelGrid generate_from_spec(const std::string& spec, ParamList* params_out) {
+  const auto [name, kv] = parse_generator_spec(spec);
   return generate_named(name, kv, params_out);
 }
 

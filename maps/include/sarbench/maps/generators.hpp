@@ -64,6 +64,16 @@ ParamList parameters_of(const MazeOptions& o);
 
 /// True if `spec` names a generator ("forest", "perlin", "maze", optionally followed by ":k=v,k=v").
 bool is_generator_spec(const std::string& spec);
+/// Splits "name:k=v,..." into the name and its pairs; UsageError for an item without '='.
+std::pair<std::string, ParamList> parse_generator_spec(const std::string& spec);
+/// What generating would allocate, found without generating: the grid's geometry, and the generator's peak
+/// in bit planes of that geometry (the grid's one; perlin holds 64 more, its noise values and their sorted
+/// copy). Throws UsageError as generate_named does for bad parameters.
+struct GeneratorFootprint {
+  GridGeometry geometry;
+  int planes = 1;
+};
+GeneratorFootprint generator_footprint(const std::string& name, const ParamList& overrides);
 /// Generates from "name:k=v,...". Unknown keys and bad values throw UsageError naming the key.
 /// `params_out` receives every effective parameter.
 VoxelGrid generate_from_spec(const std::string& spec, ParamList* params_out = nullptr);
