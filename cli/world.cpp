@@ -25,6 +25,7 @@ struct GenerateArgs {
   std::optional<std::uint64_t> seed;
   std::vector<std::string> params;
   std::string output;
+  double memory_budget_mib = 4096;
 };
 struct RenderArgs {
   WorldOptions world;
@@ -75,6 +76,10 @@ void run_generate(const GenerateArgs& a) {
     if (eq == std::string::npos) throw UsageError("--param", "expected key=value, got '" + p + "'");
     kv.emplace_back(p.substr(0, eq), p.substr(eq + 1));
   }
+  check_outputs({a.output});
+  const maps::GeneratorFootprint f = maps::generator_footprint(a.generator, kv);
+  maps::check_memory_budget(a.generator, f.geometry,
+                            static_cast<std::size_t>(a.memory_budget_mib * 1024.0 * 1024.0), f.planes);
   maps::ParamList effective;
   const maps::VoxelGrid grid = maps::generate_named(a.generator, kv, &effective);
   maps::save_world(grid, a.output);
@@ -143,6 +148,9 @@ void register_world_commands(CLI::App& app) {
                  "Generator parameter key=value (repeatable), e.g. pillars=400, resolution=0.1; "
                  "see README 'Generators' for every key and default");
   cg->add_option("-o,--output", gen->output, "Output world file (.bt .pcd .3dmap)")->required();
+  cg->add_option("--memory-budget", gen->memory_budget_mib, "Refuse a world needing more than this, MiB")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cg->callback([gen] { run_generate(*gen); });
 
   auto ren = std::make_shared<RenderArgs>();

@@ -292,6 +292,7 @@ maps::LoadOptions WorldSpec::load_options() const {
   l.resolution_m = resolution_m;
   l.pcd_margin_m = margin_m;
   l.memory_budget_bytes = static_cast<std::size_t>(memory_budget_mib * 1024.0 * 1024.0);
+  l.extra_planes = maps::CollisionMap::construction_planes(inflation(), unknown_policy());
   return l;
 }
 

@@ -78,15 +78,21 @@ bool VoxelGrid::operator==(const VoxelGrid& o) const {
   return k.count() == geometry_.num_voxels();
 }
 
-std::size_t grid_memory_bytes(const GridGeometry& g) {
+std::size_t bit_plane_bytes(const GridGeometry& g) {
   if (g.size.minCoeff() <= 0) return 0;
   // Checked: sizes near 2^31 per axis wrap 64-bit arithmetic (and would pass any budget).
-  const std::size_t row_bytes = 2 * 8 * ((static_cast<std::size_t>(g.size.x()) + 63) / 64);
+  const std::size_t row_bytes = 8 * ((static_cast<std::size_t>(g.size.x()) + 63) / 64);
   std::size_t plane = 0, bytes = 0;
   if (__builtin_mul_overflow(row_bytes, static_cast<std::size_t>(g.size.y()), &plane) ||
       __builtin_mul_overflow(plane, static_cast<std::size_t>(g.size.z()), &bytes))
     return std::numeric_limits<std::size_t>::max();
   return bytes;
+}
+
+std::size_t grid_memory_bytes(const GridGeometry& g) {
+  const std::size_t plane = bit_plane_bytes(g);
+  return plane > std::numeric_limits<std::size_t>::max() / 2 ? std::numeric_limits<std::size_t>::max()
+                                                             : 2 * plane;
 }
 
 }  // namespace sarbench::maps

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "io_internal.hpp"
@@ -55,19 +58,49 @@ void check_geometry(const std::string& where, const GridGeometry& g) {
   }
 }
 
-void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes) {
+void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes,
+                         int planes) {
   check_geometry(where, g);
-  const std::size_t need = grid_memory_bytes(g);
+  const std::size_t plane = bit_plane_bytes(g);
+  const std::size_t n = static_cast<std::size_t>(std::max(planes, 1));
+  const std::size_t need = plane > std::numeric_limits<std::size_t>::max() / n
+                               ? std::numeric_limits<std::size_t>::max()
+                               : plane * n;
   if (need <= budget_bytes) return;
   // Memory scales with 1/resolution^3: suggest the resolution that fits.
   const double factor = std::cbrt(static_cast<double>(need) / static_cast<double>(budget_bytes));
   std::ostringstream os;
   os << "a grid of " << g.size.x() << " x " << g.size.y() << " x " << g.size.z() << " voxels at "
-     << g.resolution << " m needs " << need / (1024 * 1024) << " MiB, over the memory budget of "
+     << g.resolution << " m needs " << need / (1024 * 1024) << " MiB at the peak of its load (" << n
+     << " bit planes of " << plane / (1024 * 1024) << " MiB), over the memory budget of "
      << budget_bytes / (1024 * 1024) << " MiB; use a coarser --resolution (at least "
      << std::ceil(g.resolution * factor * 1000.0) / 1000.0 << " m) or raise --memory-budget";
   throw InputError(where, os.str());
 }
+
+namespace {
+
+/// The generator's pairs with --resolution applied: added when the spec has none, an error when it sets
+/// another.
+ParamList with_resolution(const std::string& spec, ParamList kv, const std::optional<double>& resolution_m) {
+  if (!resolution_m) return kv;
+  for (const auto& [k, v] : kv)
+    if (k == "resolution") {
+      char* end = nullptr;
+      const double r = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || r != *resolution_m)
+        throw UsageError("--resolution", "the generator spec " + spec + " sets resolution=" + v +
+                                             ": give the resolution once");
+      return kv;
+    }
+  std::ostringstream os;
+  os.precision(17);
+  os << *resolution_m;
+  kv.emplace_back("resolution", os.str());
+  return kv;
+}
+
+}  // namespace
 
 namespace internal {
 
@@ -99,7 +132,13 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
   const bool exists = std::filesystem::exists(world);
   if (!exists && is_generator_spec(world)) {
     out.report.format = WorldFormat::kGenerated;
-    out.grid = generate_from_spec(world, &out.report.parameters);
+    const auto [name, spec_kv] = parse_generator_spec(world);
+    const ParamList kv = with_resolution(world, spec_kv, options.resolution_m);
+    const GeneratorFootprint f = generator_footprint(name, kv);
+    // The generator's scratch is freed before the caller builds its collision map.
+    check_memory_budget(world, f.geometry, options.memory_budget_bytes,
+                        std::max(f.planes, 1 + options.extra_planes));
+    out.grid = generate_named(name, kv, &out.report.parameters);
   } else {
     if (!exists)
       throw InputError(world,

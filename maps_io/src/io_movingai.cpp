@@ -52,7 +52,8 @@ VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, Loa
   GridGeometry g;
   g.resolution = 1.0;
   g.size = Index3(static_cast<int>(w), static_cast<int>(h), static_cast<int>(d));
-  check_memory_budget(path, g, options.memory_budget_bytes);
+  check_memory_budget(path, g, options.memory_budget_bytes,
+                      1 + options.extra_planes);  // every voxel known: one plane
   VoxelGrid grid(g, VoxelState::kFree);
   BitGrid& occ = grid.occupied_bits();
   while (p < end) {

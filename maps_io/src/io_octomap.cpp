@@ -245,7 +245,8 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
     }
     g = internal::aligned_geometry(path, lo, hi, res);
   }
-  check_memory_budget(path, g, options.memory_budget_bytes);
+  check_memory_budget(path, g, options.memory_budget_bytes,
+                      2 + options.extra_planes);  // known and occupied planes
 
   VoxelGrid grid(g, VoxelState::kUnknown);
   BitGrid& occ = grid.occupied_bits();

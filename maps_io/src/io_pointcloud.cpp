@@ -229,7 +229,8 @@ VoxelGrid load_point_cloud(const std::string& path, const LoadOptions& options, 
     const Vec3 m = Vec3::Constant(options.pcd_margin_m);
     g = internal::aligned_geometry(path, lo - m, hi + m + Vec3::Constant(res * 1e-6), res);
   }
-  check_memory_budget(path, g, options.memory_budget_bytes);
+  check_memory_budget(path, g, options.memory_budget_bytes,
+                      1 + options.extra_planes);  // every voxel known: one plane
   VoxelGrid grid(g, VoxelState::kFree);
   std::int64_t outside = 0;
   for (const Vec3& p : pts) {

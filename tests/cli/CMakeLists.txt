@@ -44,6 +44,16 @@ sarbench_cli_test(world_generate_bad_ext EXIT 3 NO_FILE ${OUT}/gen.ply STDERR "g
 sarbench_cli_test(world_convert_3dmap_needs_unit_grid EXIT 3 NO_FILE ${OUT}/forest.3dmap STDERR "resolution 1"
   ARGS world convert forest:pillars=2,hoops=0,size_x=4,size_y=4 ${OUT}/forest.3dmap)
 sarbench_cli_test(world_render EXIT 0 FILE ${OUT}/slice.png ARGS world render maze:cells_z=1 --z 0.5 -o ${OUT}/slice.png)
+# Generated worlds obey --memory-budget (every plane of the load counted) and --resolution.
+sarbench_cli_test(world_info_generated_budget EXIT 3
+  STDERR "6400 x 6400 x 30 voxels at 0.1 m needs 439 MiB at the peak of its load .3 bit planes of 146 MiB.*at least 0.114 m"
+  ARGS world info forest:size_x=640,size_y=640,pillars=0,hoops=0 --inflate 0.1 --memory-budget 300)
+sarbench_cli_test(world_info_generated_resolution EXIT 0 STDOUT "\"resolution\": 0.2,.*\"size_voxels\": .[^0-9]*20,[^0-9]*20,[^0-9]*15"
+  ARGS world info forest:size_x=4,size_y=4,pillars=2,hoops=0 --resolution 0.2)
+sarbench_cli_test(world_info_two_resolutions EXIT 2 STDERR "--resolution: the generator spec .* sets resolution=0.1: give the resolution once"
+  ARGS world info forest:size_x=4,size_y=4,resolution=0.1 --resolution 0.2)
+sarbench_cli_test(world_generate_budget EXIT 3 NO_FILE ${OUT}/big.bt STDERR "perlin: a grid of 1000 x 1000 x 100 voxels .*65 bit planes"
+  ARGS world generate perlin --param size_x=100 --param size_y=100 --param size_z=10 --memory-budget 100 -o ${OUT}/big.bt)
 sarbench_cli_test(world_info_output_file EXIT 0 FILE ${OUT}/info.json ARGS world info maze -o ${OUT}/info.json)
 
 # Inputs that are not regular files are refused before reading (/dev/zero was read without end).

@@ -349,6 +349,42 @@ TEST(WorldIoErrors, MemoryBudgetSuggestsCoarserResolution) {
   expect_input_error([&] { load_world(tmp.file("w.bt"), o); }, "w.bt", "memory budget");
 }
 
+TEST(WorldIoErrors, MemoryBudgetCountsEveryPlaneOfTheLoad) {
+  // 640 x 640 x 10 voxels: one bit plane is 10 words x 640 x 10 rows = 512000 bytes.
+  const std::string spec = "forest:seed=1,size_x=64,size_y=64,size_z=1,pillars=20,hoops=0";
+  LoadOptions o;
+  o.memory_budget_bytes = 1000000;  // two planes, not three
+  EXPECT_EQ(load_world(spec, o).grid.geometry().size, Index3(640, 640, 10));
+  o.extra_planes = 2;  // a collision map and its inflation's scratch plane
+  expect_input_error([&] { load_world(spec, o); }, spec, "needs 1 MiB at the peak of its load (3 bit planes");
+  // Generated worlds obey the budget too; perlin's noise values count (65 planes).
+  o.extra_planes = 0;
+  o.memory_budget_bytes = 20 * 512000;
+  expect_input_error([&] { load_world("perlin:size_x=64,size_y=64,size_z=1", o); }, "perlin",
+                     "65 bit planes");
+  EXPECT_NO_THROW(load_world("perlin:size_x=64,size_y=64,size_z=1,fill=0", o));
+  // A MovingAI map's grid is all known (one plane); an octree's has unknown voxels (two).
+  TempDir tmp;
+  write_text(tmp.file("m.3dmap"), "voxel 640 640 10\n");
+  o.memory_budget_bytes = 512000;
+  EXPECT_NO_THROW(load_world(tmp.file("m.3dmap"), o));
+  o.extra_planes = 1;
+  expect_input_error([&] { load_world(tmp.file("m.3dmap"), o); }, "m.3dmap", "2 bit planes");
+}
+
+TEST(WorldIo, ResolutionReachesGenerators) {
+  LoadOptions o;
+  o.resolution_m = 0.2;
+  const LoadedWorld w = load_world("forest:seed=1,size_x=10,size_y=10", o);
+  EXPECT_EQ(w.grid.geometry().resolution, 0.2);
+  EXPECT_EQ(w.grid.geometry().size, Index3(50, 50, 15));
+  const auto& p = w.report.parameters;
+  EXPECT_NE(std::find(p.begin(), p.end(), std::pair<std::string, std::string>("resolution", "0.2")), p.end());
+  // The same resolution twice is fine; two different ones are a usage error.
+  EXPECT_NO_THROW(load_world("forest:seed=1,size_x=10,size_y=10,resolution=0.2", o));
+  EXPECT_THROW(load_world("forest:seed=1,size_x=10,size_y=10,resolution=0.1", o), UsageError);
+}
+
 TEST(WorldIoErrors, AllOccupiedWorldLoadsWithAWarning) {
   TempDir tmp;
   GridGeometry geo;

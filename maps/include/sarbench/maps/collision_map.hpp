@@ -33,6 +33,11 @@ class CollisionMap {
   /// Builds the planning view of `grid`. Unknown voxels are treated per `unknown`; inflation applies to
   /// occupied voxels (and to unknown ones under kOccupied).
   CollisionMap(const VoxelGrid& grid, const InflationOptions& inflation, UnknownPolicy unknown);
+  /// Bit planes of the grid's geometry that building a collision map holds at its peak: its own, and a
+  /// scratch plane while it inflates or marks unknown voxels blocked.
+  static int construction_planes(const InflationOptions& inflation, UnknownPolicy unknown) {
+    return inflation.radius_m > 0.0 || unknown == UnknownPolicy::kOccupied ? 2 : 1;
+  }
 
   const GridGeometry& geometry() const { return geometry_; }
   bool blocked(const Index3& i) const { return !geometry_.in_bounds(i) || bits_.get(i); }

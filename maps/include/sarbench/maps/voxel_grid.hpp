@@ -73,5 +73,7 @@ class VoxelGrid {
 
 /// Bytes the two planes of a grid of this geometry need at most (for memory budgets); saturates at SIZE_MAX.
 std::size_t grid_memory_bytes(const GridGeometry& g);
+/// Bytes of one bit plane of g (rows padded to 64-bit words); SIZE_MAX when that overflows.
+std::size_t bit_plane_bytes(const GridGeometry& g);
 
 }  // namespace sarbench::maps

@@ -23,8 +23,12 @@ struct LoadOptions {
   std::optional<double> resolution_m;
   /// Margin added around a point cloud's bounds, metres.
   double pcd_margin_m = 0.5;
-  /// Refuse grids whose two bit planes would need more than this many bytes.
+  /// Refuse a load whose peak would need more than this many bytes: the grid's bit planes (one when every
+  /// voxel is known, two otherwise; a generator's scratch too) and `extra_planes`.
   std::size_t memory_budget_bytes = std::size_t{4} << 30;
+  /// Bit planes of the grid's geometry the caller will hold beside the grid, counted against the budget:
+  /// a collision map and its construction's scratch plane (CollisionMap::construction_planes).
+  int extra_planes = 0;
 };
 
 struct LoadReport {
@@ -72,8 +76,9 @@ VoxelGrid load_movingai(const std::string& path, const LoadOptions& options, Loa
 /// GridGeometry::kMaxSize voxels per axis, finite bounds.
 void check_geometry(const std::string& where, const GridGeometry& g);
 
-/// check_geometry, then an InputError when a grid of geometry g would exceed the budget, suggesting a
-/// coarser resolution.
-void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes);
+/// check_geometry, then an InputError when `planes` bit planes of geometry g would exceed the budget,
+/// suggesting a coarser resolution.
+void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes,
+                         int planes);
 
 }  // namespace sarbench::maps
