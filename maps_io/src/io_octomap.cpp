@@ -1,4 +1,4 @@
-// OctoMap .bt / .ot reading with a strict parser of our own, and .bt writing through the OctoMap library.
+// OctoMap .bt / .ot reading with a strict parser of our own, and .bt writing straight from the bit planes.
 //
 // Why our own reader: OctoMap 1.9's readBinaryNode() does not check the stream after each read, so a
 // truncated or corrupted .bt builds a tree from uninitialised bytes (in the worst case 8^16 nodes).
@@ -276,36 +276,115 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
 
 namespace internal {
 
+namespace {
+
+// Writes an OcTree's binary stream bottom-up from the grid's bit planes, without building the tree: the same
+// bytes as OctoMap's setNodeValue for every known voxel, toMaxLikelihood, prune and writeBinary, in memory
+// proportional to the output. A node is absent when no voxel under it is known, a leaf when every voxel
+// under it is known and in one state (what prune collapses), inner otherwise; the stream is the pre-order
+// of the inner nodes, each as two bytes of 2-bit child codes (io.cpp's reader documents the format).
+class BtWriter {
+ public:
+  // Child codes in the stream.
+  enum Code : unsigned { kAbsent = 0, kFree = 1, kOccupied = 2, kInner = 3 };
+
+  BtWriter(const VoxelGrid& grid, const Index3& key_lo)
+      : grid_(grid), occ_(grid.occupied_bits()), known_(grid.known_bits()), all_known_(grid.all_known()) {
+    for (int k = 0; k < 3; ++k) {
+      lo_[k] = key_lo[k];
+      hi_[k] = key_lo[k] + grid.geometry().size[k];
+    }
+  }
+
+  /// The root's code; the stream is in bytes(), its node count in nodes().
+  unsigned write_root() {
+    const unsigned c = node(0, {0, 0, 0});
+    if (c == kAbsent) return c;
+    ++nodes_;                                 // the root
+    if (c != kInner) bytes_.assign(2, '\0');  // a root leaf: a node without children
+    return c;
+  }
+  const std::string& bytes() const { return bytes_; }
+  long long nodes() const { return nodes_; }
+
+ private:
+  unsigned voxel(int kx, int ky, int kz) const {
+    if (kx < lo_[0] || ky < lo_[1] || kz < lo_[2] || kx >= hi_[0] || ky >= hi_[1] || kz >= hi_[2])
+      return kAbsent;
+    const int x = kx - lo_[0], y = ky - lo_[1], z = kz - lo_[2];
+    if (!all_known_ && !known_.get(x, y, z)) return kAbsent;
+    return occ_.get(x, y, z) ? kOccupied : kFree;
+  }
+
+  // The node at `depth` (0: root, 16: a voxel) whose smallest key is `lo`.
+  unsigned node(int depth, std::array<int, 3> lo) {
+    if (depth == kTreeDepth) return voxel(lo[0], lo[1], lo[2]);
+    const int side = 1 << (kTreeDepth - depth);
+    for (int k = 0; k < 3; ++k)
+      if (lo[k] >= hi_[k] || lo[k] + side <= lo_[k]) return kAbsent;
+    const std::size_t at = bytes_.size();
+    bytes_.append(2, '\0');  // this node's child codes, filled in below
+    const int half = side / 2;
+    std::array<unsigned, 8> code{};
+    for (int i = 0; i < 8; ++i)
+      code[i] = node(depth + 1,
+                     {lo[0] + (i & 1 ? half : 0), lo[1] + (i & 2 ? half : 0), lo[2] + (i & 4 ? half : 0)});
+    bool uniform = code[0] == kFree || code[0] == kOccupied;
+    for (int i = 1; i < 8 && uniform; ++i) uniform = code[i] == code[0];
+    const bool empty = std::all_of(code.begin(), code.end(), [](unsigned c) { return c == kAbsent; });
+    if (uniform || empty) {
+      bytes_.resize(at);  // no child wrote bytes: each is a leaf or absent
+      return empty ? kAbsent : code[0];
+    }
+    std::uint8_t b[2] = {0, 0};
+    for (int i = 0; i < 8; ++i) {
+      b[i / 4] = static_cast<std::uint8_t>(b[i / 4] | (code[i] << ((i % 4) * 2)));
+      if (code[i] != kAbsent) ++nodes_;
+    }
+    bytes_[at] = static_cast<char>(b[0]);
+    bytes_[at + 1] = static_cast<char>(b[1]);
+    return kInner;
+  }
+
+  const VoxelGrid& grid_;
+  const BitGrid& occ_;
+  const BitGrid& known_;
+  const bool all_known_;
+  std::array<int, 3> lo_{}, hi_{};
+  std::string bytes_;
+  long long nodes_ = 0;
+};
+
+}  // namespace
+
 void save_octomap_bt(const VoxelGrid& grid, const std::string& path) {
   const GridGeometry& g = grid.geometry();
+  Index3 key_lo;
   for (int k = 0; k < 3; ++k) {
     const double q = g.origin[k] / g.resolution;
     if (std::abs(q - std::round(q)) > 1e-6)
       throw InputError(path,
                        "the grid origin is not a whole number of voxels from OctoMap's key origin; "
                        "a .bt of this grid would shift it");
+    const double lo = std::round(q) + kKeyOffset;
+    if (!(lo >= 0 && lo + g.size[k] <= 2.0 * kKeyOffset))
+      throw InputError(path, std::string("the grid does not fit OctoMap's 16-bit keys along ") + "xyz"[k] +
+                                 " (at most 65536 voxels around the origin)");
+    key_lo[k] = static_cast<int>(lo);
   }
-  octomap::OcTree tree(g.resolution);
-  const float occ = tree.getClampingThresMaxLog(), fre = tree.getClampingThresMinLog();
-  const Index3 off(static_cast<int>(std::lround(g.origin.x() / g.resolution)),
-                   static_cast<int>(std::lround(g.origin.y() / g.resolution)),
-                   static_cast<int>(std::lround(g.origin.z() / g.resolution)));
-  for (int z = 0; z < g.size.z(); ++z)
-    for (int y = 0; y < g.size.y(); ++y)
-      for (int x = 0; x < g.size.x(); ++x) {
-        const Index3 i(x, y, z);
-        const VoxelState s = grid.state(i);
-        if (s == VoxelState::kUnknown) continue;
-        const octomap::OcTreeKey key(static_cast<octomap::key_type>(x + off.x() + kKeyOffset),
-                                     static_cast<octomap::key_type>(y + off.y() + kKeyOffset),
-                                     static_cast<octomap::key_type>(z + off.z() + kKeyOffset));
-        tree.setNodeValue(key, s == VoxelState::kOccupied ? occ : fre, true);
-      }
-  tree.updateInnerOccupancy();
-  tree.toMaxLikelihood();
-  tree.prune();
+  BtWriter w(grid, key_lo);
+  w.write_root();
+  // OctoMap's header, resolution in the stream's default format (6 significant digits), as writeBinary.
+  std::ostringstream head;
+  head << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as "
+          "it "
+          "is!)\n#\nid OcTree\nsize "
+       << w.nodes() << "\nres " << g.resolution << "\ndata\n";
   write_file_atomic_via_path(path, [&](const std::string& tmp) {
-    if (!tree.writeBinary(tmp)) throw InputError(path, "OctoMap could not write the file");
+    std::ofstream out(tmp, std::ios::binary);
+    out << head.str();
+    out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
+    if (!out.flush()) throw InputError(path, "could not write the file");
   });
 }
 

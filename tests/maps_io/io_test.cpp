@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/core/rng.hpp"
 #include "sarbench/maps/generators.hpp"
 #include "tests/test_support.hpp"
 
@@ -57,6 +58,80 @@ TEST(WorldIo, RoundTripBt) {
   const VoxelGrid g = small_world();
   save_world(g, tmp.file("w.bt"));
   EXPECT_EQ(load_world(tmp.file("w.bt")).grid, g);
+}
+
+// OctoMap's own .bt of a grid (what sarbench's writer did until 2026-12-22): every known voxel set at the
+// finest level, then toMaxLikelihood, prune and writeBinary. The oracle for the bottom-up writer.
+std::string octomap_bt(const VoxelGrid& grid, const std::string& path) {
+  const GridGeometry& g = grid.geometry();
+  octomap::OcTree tree(g.resolution);
+  const float occ = tree.getClampingThresMaxLog(), fre = tree.getClampingThresMinLog();
+  const Index3 off = (g.origin / g.resolution).array().round().cast<int>();
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) {
+        const VoxelState s = grid.state(Index3(x, y, z));
+        if (s == VoxelState::kUnknown) continue;
+        const octomap::OcTreeKey key(static_cast<octomap::key_type>(x + off.x() + 32768),
+                                     static_cast<octomap::key_type>(y + off.y() + 32768),
+                                     static_cast<octomap::key_type>(z + off.z() + 32768));
+        tree.setNodeValue(key, s == VoxelState::kOccupied ? occ : fre, true);
+      }
+  tree.updateInnerOccupancy();
+  tree.toMaxLikelihood();
+  tree.prune();
+  EXPECT_TRUE(tree.writeBinary(path));
+  return read_bytes(path);
+}
+
+TEST(WorldIo, BtWriterEqualsOctomapByteForByte) {
+  TempDir tmp;
+  std::vector<std::pair<std::string, VoxelGrid>> grids;
+  grids.emplace_back("forest", small_world());
+  ForestOptions f;
+  f.size_x_m = 12.8;  // 128 voxels: the grid fills whole octree nodes along x
+  f.size_y_m = 5.2;
+  f.size_z_m = 1.6;
+  f.pillars = 20;
+  f.hoops = 4;
+  f.clear_radius_m = 0.1;
+  grids.emplace_back("forest aligned", generate_forest(f));
+  MazeOptions m;
+  m.resolution_m = 0.25;
+  grids.emplace_back("maze", generate_maze(m));
+  // Random states, unknown included, at an origin off the key grid's centre.
+  GridGeometry geo;
+  geo.size = Index3(37, 21, 9);
+  geo.origin = Vec3(-17, 23, -4) * 0.1;  // as the reader computes it from keys
+  geo.resolution = 0.1;
+  VoxelGrid r(geo, VoxelState::kUnknown);
+  Rng rng(7);
+  for (int i = 0; i < geo.num_voxels(); ++i) {
+    const auto u = rng.below(8);
+    if (u < 5) r.set_state(geo.unlinear(i), u < 1 ? VoxelState::kOccupied : VoxelState::kFree);
+  }
+  grids.emplace_back("random", r);
+  // Large uniform blocks (what prune collapses), and a grid with nothing known.
+  VoxelGrid blocks(geo, VoxelState::kFree);
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 16; ++y) blocks.occupied_bits().set_run(0, 32, y, z);
+  grids.emplace_back("blocks", blocks);
+  grids.emplace_back("occupied", VoxelGrid(geo, VoxelState::kOccupied));
+  for (const auto& [name, g] : grids) {
+    save_world(g, tmp.file("ours.bt"));
+    const std::string ours = read_bytes(tmp.file("ours.bt"));
+    EXPECT_EQ(ours, octomap_bt(g, tmp.file("theirs.bt"))) << name;
+    EXPECT_EQ(load_world(tmp.file("ours.bt")).grid, g) << name;
+  }
+  // Nothing known: OctoMap writes an empty tree ("size 0" and no data), and so does sarbench.
+  save_world(VoxelGrid(geo, VoxelState::kUnknown), tmp.file("empty.bt"));
+  EXPECT_EQ(read_bytes(tmp.file("empty.bt")),
+            octomap_bt(VoxelGrid(geo, VoxelState::kUnknown), tmp.file("e.bt")));
+  // A grid beyond OctoMap's 16-bit keys cannot be written.
+  GridGeometry wide;
+  wide.size = Index3(70000, 1, 1);
+  expect_input_error([&] { save_world(VoxelGrid(wide, VoxelState::kFree), tmp.file("wide.bt")); }, "wide.bt",
+                     "16-bit keys");
 }
 
 TEST(WorldIo, RoundTripPcd) {
