@@ -29,7 +29,6 @@ if(NOT PROJECT_IS_TOP_LEVEL)
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(octomap REQUIRED)
 find_package(Open3D REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect dnn)
 find_package(CLI11 REQUIRED)

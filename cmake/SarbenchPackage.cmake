@@ -33,6 +33,6 @@ set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME sarbench-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
-    "libeigen3-dev, liboctomap-dev, libopen3d-dev, libopencv-dev, nlohmann-json3-dev, libtbb-dev, libompl-dev, libsqlite3-dev, libpugixml-dev, libsimdjson-dev, libyaml-cpp-dev")
+    "libeigen3-dev, libopen3d-dev, libopencv-dev, nlohmann-json3-dev, libtbb-dev, libompl-dev, libsqlite3-dev, libpugixml-dev, libsimdjson-dev, libyaml-cpp-dev")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "sarbench's libraries, headers and CMake package (find_package(sarbench))")
 include(CPack)

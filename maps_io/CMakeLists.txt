@@ -1,5 +1,6 @@
-# World files and pictures: OctoMap (.bt/.ot), point clouds through Open3D (.pcd/.ply), MovingAI (.3dmap),
-# world specs ("forest:seed=1"), and PNG rendering through OpenCV. Kept apart from the world model (maps).
+# World files and pictures: OctoMap .bt/.ot (read and written by sarbench's own code), point clouds through
+# Open3D (.pcd/.ply), MovingAI (.3dmap), world specs ("forest:seed=1"), and PNG rendering through OpenCV. Kept
+# apart from the world model (maps).
 sarbench_library(maps_io
   SOURCES
     src/io.cpp
@@ -9,5 +10,5 @@ sarbench_library(maps_io
     src/io_movingai.cpp
     src/render.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps
-  PRIVATE_DEPS TBB::tbb octomap octomath Open3D::Open3D opencv_core opencv_imgproc opencv_imgcodecs)
-target_include_directories(sarbench_maps_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+  PRIVATE_DEPS TBB::tbb Open3D::Open3D opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(sarbench_maps_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -27,6 +27,8 @@ sarbench_test(maps_tests
     maps/generators_test.cpp
   LIBS sarbench::maps)
 
+# OctoMap is the tests' independent reference for sarbench's .bt/.ot reader and .bt writer.
+find_package(octomap REQUIRED)
 sarbench_test(maps_io_tests
   SOURCES maps_io/io_test.cpp maps_io/shared_data_test.cpp maps_io/render_test.cpp
   LIBS sarbench::maps_io octomap octomath opencv_imgcodecs)
