@@ -11,8 +11,11 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <new>
 #include <type_traits>
 #include <vector>
+
+#include <sys/mman.h>
 
 #include "sarbench/maps/collision_map.hpp"
 
@@ -73,6 +76,66 @@ struct Node {
 constexpr std::uint8_t kNoParent = 255;
 constexpr std::uint8_t kClosed = 1, kExpanded = 2;
 
+/// A zero-filled array of block ids, one per 8x8x8 block of the map. Up to kEagerBytes it is an ordinary
+/// allocation; above, anonymous memory whose pages the kernel maps (zeroed) on first use, so a short query
+/// on a large map costs the pages it touches, not a table of the whole map (a 640 m forest's is 9.8 MiB,
+/// and zeroing it was most of the first replan's 14.8 ms).
+class BlockTable {
+ public:
+  static constexpr std::size_t kEagerBytes = std::size_t{256} << 10;
+  static constexpr int kPageShift = 10;  ///< 4 KiB pages of 1024 entries
+
+  BlockTable() = default;
+  BlockTable(const BlockTable&) = delete;
+  BlockTable& operator=(const BlockTable&) = delete;
+  ~BlockTable() { release(); }
+
+  /// n entries, all zero.
+  void assign_zero(std::size_t n) {
+    release();
+    size_ = n;
+    if (n * sizeof(std::uint32_t) <= kEagerBytes) {
+      eager_.assign(n, 0);
+      data_ = eager_.data();
+      return;
+    }
+    bytes_ = n * sizeof(std::uint32_t);
+    void* p =
+        ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    data_ = static_cast<std::uint32_t*>(p);
+  }
+  std::uint32_t* data() { return data_; }
+  const std::uint32_t* data() const { return data_; }
+  std::uint32_t& operator[](std::size_t i) { return data_[i]; }
+  std::uint32_t operator[](std::size_t i) const { return data_[i]; }
+  std::size_t size() const { return size_; }
+  /// Bytes a search touching the entries `touched` needs: the whole table when it is allocated eagerly,
+  /// else the pages holding those entries.
+  std::size_t bytes_needed(const std::vector<std::uint32_t>& touched) const {
+    if (bytes_ == 0) return size_ * sizeof(std::uint32_t);
+    std::vector<std::uint32_t> pages;
+    pages.reserve(touched.size());
+    for (const std::uint32_t t : touched) pages.push_back(t >> kPageShift);
+    std::sort(pages.begin(), pages.end());
+    return static_cast<std::size_t>(std::unique(pages.begin(), pages.end()) - pages.begin()) *
+           (std::size_t{sizeof(std::uint32_t)} << kPageShift);
+  }
+
+ private:
+  void release() {
+    if (bytes_ > 0) ::munmap(data_, bytes_);
+    bytes_ = 0;
+    eager_.clear();
+    data_ = nullptr;
+    size_ = 0;
+  }
+  std::vector<std::uint32_t> eager_;
+  std::uint32_t* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t bytes_ = 0;  ///< mapped bytes (0: eager)
+};
+
 /// Node records in 8x8x8 blocks allocated on first touch; reset() between queries clears only the
 /// blocks the last query touched. A slot is (block id << 9) | index in block. Inside a block the fields
 /// are separate arrays: a neighbour check reads only g (8 per cache line), and parent and state are
@@ -93,7 +156,7 @@ class NodeStore {
                     (g.size.z() + kMask) >> kShift);
     if (nb != blocks_dim_) {
       blocks_dim_ = nb;
-      table_.assign(static_cast<std::size_t>(nb.x()) * nb.y() * nb.z(), 0);
+      table_.assign_zero(layout(nb));
     } else {
       for (const std::uint32_t t : touched_) table_[t] = 0;
     }
@@ -136,13 +199,27 @@ class NodeStore {
   class Around {
    public:
     Around(NodeStore& s, int x, int y, int z) : s_(s), table_(s.table_.data()), x_(x), y_(y), z_(z) {
-      const auto nx = static_cast<std::ptrdiff_t>(s.blocks_dim_.x());
-      const auto nxy = nx * s.blocks_dim_.y();
       bi0_ = static_cast<std::ptrdiff_t>(s.block_index(x, y, z));
+      if (s.tiled_) [[unlikely]] {
+        // Blocks -1 and nb have entries (padding), so a neighbour outside the map needs no test; its step
+        // is never used, as a move out of the map is blocked.
+        const std::array<int, 3> v{x, y, z};
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t* off = s.offsets_[k].data() + 1;
+          const auto here = static_cast<std::ptrdiff_t>(off[v[k] >> kShift]);
+          for (int d = -1; d <= 1; ++d)
+            step_[k][d + 1] = static_cast<std::ptrdiff_t>(off[(v[k] + d) >> kShift]) - here;
+        }
+      } else {
+        const auto nx = static_cast<std::ptrdiff_t>(s.blocks_dim_.x());
+        const auto nxy = nx * s.blocks_dim_.y();
+        for (int d = -1; d <= 1; ++d) {
+          step_[0][d + 1] = ((x + d) >> kShift) - (x >> kShift);
+          step_[1][d + 1] = (((y + d) >> kShift) - (y >> kShift)) * nx;
+          step_[2][d + 1] = (((z + d) >> kShift) - (z >> kShift)) * nxy;
+        }
+      }
       for (int d = -1; d <= 1; ++d) {
-        step_[0][d + 1] = ((x + d) >> kShift) - (x >> kShift);
-        step_[1][d + 1] = (((y + d) >> kShift) - (y >> kShift)) * nx;
-        step_[2][d + 1] = (((z + d) >> kShift) - (z >> kShift)) * nxy;
         bits_[0][d + 1] = static_cast<std::uint32_t>((x + d) & kMask);
         bits_[1][d + 1] = static_cast<std::uint32_t>(((y + d) & kMask) << kShift);
         bits_[2][d + 1] = static_cast<std::uint32_t>(((z + d) & kMask) << (2 * kShift));
@@ -171,18 +248,60 @@ class NodeStore {
   static int local(int x, int y, int z) {
     return (x & kMask) | ((y & kMask) << kShift) | ((z & kMask) << (2 * kShift));
   }
-  /// What this search needs: the block table, the blocks it touched and their list. Sizes, not
-  /// capacities, so the figure does not depend on the searches this store served before.
+  /// What this search needs: the block table (on a large map, the table's pages it touched), the blocks it
+  /// touched and their list. Sizes, not capacities, so the figure does not depend on the searches this store
+  /// served before.
   std::int64_t memory_bytes() const {
-    return static_cast<std::int64_t>(table_.size() * sizeof(std::uint32_t) + used_ * sizeof(Block) +
+    return static_cast<std::int64_t>(table_.bytes_needed(touched_) + used_ * sizeof(Block) +
                                      touched_.size() * sizeof(std::uint32_t));
   }
 
  private:
   std::size_t block_index(int x, int y, int z) const {
+    if (tiled_) [[unlikely]]
+      return tiled_index(x, y, z);
     return (static_cast<std::size_t>(z >> kShift) * blocks_dim_.y() + static_cast<std::size_t>(y >> kShift)) *
                blocks_dim_.x() +
            static_cast<std::size_t>(x >> kShift);
+  }
+  [[gnu::noinline]] std::size_t tiled_index(int x, int y, int z) const {
+    return static_cast<std::size_t>(offsets_[0][static_cast<std::size_t>(x >> kShift) + 1]) +
+           offsets_[1][static_cast<std::size_t>(y >> kShift) + 1] +
+           offsets_[2][static_cast<std::size_t>(z >> kShift) + 1];
+  }
+  /// Sets the table's layout for nb blocks and returns its size. A block's entry is the sum of one offset
+  /// per axis. A table small enough to allocate eagerly is row-major (x fastest); a larger one is tiled,
+  /// each 4 KiB page a box of 1024 blocks (as cubic as the map allows), so a local query touches a few
+  /// pages rather than one per row of blocks it crosses.
+  std::size_t layout(const Index3& nb) {
+    const std::size_t whole = static_cast<std::size_t>(nb.x()) * nb.y() * nb.z();
+    tiled_ = whole * sizeof(std::uint32_t) > BlockTable::kEagerBytes;
+    if (!tiled_) return whole;  // row-major, block_index's own formula
+    const auto pow2_at_least = [](int n) {
+      return static_cast<int>(std::bit_ceil(static_cast<unsigned>(n)));
+    };
+    Index3 tile;
+    tile.z() = std::min(8, pow2_at_least(nb.z()));
+    tile.y() =
+        std::min(pow2_at_least(nb.y()),
+                 static_cast<int>(std::bit_floor(static_cast<unsigned>(std::sqrt(1024.0 / tile.z())))));
+    tile.x() = 1024 / (tile.y() * tile.z());
+    const Index3 tiles((nb.x() + tile.x() - 1) / tile.x(), (nb.y() + tile.y() - 1) / tile.y(),
+                       (nb.z() + tile.z() - 1) / tile.z());
+    const std::size_t tile_size = static_cast<std::size_t>(tile.x()) * tile.y() * tile.z();
+    // Within a tile: x fastest, then y, then z; tiles in the same order.
+    const std::array<std::size_t, 3> inner{1, static_cast<std::size_t>(tile.x()),
+                                           static_cast<std::size_t>(tile.x()) * tile.y()};
+    const std::array<std::size_t, 3> outer{tile_size, tile_size * tiles.x(),
+                                           tile_size * tiles.x() * tiles.y()};
+    for (int k = 0; k < 3; ++k) {
+      offsets_[k].assign(static_cast<std::size_t>(nb[k]) + 2, 0);
+      for (int b = 0; b < nb[k]; ++b)
+        offsets_[k][static_cast<std::size_t>(b) + 1] =
+            static_cast<std::uint32_t>(static_cast<std::size_t>(b / tile[k]) * outer[k] +
+                                       static_cast<std::size_t>(b % tile[k]) * inner[k]);
+    }
+    return tile_size * tiles.x() * tiles.y() * tiles.z();
   }
   [[gnu::noinline]] std::uint32_t allocate(std::size_t bi, int x0, int y0, int z0) {
     if (used_ == pool_.size()) pool_.push_back(std::make_unique<Block>());
@@ -200,7 +319,9 @@ class NodeStore {
   }
 
   Index3 blocks_dim_ = Index3::Constant(-1);
-  std::vector<std::uint32_t> table_;
+  std::array<std::vector<std::uint32_t>, 3> offsets_;  ///< per axis, blocks -1 .. nb: entry offsets
+  bool tiled_ = false;
+  BlockTable table_;
   std::vector<std::unique_ptr<Block>> pool_;
   std::size_t used_ = 0;
   std::vector<std::uint32_t> touched_;
