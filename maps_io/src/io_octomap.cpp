@@ -116,7 +116,9 @@ class TreeParser {
   TreeParser(const std::string& path, const std::string& bytes, std::size_t offset)
       : path_(path), p_(bytes.data() + offset), end_(bytes.data() + bytes.size()) {}
 
-  void parse_bt(int depth, std::array<std::uint32_t, 3> lo) {
+  /// Walks a .bt subtree, calling on_leaf(const Leaf&) for every leaf in the file's order.
+  template <class OnLeaf>
+  void parse_bt(int depth, std::array<std::uint32_t, 3> lo, OnLeaf& on_leaf) {
     need(2, "node flags");
     const auto c1 = static_cast<std::uint8_t>(p_[0]), c2 = static_cast<std::uint8_t>(p_[1]);
     p_ += 2;
@@ -135,14 +137,16 @@ class TreeParser {
       if (kind[i] == 3) {
         if (depth + 1 >= kTreeDepth) corrupt("an inner node below the finest level");
       } else {
-        leaves_.push_back(make_leaf(child, depth + 1, kind[i] == 2));
+        on_leaf(make_leaf(child, depth + 1, kind[i] == 2));
       }
     }
     for (int i = 0; i < 8; ++i)
-      if (kind[i] == 3) parse_bt(depth + 1, child_lo(lo, i, half));
+      if (kind[i] == 3) parse_bt(depth + 1, child_lo(lo, i, half), on_leaf);
   }
 
-  void parse_ot(int depth, std::array<std::uint32_t, 3> lo) {
+  /// Walks a .ot subtree, calling on_leaf(const Leaf&) for every leaf.
+  template <class OnLeaf>
+  void parse_ot(int depth, std::array<std::uint32_t, 3> lo, OnLeaf& on_leaf) {
     need(5, "node data");
     float value;
     std::memcpy(&value, p_, sizeof(float));
@@ -151,18 +155,17 @@ class TreeParser {
     ++nodes_;
     if (!std::isfinite(value)) corrupt("a non-finite log-odds value");
     if (children == 0) {
-      leaves_.push_back(make_leaf(lo, depth, value >= 0.0f));
+      on_leaf(make_leaf(lo, depth, value >= 0.0f));
       return;
     }
     if (depth >= kTreeDepth) corrupt("children below the finest level");
     const std::uint32_t half = std::uint32_t{1} << (kTreeDepth - depth - 1);
     for (int i = 0; i < 8; ++i)
-      if (children & (1U << i)) parse_ot(depth + 1, child_lo(lo, i, half));
+      if (children & (1U << i)) parse_ot(depth + 1, child_lo(lo, i, half), on_leaf);
   }
 
   long long nodes() const { return nodes_; }
   void add_root() { ++nodes_; }
-  std::vector<Leaf>& leaves() { return leaves_; }
   std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
 
  private:
@@ -190,7 +193,6 @@ class TreeParser {
   const char* p_;
   const char* end_;
   long long nodes_ = 0;
-  std::vector<Leaf> leaves_;
 };
 
 }  // namespace
@@ -199,34 +201,40 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
   const bool binary = format_from_path(path) == WorldFormat::kOctomapBinary;
   const std::string bytes = read_file(path);
   const Header h = parse_header(path, bytes, binary);
-  TreeParser parser(path, bytes, h.data_offset);
-  if (h.size > 0) {
-    if (binary) {
-      parser.add_root();
-      parser.parse_bt(0, {0, 0, 0});
-    } else {
-      parser.parse_ot(0, {0, 0, 0});
+  // Two walks of the tree data, so that no list of its leaves is held (at 1 km, 8 bytes for each of some
+  // 1e8 leaves): the first checks the data and finds the leaves' bounds, the second rasterises them.
+  const auto walk = [&](auto&& on_leaf) {
+    TreeParser parser(path, bytes, h.data_offset);
+    if (h.size > 0) {
+      if (binary) {
+        parser.add_root();
+        parser.parse_bt(0, {0, 0, 0}, on_leaf);
+      } else {
+        parser.parse_ot(0, {0, 0, 0}, on_leaf);
+      }
     }
-  }
-  if (parser.nodes() != h.size)
-    throw InputError(path, "corrupted tree data: the header says " + std::to_string(h.size) +
-                               " nodes, the data holds " + std::to_string(parser.nodes()));
-  if (parser.remaining() > 0)
-    report.warnings.push_back(std::to_string(parser.remaining()) + " bytes after the tree data were ignored");
-  std::vector<Leaf>& leaves = parser.leaves();
-  if (leaves.empty()) throw InputError(path, "the tree has no leaves: nothing to rasterise");
-  report.tree_resolution_m = h.res;
-  report.tree_nodes = parser.nodes();
-  report.tree_leaves = static_cast<std::int64_t>(leaves.size());
-
+    return parser;
+  };
+  std::int64_t leaf_count = 0;
   std::array<std::int64_t, 3> kmin{INT64_MAX, INT64_MAX, INT64_MAX}, kmax{0, 0, 0};
-  for (const Leaf& l : leaves) {
+  const TreeParser parser = walk([&](const Leaf& l) {
+    ++leaf_count;
     const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
     for (int k = 0; k < 3; ++k) {
       kmin[k] = std::min<std::int64_t>(kmin[k], l.key[k]);
       kmax[k] = std::max<std::int64_t>(kmax[k], l.key[k] + span);
     }
-  }
+  });
+  if (parser.nodes() != h.size)
+    throw InputError(path, "corrupted tree data: the header says " + std::to_string(h.size) +
+                               " nodes, the data holds " + std::to_string(parser.nodes()));
+  if (parser.remaining() > 0)
+    report.warnings.push_back(std::to_string(parser.remaining()) + " bytes after the tree data were ignored");
+  if (leaf_count == 0) throw InputError(path, "the tree has no leaves: nothing to rasterise");
+  report.tree_resolution_m = h.res;
+  report.tree_nodes = parser.nodes();
+  report.tree_leaves = leaf_count;
+
   const double res = options.resolution_m.value_or(h.res);
   if (!(res > 0.0)) throw UsageError("--resolution", "must be positive");
   const bool native = std::abs(res - h.res) <= 1e-12 * h.res;
@@ -250,7 +258,7 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
 
   VoxelGrid grid(g, VoxelState::kUnknown);
   BitGrid& occ = grid.occupied_bits();
-  for (const Leaf& l : leaves) {
+  walk([&](const Leaf& l) {
     const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
     std::array<int, 3> a{}, b{};
     for (int k = 0; k < 3; ++k) {
@@ -269,7 +277,7 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
         grid.set_known_run(a[0], b[0], y, z);
         if (l.occupied) occ.set_run(a[0], b[0], y, z);
       }
-  }
+  });
   if (grid.counts().unknown == 0) grid.mark_all_known();
   return grid;
 }
