@@ -297,7 +297,7 @@ class BtWriter {
   enum Code : unsigned { kAbsent = 0, kFree = 1, kOccupied = 2, kInner = 3 };
 
   BtWriter(const VoxelGrid& grid, const Index3& key_lo)
-      : grid_(grid), occ_(grid.occupied_bits()), known_(grid.known_bits()), all_known_(grid.all_known()) {
+      : occ_(grid.occupied_bits()), known_(grid.known_bits()), all_known_(grid.all_known()) {
     for (int k = 0; k < 3; ++k) {
       lo_[k] = key_lo[k];
       hi_[k] = key_lo[k] + grid.geometry().size[k];
@@ -354,7 +354,6 @@ class BtWriter {
     return kInner;
   }
 
-  const VoxelGrid& grid_;
   const BitGrid& occ_;
   const BitGrid& known_;
   const bool all_known_;
