@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -203,11 +204,23 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
       if (in_shard(index) && !done.count(index) && is_mission(wi, local)) ++progress.missions_left;
     }
   }
-  // One loaded world is held at a time: the next entry that runs on the same world, loaded the same way
-  // (WorldSpec::load_key), reuses it; an entry on another world frees it before loading its own.
+  // Entries that load the same world the same way (WorldSpec::load_key) run one after another, in the
+  // order of their key's first entry, and share one load; one loaded world is held at a time. The order
+  // changes only the journal's line order: records and reports are by run index.
+  std::vector<std::size_t> order(suite.worlds.size());
+  {
+    std::map<std::string, std::size_t> first;
+    std::vector<std::size_t> group(suite.worlds.size());
+    for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
+      group[wi] = first.emplace(suite.worlds[wi].load_key(), wi).first->second;
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+  }
   std::unique_ptr<LoadedSuiteWorld> held;
   std::string held_key;
-  for (std::size_t wi = 0; wi < suite.worlds.size() && !(o.stop && o.stop->load()); ++wi) {
+  for (const std::size_t wi : order) {
+    if (o.stop && o.stop->load()) break;
     const WorldSpec& spec = suite.worlds[wi];
     const std::vector<int> world_configs = suite.configs_of(wi);
     const std::size_t nc = world_configs.size();

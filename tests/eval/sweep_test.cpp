@@ -149,7 +149,7 @@ std::vector<nlohmann::json> entry_runs(const SweepResult& r, const std::string& 
   return out;
 }
 
-TEST(Sweep, ConsecutiveEntriesOfOneWorldShareOneLoad) {
+TEST(Sweep, EntriesOfOneWorldShareOneLoad) {
   const std::string a = R"("source": "maze:cells_x=4,cells_y=4,cells_z=1,resolution=0.2")";
   const std::string b = R"("source": "maze:cells_x=3,cells_y=3,cells_z=2,resolution=0.2,seed=2")";
   const auto suite = [](const std::string& worlds) {
@@ -167,8 +167,8 @@ TEST(Sweep, ConsecutiveEntriesOfOneWorldShareOneLoad) {
   const std::string a4 = entry("a4", a, R"("queries": {"random": 4})");
   const SweepResult shared = run_sweep(
       suite(a1 + "," + a2 + "," + entry("b", b, R"("queries": {"random": 3})") + "," + a4 + "," + a3), {});
-  // a1 and a2 share a load; b is another world; a4 (a1 again, after b) reloads; a3 inflates otherwise.
-  EXPECT_EQ(shared.worlds_loaded, 4U);
+  // a1, a2 and a4 (a1 again, after b) share a load; b is another world; a3 inflates otherwise.
+  EXPECT_EQ(shared.worlds_loaded, 3U);
   for (const std::string name : {"a1", "a2", "a3"}) {
     const std::string alone = name == "a1" ? a1 : name == "a2" ? a2 : a3;
     const SweepResult one = run_sweep(suite(alone), {});

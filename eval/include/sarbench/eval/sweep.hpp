@@ -57,7 +57,7 @@ struct SweepResult {
   std::size_t runs_total = 0;                        ///< the whole matrix
   std::size_t runs_in_shard = 0;
   std::size_t resumed = 0;
-  std::size_t worlds_loaded = 0;  ///< loads done: consecutive entries with one load_key share one
+  std::size_t worlds_loaded = 0;  ///< loads done: entries with one load_key share one
   bool interrupted = false;
   double wall_seconds = 0;
 };
