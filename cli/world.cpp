@@ -77,9 +77,8 @@ void run_generate(const GenerateArgs& a) {
     kv.emplace_back(p.substr(0, eq), p.substr(eq + 1));
   }
   check_outputs({a.output});
-  const maps::GeneratorFootprint f = maps::generator_footprint(a.generator, kv);
-  maps::check_memory_budget(a.generator, f.geometry,
-                            static_cast<std::size_t>(a.memory_budget_mib * 1024.0 * 1024.0), f.planes);
+  maps::check_generator_budget(a.generator, a.generator, kv,
+                               static_cast<std::size_t>(a.memory_budget_mib * 1024.0 * 1024.0));
   maps::ParamList effective;
   const maps::VoxelGrid grid = maps::generate_named(a.generator, kv, &effective);
   maps::save_world(grid, a.output);

@@ -207,18 +207,20 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
   // Entries that load the same world the same way (WorldSpec::load_key) run one after another, in the
   // order of their key's first entry, and share one load; one loaded world is held at a time. The order
   // changes only the journal's line order: records and reports are by run index.
+  std::vector<std::string> load_keys;
+  for (const WorldSpec& w : suite.worlds) load_keys.push_back(w.load_key());
   std::vector<std::size_t> order(suite.worlds.size());
   {
     std::map<std::string, std::size_t> first;
     std::vector<std::size_t> group(suite.worlds.size());
     for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
-      group[wi] = first.emplace(suite.worlds[wi].load_key(), wi).first->second;
+      group[wi] = first.emplace(load_keys[wi], wi).first->second;
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
   }
   std::unique_ptr<LoadedSuiteWorld> held;
-  std::string held_key;
+  std::size_t held_key = 0;  // the load_keys entry `held` was loaded for
   for (const std::size_t wi : order) {
     if (o.stop && o.stop->load()) break;
     const WorldSpec& spec = suite.worlds[wi];
@@ -240,10 +242,10 @@ SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
     if (keys.empty()) continue;
     progress.world = spec.name;
     if (o.progress) o.progress(progress);
-    if (!held || held_key != spec.load_key()) {
+    if (!held || load_keys[held_key] != load_keys[wi]) {
       held.reset();
       held = std::make_unique<LoadedSuiteWorld>(load_suite_world(spec));
-      held_key = spec.load_key();
+      held_key = wi;
       ++out.worlds_loaded;
     }
     const LoadedSuiteWorld& world = *held;

@@ -184,11 +184,9 @@ class Perlin {
   std::array<int, 512> perm_{};
 };
 
-GridGeometry forest_geometry(const ForestOptions& o) {
-  return box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
-                      o.resolution_m);
-}
-GridGeometry perlin_geometry(const PerlinOptions& o) {
+/// forest and perlin: centred on (0, 0) in x and y, from 0 in z.
+template <class Options>
+GridGeometry centred_geometry(const Options& o) {
   return box_geometry(Vec3(-o.size_x_m / 2, -o.size_y_m / 2, 0.0), Vec3(o.size_x_m, o.size_y_m, o.size_z_m),
                       o.resolution_m);
 }
@@ -207,7 +205,7 @@ GridGeometry maze_geometry(const MazeOptions& o) {
 // height per voxel column (columns x-major within y, i.e. for dy { for dx }). Then for each hoop, up to
 // 1000 attempts of {x, y}; on acceptance {z, horizontal radius, vertical radius, yaw}.
 VoxelGrid generate_forest(const ForestOptions& o) {
-  const GridGeometry g = forest_geometry(o);
+  const GridGeometry g = centred_geometry(o);
   if (o.pillars < 0 || o.hoops < 0) throw UsageError("forest.pillars", "counts must be non-negative");
   VoxelGrid grid(g, VoxelState::kFree);
   Rng rng(o.seed);
@@ -286,7 +284,7 @@ VoxelGrid generate_forest(const ForestOptions& o) {
 
 // Draw order (perlin): 255 draws of the Fisher-Yates shuffle of the permutation table; nothing else.
 VoxelGrid generate_perlin(const PerlinOptions& o) {
-  const GridGeometry g = perlin_geometry(o);
+  const GridGeometry g = centred_geometry(o);
   if (!(o.fill >= 0.0 && o.fill <= 1.0)) throw UsageError("perlin.fill", "must be in [0, 1]");
   if (o.fractal < 1) throw UsageError("perlin.fractal", "must be at least 1");
   Rng rng(o.seed);
@@ -443,10 +441,10 @@ VoxelGrid generate_named(const std::string& name, const ParamList& overrides, Pa
 GeneratorFootprint generator_footprint(const std::string& name, const ParamList& overrides) {
   GeneratorFootprint f;
   if (name == "forest") {
-    f.geometry = forest_geometry(apply<ForestOptions>(name, overrides));
+    f.geometry = centred_geometry(apply<ForestOptions>(name, overrides));
   } else if (name == "perlin") {
     const auto o = apply<PerlinOptions>(name, overrides);
-    f.geometry = perlin_geometry(o);
+    f.geometry = centred_geometry(o);
     if (o.fill > 0.0) f.planes += 64;  // a float per voxel, and a sorted copy of them
   } else if (name == "maze") {
     f.geometry = maze_geometry(apply<MazeOptions>(name, overrides));

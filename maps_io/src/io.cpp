@@ -63,9 +63,8 @@ void check_memory_budget(const std::string& where, const GridGeometry& g, std::s
   check_geometry(where, g);
   const std::size_t plane = bit_plane_bytes(g);
   const std::size_t n = static_cast<std::size_t>(std::max(planes, 1));
-  const std::size_t need = plane > std::numeric_limits<std::size_t>::max() / n
-                               ? std::numeric_limits<std::size_t>::max()
-                               : plane * n;
+  std::size_t need = 0;
+  if (__builtin_mul_overflow(plane, n, &need)) need = std::numeric_limits<std::size_t>::max();
   if (need <= budget_bytes) return;
   // Memory scales with 1/resolution^3: suggest the resolution that fits.
   const double factor = std::cbrt(static_cast<double>(need) / static_cast<double>(budget_bytes));
@@ -76,6 +75,13 @@ void check_memory_budget(const std::string& where, const GridGeometry& g, std::s
      << budget_bytes / (1024 * 1024) << " MiB; use a coarser --resolution (at least "
      << std::ceil(g.resolution * factor * 1000.0) / 1000.0 << " m) or raise --memory-budget";
   throw InputError(where, os.str());
+}
+
+void check_generator_budget(const std::string& where, const std::string& name, const ParamList& kv,
+                            std::size_t budget_bytes, int extra_planes) {
+  const GeneratorFootprint f = generator_footprint(name, kv);
+  // The generator's scratch is freed before the caller builds its collision map.
+  check_memory_budget(where, f.geometry, budget_bytes, std::max(f.planes, 1 + extra_planes));
 }
 
 namespace {
@@ -134,10 +140,7 @@ LoadedWorld load_world(const std::string& world, const LoadOptions& options) {
     out.report.format = WorldFormat::kGenerated;
     const auto [name, spec_kv] = parse_generator_spec(world);
     const ParamList kv = with_resolution(world, spec_kv, options.resolution_m);
-    const GeneratorFootprint f = generator_footprint(name, kv);
-    // The generator's scratch is freed before the caller builds its collision map.
-    check_memory_budget(world, f.geometry, options.memory_budget_bytes,
-                        std::max(f.planes, 1 + options.extra_planes));
+    check_generator_budget(world, name, kv, options.memory_budget_bytes, options.extra_planes);
     out.grid = generate_named(name, kv, &out.report.parameters);
   } else {
     if (!exists)

@@ -35,6 +35,8 @@ namespace sarbench::maps {
 namespace {
 
 constexpr int kTreeDepth = 16;
+constexpr const char* kBinaryMagic = "# Octomap OcTree binary file";
+constexpr const char* kTextMagic = "# Octomap OcTree file";
 constexpr int kKeyOffset = 32768;
 
 struct Leaf {
@@ -55,7 +57,7 @@ std::string read_file(const std::string& path) {
 }
 
 Header parse_header(const std::string& path, const std::string& bytes, bool binary) {
-  const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  const std::string magic = binary ? kBinaryMagic : kTextMagic;
   std::size_t pos = 0;
   long line_no = 0;
   Header h;
@@ -71,7 +73,7 @@ Header parse_header(const std::string& path, const std::string& bytes, bool bina
   };
   std::string line;
   if (!next_line(line) || line.rfind(magic, 0) != 0) {
-    const std::string other = binary ? "# Octomap OcTree file" : "# Octomap OcTree binary file";
+    const std::string other = binary ? kTextMagic : kBinaryMagic;
     if (line.rfind(other, 0) == 0)
       throw InputError(at_line(path, 1), std::string("this is an OctoMap ") + (binary ? ".ot" : ".bt") +
                                              " file; rename it to " + (binary ? ".ot" : ".bt"));
@@ -304,13 +306,12 @@ class BtWriter {
     }
   }
 
-  /// The root's code; the stream is in bytes(), its node count in nodes().
-  unsigned write_root() {
+  /// Writes the tree: the stream is in bytes(), its node count in nodes().
+  void write_root() {
     const unsigned c = node(0, {0, 0, 0});
-    if (c == kAbsent) return c;
+    if (c == kAbsent) return;
     ++nodes_;                                 // the root
     if (c != kInner) bytes_.assign(2, '\0');  // a root leaf: a node without children
-    return c;
   }
   const std::string& bytes() const { return bytes_; }
   long long nodes() const { return nodes_; }
@@ -383,9 +384,8 @@ void save_octomap_bt(const VoxelGrid& grid, const std::string& path) {
   w.write_root();
   // OctoMap's header, resolution in the stream's default format (6 significant digits), as writeBinary.
   std::ostringstream head;
-  head << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as "
-          "it "
-          "is!)\n#\nid OcTree\nsize "
+  head << kBinaryMagic
+       << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\nid OcTree\nsize "
        << w.nodes() << "\nres " << g.resolution << "\ndata\n";
   write_file_atomic_via_path(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);

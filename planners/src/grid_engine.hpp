@@ -79,7 +79,7 @@ constexpr std::uint8_t kClosed = 1, kExpanded = 2;
 /// A zero-filled array of block ids, one per 8x8x8 block of the map. Up to kEagerBytes it is an ordinary
 /// allocation; above, anonymous memory whose pages the kernel maps (zeroed) on first use, so a short query
 /// on a large map costs the pages it touches, not a table of the whole map (a 640 m forest's is 9.8 MiB,
-/// and zeroing it was most of the first replan's 14.8 ms).
+/// zeroed before its first query).
 class BlockTable {
  public:
   static constexpr std::size_t kEagerBytes = std::size_t{256} << 10;
@@ -90,11 +90,14 @@ class BlockTable {
   BlockTable& operator=(const BlockTable&) = delete;
   ~BlockTable() { release(); }
 
+  /// True when a table of n entries is mapped lazily rather than allocated whole.
+  static bool lazy(std::size_t n) { return n * sizeof(std::uint32_t) > kEagerBytes; }
+
   /// n entries, all zero.
   void assign_zero(std::size_t n) {
     release();
     size_ = n;
-    if (n * sizeof(std::uint32_t) <= kEagerBytes) {
+    if (!lazy(n)) {
       eager_.assign(n, 0);
       data_ = eager_.data();
       return;
@@ -269,14 +272,14 @@ class NodeStore {
            offsets_[1][static_cast<std::size_t>(y >> kShift) + 1] +
            offsets_[2][static_cast<std::size_t>(z >> kShift) + 1];
   }
-  /// Sets the table's layout for nb blocks and returns its size. A block's entry is the sum of one offset
-  /// per axis. A table small enough to allocate eagerly is row-major (x fastest); a larger one is tiled,
-  /// each 4 KiB page a box of 1024 blocks (as cubic as the map allows), so a local query touches a few
-  /// pages rather than one per row of blocks it crosses.
+  /// Sets the table's layout for nb blocks and returns its size. A table small enough to allocate whole is
+  /// row-major (x fastest); a lazy one is tiled, each 4 KiB page a box of 1024 blocks (as cubic as the map
+  /// allows), so a local query touches a few pages rather than one per row of blocks it crosses; a block's
+  /// entry is then the sum of one offset per axis.
   std::size_t layout(const Index3& nb) {
     const std::size_t whole = static_cast<std::size_t>(nb.x()) * nb.y() * nb.z();
-    tiled_ = whole * sizeof(std::uint32_t) > BlockTable::kEagerBytes;
-    if (!tiled_) return whole;  // row-major, block_index's own formula
+    tiled_ = BlockTable::lazy(whole);  // tiling only pads, so the padded table is lazy too
+    if (!tiled_) return whole;         // row-major, block_index's own formula
     const auto pow2_at_least = [](int n) {
       return static_cast<int>(std::bit_ceil(static_cast<unsigned>(n)));
     };

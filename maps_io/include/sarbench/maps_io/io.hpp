@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sarbench/maps/collision_map.hpp"
+#include "sarbench/maps/generators.hpp"
 #include "sarbench/maps/voxel_grid.hpp"
 
 namespace sarbench::maps {
@@ -80,5 +81,10 @@ void check_geometry(const std::string& where, const GridGeometry& g);
 /// suggesting a coarser resolution.
 void check_memory_budget(const std::string& where, const GridGeometry& g, std::size_t budget_bytes,
                          int planes);
+
+/// check_memory_budget for generating `name` with `kv` (generator_footprint), with `extra_planes` held
+/// beside the grid afterwards.
+void check_generator_budget(const std::string& where, const std::string& name, const ParamList& kv,
+                            std::size_t budget_bytes, int extra_planes = 0);
 
 }  // namespace sarbench::maps
