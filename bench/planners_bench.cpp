@@ -14,11 +14,11 @@
 #include <map>
 #include <queue>
 
-#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/generators.hpp"
 #include "sarbench/maps_io/io.hpp"
 #include "sarbench/planners/registry.hpp"
+#include "sarbench/sim/mission.hpp"
 
 namespace {
 
@@ -222,15 +222,15 @@ void bm_ego(benchmark::State& state, int pillars, const std::string& search) {
 // the D435i model, 10 x faster than real time). Counter: simulated seconds per wall second.
 void bm_mission(benchmark::State& state, const std::string& sensor, double ray_step_deg) {
   const maps::LoadedWorld w = maps::load_world("forest:seed=1");
-  eval::MissionOptions o;
-  o.sensor = eval::sensor_preset(sensor);
+  sim::MissionOptions o;
+  o.sensor = sim::sensor_preset(sensor);
   o.sensor.ray_step_deg = ray_step_deg;
   double simulated = 0;
   for (auto _ : state) {
     auto front = planners::default_registry().create("bidir_astar");
     planners::trajopt::EgoOptimizer ego;
-    const eval::MissionResult r =
-        eval::run_mission(w.grid, maps::Vec3(-18, 0, 1), maps::Vec3(18, 0, 1), front.get(), ego, o);
+    const sim::MissionResult r =
+        sim::run_mission(w.grid, maps::Vec3(-18, 0, 1), maps::Vec3(18, 0, 1), front.get(), ego, o);
     if (r.status != "reached") state.SkipWithError(("mission " + r.status).c_str());
     simulated += r.metrics["mission_duration_s"].get<double>();
   }

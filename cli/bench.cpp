@@ -260,7 +260,7 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   if (one_off) {
     // Missions fly a vehicle of known radius: without --inflate its map is inflated by that radius (as
     // sarbench mission does), not by 0.
-    if (a.mission && cmd.count("--inflate") == 0) a.world.inflate_m = eval::MissionOptions{}.radius_m;
+    if (a.mission && cmd.count("--inflate") == 0) a.world.inflate_m = sim::MissionOptions{}.radius_m;
     suite = suite_from_flags(a);
   } else if (a.suite.empty() || a.suite.rfind("builtin:", 0) == 0) {
     const std::string name = a.suite.empty() ? "table2" : a.suite.substr(8);

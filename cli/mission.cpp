@@ -7,11 +7,11 @@
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/benchmark.hpp"
-#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/provenance.hpp"
 #include "sarbench/eval/report.hpp"
 #include "sarbench/planners/registry.hpp"
+#include "sarbench/sim/mission.hpp"
 
 namespace sarbench::cli {
 namespace {
@@ -20,13 +20,13 @@ struct MissionArgs {
   WorldOptions world;
   std::string start, goal, planner = "bidir_astar", init = "frontend", sensor = "d435i", profile, output;
   std::vector<std::string> params;
-  eval::MissionOptions o;
+  sim::MissionOptions o;
   double ray_step_deg = -1;
   std::string optimizer = "ego";
   bool inflate_given = false;  ///< --inflate on the command line; otherwise the vehicle's radius
 };
 
-nlohmann::json options_json(const eval::MissionOptions& o) {
+nlohmann::json options_json(const sim::MissionOptions& o) {
   const auto& s = o.sensor;
   return {{"step_us", o.step_us},
           {"sense_rate_hz", o.sense_rate_hz},
@@ -48,7 +48,7 @@ nlohmann::json options_json(const eval::MissionOptions& o) {
            {{"mode", o.latency.mode},
             {"wall_factor", o.latency.wall_factor},
             {"budget_s", o.latency.budget_s},
-            {"profile", o.latency.profile.is_null() ? eval::default_work_profile() : o.latency.profile}}},
+            {"profile", o.latency.profile.is_null() ? sim::default_work_profile() : o.latency.profile}}},
           {"guide", o.guide},
           {"replan_distance_m", o.replan_distance_m},
           {"no_replan_goal_m", o.no_replan_goal_m},
@@ -87,13 +87,13 @@ void run_mission_command(MissionArgs& a) {
   const auto ego_ptr = eval::make_ego(c);
   planners::trajopt::EgoOptimizer& ego = *ego_ptr;
   try {
-    eval::validate_mission_options(a.o);
+    sim::validate_mission_options(a.o);
   } catch (const UsageError& e) {  // the option's name on the command line
     std::string flag = "--" + e.where();
     std::replace(flag.begin(), flag.end(), '_', '-');
     throw UsageError(flag, e.what());
   }
-  a.o.sensor = eval::sensor_preset(a.sensor);
+  a.o.sensor = sim::sensor_preset(a.sensor);
   if (a.ray_step_deg > 0) a.o.sensor.ray_step_deg = a.ray_step_deg;
   // A vehicle of known radius is not flown into obstacles by default: without --inflate the vehicle's map
   // is inflated by its radius (0.15 m rounds up to 0.2 m at 0.1 m voxels, clear of the collision check).
@@ -101,14 +101,14 @@ void run_mission_command(MissionArgs& a) {
   a.o.inflate_m = a.world.inflate_m;
   if (!a.profile.empty()) {
     a.o.latency.profile = eval::read_json_file(a.profile);
-    eval::check_work_profile(a.o.latency.profile, a.profile);
+    sim::check_work_profile(a.o.latency.profile, a.profile);
   }
   const maps::LoadedWorld w = maps::load_world(a.world.world, a.world.load_options());
   log_warnings(w, maps::UnknownPolicy::kFree);  // the true world: its unknown voxels are free
   maps::VoxelGrid truth = w.grid;
   if (!truth.all_known()) truth.mark_all_known();  // the true world: unknown voxels of a file are free
-  const eval::MissionResult r =
-      eval::run_mission(truth, start, goal, a.init == "polynomial" ? nullptr : front.get(), ego, a.o);
+  const sim::MissionResult r =
+      sim::run_mission(truth, start, goal, a.init == "polynomial" ? nullptr : front.get(), ego, a.o);
   nlohmann::json planner_json = eval::config_json(c);
   const nlohmann::json optimizer_json = planner_json["optimizer"];
   nlohmann::json report = {
@@ -221,7 +221,7 @@ void register_calibrate_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "Write the profile here (atomically) instead of stdout");
   cmd->callback([a] {
     const nlohmann::json r = eval::read_report(a->report, nlohmann::json::object());
-    write_json(a->output, eval::calibrate_work_profile(r, a->report));
+    write_json(a->output, sim::calibrate_work_profile(r, a->report));
   });
 }
 

@@ -11,11 +11,10 @@ sarbench_library(eval
     src/export.cpp
     src/gate.cpp
     src/figures.cpp
-    src/mission.cpp
     src/replay.cpp
     src/verify.cpp
     ${PROJECT_BINARY_DIR}/generated/version_info.cpp
-  PUBLIC_DEPS sarbench::core sarbench::maps sarbench::maps_io sarbench::planners nlohmann_json::nlohmann_json
+  PUBLIC_DEPS sarbench::core sarbench::maps sarbench::maps_io sarbench::planners sarbench::sim nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb SQLite::SQLite3)
 add_dependencies(sarbench_eval sarbench_version_info)
 set_source_files_properties(${PROJECT_BINARY_DIR}/generated/version_info.cpp PROPERTIES GENERATED TRUE)

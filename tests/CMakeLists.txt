@@ -57,7 +57,6 @@ sarbench_test(eval_tests
     eval/suite_test.cpp
     eval/sweep_test.cpp
     eval/report_test.cpp
-    eval/mission_test.cpp
     eval/replay_test.cpp
     eval/verify_test.cpp
     eval/figures_test.cpp
@@ -65,6 +64,11 @@ sarbench_test(eval_tests
 # The sweep tests interrupt and resume the real binary.
 target_compile_definitions(eval_tests PRIVATE SARBENCH_BIN="$<TARGET_FILE:sarbench>")
 add_dependencies(eval_tests sarbench)
+
+sarbench_test(sim_tests
+  SOURCES sim/vehicle_map_test.cpp sim/sensor_test.cpp sim/latency_test.cpp sim/tracking_test.cpp
+          sim/mission_test.cpp
+  LIBS sarbench::sim TBB::tbb)
 
 sarbench_test(datasets_tests
   SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp datasets/labels_test.cpp

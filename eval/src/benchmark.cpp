@@ -184,11 +184,11 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
   PlanResult front;
   bool have_front = true;
   if (cfg.mission()) {
-    MissionOptions mo = *w.mission;
+    sim::MissionOptions mo = *w.mission;
     mo.seed = seed;
     mo.inflate_m = w.inflate_m;
-    const MissionResult mr =
-        run_mission(*w.truth, q.start, q.goal, cfg.init == "polynomial" ? nullptr : &planner, *ego, mo);
+    const sim::MissionResult mr =
+        sim::run_mission(*w.truth, q.start, q.goal, cfg.init == "polynomial" ? nullptr : &planner, *ego, mo);
     rec["status"] = mr.status;
     rec["success"] = mr.status == "reached";
     rec["message"] = mr.message;

@@ -406,9 +406,9 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
                          "names no planner label: '" + l + "'");
   if (f.has("mission")) {
     Fields mf(f.raw("mission"), f.path("mission"));
-    MissionOptions& m = s.mission;
+    sim::MissionOptions& m = s.mission;
     try {
-      m.sensor = sensor_preset(mf.str("sensor", "d435i"));
+      m.sensor = sim::sensor_preset(mf.str("sensor", "d435i"));
     } catch (const UsageError& e) {
       throw InputError(mf.path("sensor"), e.what());
     }
@@ -429,7 +429,7 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     m.tracking = mf.str("tracking", "ideal");
     m.emergency = mf.str("emergency", "instant");
     try {
-      validate_mission_options(m);
+      sim::validate_mission_options(m);
     } catch (const UsageError& e) {
       throw InputError(mf.path(e.where()), e.what());
     }
@@ -439,10 +439,10 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
         const std::string file =
             resolve_path(expand_env(pr.get<std::string>(), mf.path("profile")), base_dir);
         m.latency.profile = read_json_file(file);
-        check_work_profile(m.latency.profile, file);
+        sim::check_work_profile(m.latency.profile, file);
       } else if (pr.is_object()) {
         m.latency.profile = pr;
-        check_work_profile(m.latency.profile, mf.path("profile"));
+        sim::check_work_profile(m.latency.profile, mf.path("profile"));
       } else {
         throw InputError(mf.path("profile"), "expected a profile file or object (sarbench calibrate)");
       }
@@ -533,7 +533,7 @@ Suite select_configs(Suite s, const std::vector<std::string>& labels, const std:
 namespace {
 
 // The blocks suite_json and suite_input_json share (the same keys in both).
-nlohmann::json mission_json(const MissionOptions& m) {
+nlohmann::json mission_json(const sim::MissionOptions& m) {
   return {{"sensor", m.sensor.preset},
           {"ray_step_deg", m.sensor.ray_step_deg},
           {"range_noise_m", m.sensor.range_noise_m},
@@ -541,7 +541,7 @@ nlohmann::json mission_json(const MissionOptions& m) {
           {"latency", m.latency.mode},
           {"wall_factor", m.latency.wall_factor},
           {"budget_s", m.latency.budget_s},
-          {"profile", m.latency.profile.is_null() ? default_work_profile() : m.latency.profile},
+          {"profile", m.latency.profile.is_null() ? sim::default_work_profile() : m.latency.profile},
           {"guide", m.guide},
           {"horizon_m", m.horizon_m},
           {"replan_distance_m", m.replan_distance_m},

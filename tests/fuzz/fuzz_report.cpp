@@ -2,9 +2,9 @@
 #include "fuzz_support.hpp"
 #include "sarbench/eval/export.hpp"
 #include "sarbench/eval/gate.hpp"
-#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/report.hpp"
 #include "sarbench/eval/sweep.hpp"
+#include "sarbench/sim/mission.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string what = FUZZ_WHAT;
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else if (what == "gate_rules") {
       (void)eval::parse_gate_rules(eval::read_json_file(path), path);
     } else {
-      eval::check_work_profile(eval::read_json_file(path), path);
+      sim::check_work_profile(eval::read_json_file(path), path);
     }
   });
 }

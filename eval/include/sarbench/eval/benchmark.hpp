@@ -14,10 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/planners/planner.hpp"
+#include "sarbench/sim/mission.hpp"
 
 namespace sarbench::eval {
 
@@ -97,9 +97,9 @@ struct WorldRuns {
   const maps::BitGrid* raw_occupied = nullptr;  ///< uninflated occupancy (clearance, with the optimizer)
   const std::vector<Query>* queries = nullptr;
   const std::vector<PlannerConfig>* configs = nullptr;
-  const maps::VoxelGrid* truth = nullptr;   ///< the world, every voxel known (missions)
-  const MissionOptions* mission = nullptr;  ///< (missions)
-  double inflate_m = 0.0;                   ///< the world's inflation (missions inflate the vehicle's map so)
+  const maps::VoxelGrid* truth = nullptr;        ///< the world, every voxel known (missions)
+  const sim::MissionOptions* mission = nullptr;  ///< (missions)
+  double inflate_m = 0.0;  ///< the world's inflation (missions inflate the vehicle's map so)
   RunOptions options;
   std::uint64_t suite_seed = 1;
 };

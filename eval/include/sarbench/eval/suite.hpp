@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "sarbench/eval/benchmark.hpp"
-#include "sarbench/eval/mission.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps_io/io.hpp"
+#include "sarbench/sim/mission.hpp"
 
 namespace sarbench::eval {
 
@@ -66,8 +66,8 @@ struct Suite {
   std::vector<WorldSpec> worlds;
   std::vector<PlannerConfig> configs;
   std::vector<RatioSpec>
-      ratios;              ///< always also: every configuration against the first, in time_s and expansions
-  MissionOptions mission;  ///< for configurations with mode "mission"
+      ratios;  ///< always also: every configuration against the first, in time_s and expansions
+  sim::MissionOptions mission;  ///< for configurations with mode "mission"
 
   /// Indices of the configurations run on world w, in suite order.
   std::vector<int> configs_of(std::size_t w) const;

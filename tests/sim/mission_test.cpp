@@ -1,5 +1,5 @@
 // The closed-loop mission simulator: determinism, sensing, map building, replanning, termination, latency.
-#include "sarbench/eval/mission.hpp"
+#include "sarbench/sim/mission.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,25 +10,15 @@
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/planners/registry.hpp"
+#include "tests/sim/test_world.hpp"
 
-namespace sarbench::eval {
+namespace sarbench::sim {
 namespace {
 
 using maps::Index3;
 using maps::Vec3;
 using maps::VoxelState;
-
-// A 20 x 10 x 3 m box at 0.1 m, free; optionally a wall across x = 10 m from y = 0 up to wall_to_y.
-maps::VoxelGrid world(double wall_to_y = 0.0) {
-  maps::GridGeometry g;
-  g.resolution = 0.1;
-  g.size = Index3(200, 100, 30);
-  maps::VoxelGrid w(g, VoxelState::kFree);
-  for (int x = 100; x < 103; ++x)
-    for (int y = 0; y < static_cast<int>(wall_to_y / 0.1); ++y)
-      for (int z = 0; z < 30; ++z) w.set_state(Index3(x, y, z), VoxelState::kOccupied);
-  return w;
-}
+using test::world;
 
 MissionResult fly(const maps::VoxelGrid& w, const std::string& planner, MissionOptions o,
                   Vec3 start = Vec3(1, 2, 1), Vec3 goal = Vec3(19, 2, 1)) {
@@ -101,23 +91,6 @@ TEST(Mission, TheDepthImageDoesNotDependOnTheThreadCount) {
   }
   EXPECT_EQ(many.trace.dump(), one.trace.dump());
   EXPECT_EQ(many.metrics["distance_m"], one.metrics["distance_m"]);
-}
-
-TEST(Mission, AWallHidesWhatIsBehindIt) {
-  maps::VoxelGrid w = world(10.0);  // a full wall at x = 10..10.3 m
-  for (int y = 40; y < 60; ++y)     // and a pillar behind it
-    for (int z = 0; z < 30; ++z) w.set_state(Index3(125, y, z), VoxelState::kOccupied);
-  const Vec3 p(8.0, 5.0, 1.0);
-  const maps::VoxelGrid seen = sense_frame(w, p, 0.0, sensor_preset("d435i"));
-  EXPECT_EQ(seen.state(Index3(100, 50, 10)), VoxelState::kOccupied);  // the wall's face
-  EXPECT_EQ(seen.state(Index3(95, 50, 10)), VoxelState::kFree);       // in front of it
-  EXPECT_EQ(seen.state(Index3(125, 50, 10)), VoxelState::kUnknown);   // the pillar behind it
-  EXPECT_EQ(seen.state(Index3(115, 50, 10)), VoxelState::kUnknown);
-  EXPECT_EQ(seen.state(Index3(70, 50, 10)), VoxelState::kUnknown);  // behind the camera
-  // EGO's simulator sees through walls.
-  const maps::VoxelGrid cone = sense_frame(w, p, 0.0, sensor_preset("ego"));
-  EXPECT_EQ(cone.state(Index3(115, 50, 10)), VoxelState::kFree);
-  EXPECT_EQ(cone.state(Index3(125, 50, 10)), VoxelState::kOccupied);
 }
 
 TEST(Mission, EmptyWorldIsCrossedNearMaxSpeed) {
@@ -198,53 +171,6 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
   EXPECT_GE(b.metrics["hover_before_motion_s"].get<double>(), 0.5);
 }
 
-}  // namespace
-}  // namespace sarbench::eval
-
-namespace sarbench::eval {
-namespace {
-
-TEST(Mission, WorkProfilesAreCheckedFieldByField) {
-  EXPECT_NO_THROW(check_work_profile(default_work_profile(), "p.json"));
-  const auto error_of = [](const nlohmann::json& p) -> std::string {
-    try {
-      check_work_profile(p, "p.json");
-    } catch (const InputError& e) {
-      return e.where();
-    }
-    return "no error";
-  };
-  // `{}` once ended in nlohmann's type_error ("internal") when the first plan was costed.
-  EXPECT_EQ(error_of(nlohmann::json::object()), "p.json: front_end");
-  EXPECT_EQ(error_of(nlohmann::json::array()), "p.json: (root)");
-  nlohmann::json p = default_work_profile();
-  p["front_end"].erase("default");
-  EXPECT_EQ(error_of(p), "p.json: front_end.default");
-  p = default_work_profile();
-  p["front_end"]["astar"]["per_expansion_s"] = "fast";
-  EXPECT_EQ(error_of(p), "p.json: front_end.astar.per_expansion_s");
-  p = default_work_profile();
-  p["optimizer"]["fixed_s"] = -1;
-  EXPECT_EQ(error_of(p), "p.json: optimizer.fixed_s");
-  p = default_work_profile();
-  p["optimizer"].erase("per_evaluation_s");
-  EXPECT_EQ(error_of(p), "p.json: optimizer.per_evaluation_s");
-}
-
-TEST(Mission, LogOddsNeedsRepeatedHits) {
-  maps::VoxelGrid w = world(10.0);
-  const Vec3 p(8.0, 5.0, 1.0);
-  const Index3 face(100, 50, 10), before(95, 50, 10);
-  const SensorModel s = sensor_preset("d435i");
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "first_hit", 1).state(face), VoxelState::kOccupied);
-  // EGO's log-odds: one hit (0.62) stays under the occupancy threshold (1.39); three hits pass it.
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 1).state(face), VoxelState::kFree);
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(face), VoxelState::kOccupied);
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(before), VoxelState::kFree);
-  // OctoMap's: one hit (0.85) is over its threshold (0).
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "octomap", 1).state(face), VoxelState::kOccupied);
-}
-
 TEST(Mission, PdTrackingFollowsTheTrajectoryClosely) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
@@ -257,23 +183,7 @@ TEST(Mission, PdTrackingFollowsTheTrajectoryClosely) {
   EXPECT_THROW(fly(world(), "astar", o), UsageError);
 }
 
-}  // namespace
-}  // namespace sarbench::eval
-
-namespace sarbench::eval {
-namespace {
-
-TEST(Mission, RangeNoiseAndDroppedFramesAreSeeded) {
-  const maps::VoxelGrid w = world(10.0);
-  SensorModel s = sensor_preset("d435i");
-  s.ray_step_deg = 1.0;
-  s.range_noise_m = 0.2;
-  const Vec3 p(8.0, 5.0, 1.0);
-  EXPECT_TRUE(sense_frame(w, p, 0.0, s, 3) == sense_frame(w, p, 0.0, s, 3));
-  EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) == sense_frame(w, p, 0.0, s, 4));
-  s.range_noise_m = 0.0;
-  EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) ==
-               sense_frame(w, p, 0.0, sensor_preset("d435i"), 3));  // ray spacing
+TEST(Mission, DroppedFramesAreSeeded) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
   o.sensor.drop_probability = 0.5;
@@ -286,4 +196,4 @@ TEST(Mission, RangeNoiseAndDroppedFramesAreSeeded) {
 }
 
 }  // namespace
-}  // namespace sarbench::eval
+}  // namespace sarbench::sim

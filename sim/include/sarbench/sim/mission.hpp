@@ -1,9 +1,10 @@
 #pragma once
 // Closed-loop missions in unknown worlds: a deterministic, headless simulator of EGO-Planner's loop
 // (docs/missions.md; ../shared/docs/mission-reference.md). The vehicle starts knowing nothing, senses
-// the TRUE world with a depth-camera model, builds its own map, and replans with a front end into the EGO
-// optimizer; compute latency is modelled (by counted work by default), so a slow planner makes the
-// vehicle wait. Same inputs and seed give the same trace, byte for byte.
+// the TRUE world with a depth-camera model (sensor.hpp), builds its own map (vehicle_map.hpp), and replans
+// with a front end into the EGO optimizer; compute latency is modelled (latency.hpp, by counted work by
+// default), so a slow planner makes the vehicle wait; the vehicle follows its trajectory ideally or under a
+// PD law (tracking.hpp). Same inputs and seed give the same trace, byte for byte.
 
 #include <cstdint>
 #include <string>
@@ -14,55 +15,10 @@
 #include "sarbench/maps/voxel_grid.hpp"
 #include "sarbench/planners/planner.hpp"
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
+#include "sarbench/sim/latency.hpp"
+#include "sarbench/sim/sensor.hpp"
 
-namespace sarbench::eval {
-
-/// What the vehicle sees each frame.
-struct SensorModel {
-  std::string preset = "d435i";
-  double hfov_deg = 87.0, vfov_deg = 58.0;  ///< a frustum (d435i) or a cone (ego: hfov = full cone angle)
-  double min_range_m = 0.2, max_range_m = 5.0;
-  double ray_step_deg = 0.5;   ///< angular spacing of the rays (occluding presets)
-  bool occlusion = true;       ///< rays stop at the first occupied voxel of the TRUE world (3-D DDA)
-  bool cone = false;           ///< round field of view of angle hfov (EGO's simulator) instead of a frustum
-  bool half_space = false;     ///< everything in front of the vehicle (Fast-Planner's simulator)
-  double max_dz_m = 1e9;       ///< only voxels within this height difference
-  double range_noise_m = 0.0;  ///< seeded Gaussian noise on each ray's hit distance
-  double drop_probability = 0.0;  ///< seeded dropped frames
-};
-/// d435i (default), ego (a 120-degree cone, 5 m, |dz| <= 2.89 m, no occlusion), fastplanner (the half
-/// space in front, 5 m, |dz| <= 1.34 m, no occlusion). Throws UsageError for other names.
-SensorModel sensor_preset(const std::string& name);
-
-/// One sensor frame from p looking along yaw (radians): what the sensor sees of `truth`, as a grid of the
-/// same geometry (unknown where unseen).
-maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const maps::Vec3& p, double yaw,
-                            const SensorModel& s, std::uint64_t seed = 1,
-                            const std::string& map_update = "first_hit", int frames = 1);
-
-/// Compute latency: time = counted work x per-unit costs (`work`), measured wall time x factor (`wall`),
-/// zero, or a fixed budget.
-struct LatencyModel {
-  std::string mode = "work";  ///< work, wall, zero, budget
-  double wall_factor = 1.0;
-  double budget_s = 0.1;
-  /// Per-unit costs (seconds): per front end, a fixed cost and a cost per expansion; the optimizer's
-  /// fixed cost, per cost evaluation and per segment-search expansion.
-  nlohmann::json
-      profile;  ///< {"name", "front_end": {planner: {fixed_s, per_expansion_s}}, "optimizer": {...}}
-};
-/// The profile shipped with sarbench: fitted by `sarbench calibrate results/table2.json` on the machine
-/// in README "Missions" (2-core AMD EPYC VM).
-nlohmann::json default_work_profile();
-
-/// Throws InputError at `where` (the profile's file or suite field) unless `profile` is a complete work
-/// profile: front_end with a default entry and optimizer, every coefficient a non-negative number.
-void check_work_profile(const nlohmann::json& profile, const std::string& where);
-
-/// A work profile fitted to a benchmark report's successful runs (least squares, coefficients clamped at
-/// zero): each front end's search time on its expansions, the optimizer's time on its evaluations and
-/// segment-search expansions. Throws InputError when the report has too few runs to fit.
-nlohmann::json calibrate_work_profile(const nlohmann::json& report, const std::string& where);
+namespace sarbench::sim {
 
 struct MissionOptions {
   std::int64_t step_us = 10000;  ///< simulation step
@@ -118,4 +74,4 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const maps::Vec3& start,
                           planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
                           const MissionOptions& o);
 
-}  // namespace sarbench::eval
+}  // namespace sarbench::sim

@@ -1,0 +1,46 @@
+#pragma once
+// What the vehicle sees each frame: a depth camera (rays through the TRUE world, occlusion) or the
+// reference simulators' sensed regions (everything within range, seen through walls), fused into the
+// vehicle's map.
+
+#include <cstdint>
+#include <string>
+
+#include "sarbench/core/rng.hpp"
+#include "sarbench/maps/voxel_grid.hpp"
+#include "sarbench/sim/clearance.hpp"
+#include "sarbench/sim/vehicle_map.hpp"
+
+namespace sarbench::sim {
+
+struct SensorModel {
+  std::string preset = "d435i";
+  double hfov_deg = 87.0, vfov_deg = 58.0;  ///< a frustum (d435i) or a cone (ego: hfov = full cone angle)
+  double min_range_m = 0.2, max_range_m = 5.0;
+  double ray_step_deg = 0.5;   ///< angular spacing of the rays (occluding presets)
+  bool occlusion = true;       ///< rays stop at the first occupied voxel of the TRUE world (3-D DDA)
+  bool cone = false;           ///< round field of view of angle hfov (EGO's simulator) instead of a frustum
+  bool half_space = false;     ///< everything in front of the vehicle (Fast-Planner's simulator)
+  double max_dz_m = 1e9;       ///< only voxels within this height difference
+  double range_noise_m = 0.0;  ///< seeded Gaussian noise on each ray's hit distance
+  double drop_probability = 0.0;  ///< seeded dropped frames
+};
+/// d435i (default), ego (a 120-degree cone, 5 m, |dz| <= 2.89 m, no occlusion), fastplanner (the half
+/// space in front, 5 m, |dz| <= 1.34 m, no occlusion). Throws UsageError for other names.
+SensorModel sensor_preset(const std::string& name);
+
+/// One sensor frame from p looking along yaw (radians), fused into `map`. Occluding sensors: a depth image
+/// (one ray per pixel, traced on `truth`'s clearance field), then every voxel of the frustum whose centre
+/// lies in front of its pixel's depth (by half a voxel) is marked free, and each ray's hit voxel occupied;
+/// free marking never clears an occupied voxel of the true world (the camera would have seen its surface).
+/// Range noise is drawn from `rng` in pixel order; the result does not depend on the thread count.
+void sense(const maps::VoxelGrid& truth, const Clearance& truth_clearance, VehicleMap& map,
+           const maps::Vec3& p, double yaw, const SensorModel& s, Rng& rng);
+
+/// `frames` sensor frames from p looking along yaw into an empty map: what the sensor sees of `truth`, as a
+/// grid of the same geometry (unknown where unseen).
+maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const maps::Vec3& p, double yaw,
+                            const SensorModel& s, std::uint64_t seed = 1,
+                            const std::string& map_update = "first_hit", int frames = 1);
+
+}  // namespace sarbench::sim
