@@ -220,7 +220,7 @@ void bm_ego(benchmark::State& state, int pillars, const std::string& search) {
 
 // A 36 m crossing of the seeded forest as a closed-loop mission (issue target: at most 2 s of wall time with
 // the D435i model, 10 x faster than real time). Counter: simulated seconds per wall second.
-void bm_mission(benchmark::State& state, const std::string& sensor, double ray_step_deg) {
+void bm_mission(benchmark::State& state, sim::SensorPreset sensor, double ray_step_deg) {
   const maps::LoadedWorld w = maps::load_world("forest:seed=1");
   sim::MissionOptions o;
   o.sensor = sim::sensor_preset(sensor);
@@ -231,7 +231,8 @@ void bm_mission(benchmark::State& state, const std::string& sensor, double ray_s
     planners::trajopt::EgoOptimizer ego;
     const sim::MissionResult r =
         sim::run_mission(w.grid, maps::Vec3(-18, 0, 1), maps::Vec3(18, 0, 1), front.get(), ego, o);
-    if (r.status != "reached") state.SkipWithError(("mission " + r.status).c_str());
+    if (r.status != sim::MissionStatus::kReached)
+      state.SkipWithError((std::string("mission ") + to_string(r.status)).c_str());
     simulated += r.metrics["mission_duration_s"].get<double>();
   }
   state.counters["simulated_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
@@ -247,13 +248,15 @@ int main(int argc, char** argv) {
                                    pillars, search)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(5);
-  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_0.5deg", bm_mission, std::string("d435i"), 0.5)
+  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_0.5deg", bm_mission, sim::SensorPreset::kD435i,
+                               0.5)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
-  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_1deg", bm_mission, std::string("d435i"), 1.0)
+  benchmark::RegisterBenchmark("mission/forest_crossing/d435i_1deg", bm_mission, sim::SensorPreset::kD435i,
+                               1.0)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
-  benchmark::RegisterBenchmark("mission/forest_crossing/ego_cone", bm_mission, std::string("ego"), 0.5)
+  benchmark::RegisterBenchmark("mission/forest_crossing/ego_cone", bm_mission, sim::SensorPreset::kEgo, 0.5)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
   benchmark::Initialize(&argc, argv);

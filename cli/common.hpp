@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/eval/suite.hpp"
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/maps_io/io.hpp"
@@ -54,6 +55,20 @@ struct WorldOptions {
   maps::InflationOptions inflation() const;
   maps::UnknownPolicy unknown_policy() const;
 };
+
+/// An option naming one of `choices` (checked and listed by CLI11), stored into `target` as its enum value;
+/// the help shows the current value of `target` as the default.
+template <class E, std::size_t N>
+CLI::Option* add_choice(CLI::App& cmd, const std::string& name, E& target, const Choices<E, N>& choices,
+                        const std::string& description) {
+  std::vector<std::string> names;
+  for (const auto& e : choices.entries) names.emplace_back(e.name);
+  return cmd
+      .add_option_function<std::string>(
+          name, [&target, &choices](const std::string& s) { target = choices.parse(s, ""); }, description)
+      ->check(CLI::IsMember(names))
+      ->default_str(choices.name(target));
+}
 
 /// Adds --resolution, --margin, --memory-budget (and, with `planning`, --inflate, --kernel, --unknown).
 void add_world_options(CLI::App& cmd, WorldOptions& o, bool planning);

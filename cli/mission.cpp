@@ -18,7 +18,8 @@ namespace {
 
 struct MissionArgs {
   WorldOptions world;
-  std::string start, goal, planner = "bidir_astar", init = "frontend", sensor = "d435i", profile, output;
+  std::string start, goal, planner = "bidir_astar", init = "frontend", profile, output;
+  sim::SensorPreset sensor = sim::SensorPreset::kD435i;
   std::vector<std::string> params;
   sim::MissionOptions o;
   double ray_step_deg = -1;
@@ -32,7 +33,7 @@ nlohmann::json options_json(const sim::MissionOptions& o) {
           {"sense_rate_hz", o.sense_rate_hz},
           {"check_rate_hz", o.check_rate_hz},
           {"sensor",
-           {{"preset", s.preset},
+           {{"preset", to_string(s.preset)},
             {"hfov_deg", s.hfov_deg},
             {"vfov_deg", s.vfov_deg},
             {"min_range_m", s.min_range_m},
@@ -45,11 +46,11 @@ nlohmann::json options_json(const sim::MissionOptions& o) {
             {"range_noise_m", s.range_noise_m},
             {"drop_probability", s.drop_probability}}},
           {"latency",
-           {{"mode", o.latency.mode},
+           {{"mode", to_string(o.latency.mode)},
             {"wall_factor", o.latency.wall_factor},
             {"budget_s", o.latency.budget_s},
             {"profile", o.latency.profile.is_null() ? sim::default_work_profile() : o.latency.profile}}},
-          {"guide", o.guide},
+          {"guide", to_string(o.guide)},
           {"replan_distance_m", o.replan_distance_m},
           {"no_replan_goal_m", o.no_replan_goal_m},
           {"horizon_m", o.horizon_m},
@@ -65,10 +66,10 @@ nlohmann::json options_json(const sim::MissionOptions& o) {
           {"stuck_progress_m", o.stuck_progress_m},
           {"max_failed_plans", o.max_failed_plans},
           {"max_emergency_stops", o.max_emergency_stops},
-          {"map_update", o.map_update},
-          {"tracking", o.tracking},
+          {"map_update", to_string(o.map_update)},
+          {"tracking", to_string(o.tracking)},
           {"pd", {{"kp", o.pd_kp}, {"kv", o.pd_kv}, {"lag_s", o.pd_lag_s}}},
-          {"emergency", o.emergency},
+          {"emergency", to_string(o.emergency)},
           {"seed", o.seed}};
 }
 
@@ -121,16 +122,16 @@ void run_mission_command(MissionArgs& a) {
       {"options", options_json(a.o)},
       {"inflation_source", a.inflate_given ? "--inflate" : "radius_m (default)"},
       {"optimizer", optimizer_json},
-      {"result", {{"status", r.status}, {"message", r.message}, {"metrics", r.metrics}}}};
+      {"result", {{"status", to_string(r.status)}, {"message", r.message}, {"metrics", r.metrics}}}};
   if (a.o.trace) report["trace"] = r.trace;
   write_json(a.output, report);
   spdlog::info(
       "{}: {} after {:.2f} s simulated ({:.2f} m, {:.2f} m/s, {} replans, {:.3f} s modelled planning)",
-      a.planner, r.status, r.metrics["mission_duration_s"].get<double>(),
+      a.planner, to_string(r.status), r.metrics["mission_duration_s"].get<double>(),
       r.metrics["distance_m"].get<double>(), r.metrics["average_speed_mps"].get<double>(),
       r.metrics["replans"].get<int>(), r.metrics["modelled_planning_s"].get<double>());
-  if (r.status != "reached")
-    throw Failure{kExitFailed, "mission", r.status + (r.message.empty() ? "" : ": " + r.message)};
+  if (r.status != sim::MissionStatus::kReached)
+    throw Failure{kExitFailed, "mission", to_string(r.status) + (r.message.empty() ? "" : ": " + r.message)};
 }
 
 }  // namespace
@@ -152,24 +153,21 @@ void register_mission_command(CLI::App& app) {
       ->check(CLI::IsMember({"frontend", "polynomial"}));
   cmd->add_option("--param", a->params,
                   "Planner parameter planner.name=value or ego.name=value (repeatable)");
-  cmd->add_option("--sensor", a->sensor,
-                  "d435i (87x58 deg, 0.2-5 m, occlusion), ego (120-deg cone, 5 m, no occlusion), fastplanner "
-                  "(half space, no occlusion)")
-      ->capture_default_str();
+  add_choice(*cmd, "--sensor", a->sensor, sim::kSensorPresets,
+             "d435i (87x58 deg, 0.2-5 m, occlusion), ego (120-deg cone, 5 m, no occlusion), fastplanner "
+             "(half space, no occlusion)");
   cmd->add_option("--ray-step", a->ray_step_deg, "Angle between depth rays, degrees (d435i default 0.5)");
-  cmd->add_option("--latency", a->o.latency.mode,
-                  "Compute latency: work (counted work x profile; reproducible), wall (measured x "
-                  "--wall-factor), zero, budget")
-      ->capture_default_str();
+  add_choice(*cmd, "--latency", a->o.latency.mode, sim::kLatencyModes,
+             "Compute latency: work (counted work x profile; reproducible), wall (measured x "
+             "--wall-factor), zero, budget");
   cmd->add_option("--wall-factor", a->o.latency.wall_factor, "With --latency wall")->capture_default_str();
   cmd->add_option("--budget-s", a->o.latency.budget_s, "With --latency budget: seconds per plan")
       ->capture_default_str();
   cmd->add_option("--profile", a->profile,
                   "Work profile JSON (from sarbench calibrate); default: the shipped one");
-  cmd->add_option("--guide", a->o.guide,
-                  "line (EGO: straight to the goal, local target 7.5 m ahead) or frontend (the front end's "
-                  "path to the goal)")
-      ->capture_default_str();
+  add_choice(*cmd, "--guide", a->o.guide, sim::kGuides,
+             "line (EGO: straight to the goal, local target 7.5 m ahead) or frontend (the front end's "
+             "path to the goal)");
   cmd->add_option("--horizon", a->o.horizon_m, "Local target distance, metres")->capture_default_str();
   cmd->add_option("--replan-distance", a->o.replan_distance_m,
                   "Replan after this far along the current trajectory, metres")
@@ -178,16 +176,12 @@ void register_mission_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--radius", a->o.radius_m, "Vehicle radius for collisions with the true world, metres")
       ->capture_default_str();
-  cmd->add_option("--map-update", a->o.map_update,
-                  "Vehicle map update: first_hit, ego (EGO's log-odds) or octomap")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"first_hit", "ego", "octomap"}));
-  cmd->add_option("--tracking", a->o.tracking, "ideal, or pd (point mass, gains 5.8 / 3.5, 1/30 s lag)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"ideal", "pd"}));
-  cmd->add_option("--emergency", a->o.emergency, "Emergency stop: instant (EGO) or brake (at a_max)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"instant", "brake"}));
+  add_choice(*cmd, "--map-update", a->o.map_update, sim::kMapUpdates,
+             "Vehicle map update: first_hit, ego (EGO's log-odds) or octomap");
+  add_choice(*cmd, "--tracking", a->o.tracking, sim::kTrackings,
+             "ideal, or pd (point mass, gains 5.8 / 3.5, 1/30 s lag)");
+  add_choice(*cmd, "--emergency", a->o.emergency, sim::kEmergencyStops,
+             "Emergency stop: instant (EGO) or brake (at a_max)");
   cmd->add_option("--seed", a->o.seed,
                   "Seed of everything random (noise, dropped frames, randomised planners)")
       ->capture_default_str();

@@ -189,8 +189,8 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
     mo.inflate_m = w.inflate_m;
     const sim::MissionResult mr =
         sim::run_mission(*w.truth, q.start, q.goal, cfg.init == "polynomial" ? nullptr : &planner, *ego, mo);
-    rec["status"] = mr.status;
-    rec["success"] = mr.status == "reached";
+    rec["status"] = to_string(mr.status);
+    rec["success"] = mr.status == sim::MissionStatus::kReached;
     rec["message"] = mr.message;
     metrics = mr.metrics;
     metrics["time_s"] = mr.metrics["simulation_wall_seconds"];

@@ -407,27 +407,30 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
   if (f.has("mission")) {
     Fields mf(f.raw("mission"), f.path("mission"));
     sim::MissionOptions& m = s.mission;
-    try {
-      m.sensor = sim::sensor_preset(mf.str("sensor", "d435i"));
-    } catch (const UsageError& e) {
-      throw InputError(mf.path("sensor"), e.what());
-    }
+    const auto choice = [&](const char* key, const auto& choices, auto def) {
+      try {
+        return choices.parse(mf.str(key, choices.name(def)), key);
+      } catch (const UsageError& e) {
+        throw InputError(mf.path(key), e.what());
+      }
+    };
+    m.sensor = sim::sensor_preset(choice("sensor", sim::kSensorPresets, sim::SensorPreset::kD435i));
     m.sensor.ray_step_deg = mf.num("ray_step_deg", m.sensor.ray_step_deg);
     m.sensor.range_noise_m = mf.num("range_noise_m", 0.0);
     m.sensor.drop_probability = mf.num("drop_probability", 0.0);
-    m.latency.mode = mf.str("latency", "work");
+    m.latency.mode = choice("latency", sim::kLatencyModes, sim::LatencyMode::kWork);
     m.latency.wall_factor = mf.num("wall_factor", 1.0);
     m.latency.budget_s = mf.num("budget_s", 0.1);
-    m.guide = mf.str("guide", "line");
+    m.guide = choice("guide", sim::kGuides, sim::Guide::kLine);
     m.horizon_m = mf.num("horizon_m", m.horizon_m);
     m.replan_distance_m = mf.num("replan_distance_m", m.replan_distance_m);
     m.timeout_s = mf.num("timeout_s", m.timeout_s);
     m.radius_m = mf.num("radius_m", m.radius_m);
     m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
     m.unknown_free = mf.boolean("unknown_free", true);
-    m.map_update = mf.str("map_update", "first_hit");
-    m.tracking = mf.str("tracking", "ideal");
-    m.emergency = mf.str("emergency", "instant");
+    m.map_update = choice("map_update", sim::kMapUpdates, sim::MapUpdate::kFirstHit);
+    m.tracking = choice("tracking", sim::kTrackings, sim::Tracking::kIdeal);
+    m.emergency = choice("emergency", sim::kEmergencyStops, sim::EmergencyStop::kInstant);
     try {
       sim::validate_mission_options(m);
     } catch (const UsageError& e) {
@@ -534,24 +537,24 @@ namespace {
 
 // The blocks suite_json and suite_input_json share (the same keys in both).
 nlohmann::json mission_json(const sim::MissionOptions& m) {
-  return {{"sensor", m.sensor.preset},
+  return {{"sensor", to_string(m.sensor.preset)},
           {"ray_step_deg", m.sensor.ray_step_deg},
           {"range_noise_m", m.sensor.range_noise_m},
           {"drop_probability", m.sensor.drop_probability},
-          {"latency", m.latency.mode},
+          {"latency", to_string(m.latency.mode)},
           {"wall_factor", m.latency.wall_factor},
           {"budget_s", m.latency.budget_s},
           {"profile", m.latency.profile.is_null() ? sim::default_work_profile() : m.latency.profile},
-          {"guide", m.guide},
+          {"guide", to_string(m.guide)},
           {"horizon_m", m.horizon_m},
           {"replan_distance_m", m.replan_distance_m},
           {"timeout_s", m.timeout_s},
           {"radius_m", m.radius_m},
           {"ceiling_m", m.ceiling_m},
           {"unknown_free", m.unknown_free},
-          {"map_update", m.map_update},
-          {"tracking", m.tracking},
-          {"emergency", m.emergency}};
+          {"map_update", to_string(m.map_update)},
+          {"tracking", to_string(m.tracking)},
+          {"emergency", to_string(m.emergency)}};
 }
 
 nlohmann::json ratios_json(const std::vector<RatioSpec>& ratios) {

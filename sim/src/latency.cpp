@@ -111,9 +111,16 @@ void check_work_profile(const nlohmann::json& profile, const std::string& where)
 }
 
 double modelled_latency(const LatencyModel& m, const PlanWork& w) {
-  if (m.mode == "wall") return w.wall_s * m.wall_factor;
-  if (m.mode == "budget") return m.budget_s;
-  if (m.mode != "work") return 0.0;
+  switch (m.mode) {
+    case LatencyMode::kWall:
+      return w.wall_s * m.wall_factor;
+    case LatencyMode::kBudget:
+      return m.budget_s;
+    case LatencyMode::kZero:
+      return 0.0;
+    case LatencyMode::kWork:
+      break;
+  }
   const nlohmann::json& profile = m.profile.is_null() ? default_work_profile() : m.profile;
   const auto& fronts = profile["front_end"];
   const auto& fp = !w.front_end_ran               ? nlohmann::json::object()

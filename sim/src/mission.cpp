@@ -36,20 +36,6 @@ nlohmann::json v3(const Vec3& v) {
 }  // namespace
 
 void validate_mission_options(const MissionOptions& o) {
-  const auto one_of = [](const char* field, const std::string& v,
-                         std::initializer_list<const char*> allowed) {
-    std::string list;
-    for (const char* a : allowed) {
-      if (v == a) return;
-      list += std::string(list.empty() ? "" : ", ") + a;
-    }
-    throw UsageError(field, "expected one of " + list + ", got '" + v + "'");
-  };
-  one_of("latency", o.latency.mode, {"work", "wall", "zero", "budget"});
-  one_of("guide", o.guide, {"line", "frontend"});
-  one_of("map_update", o.map_update, {"first_hit", "ego", "octomap"});
-  one_of("tracking", o.tracking, {"ideal", "pd"});
-  one_of("emergency", o.emergency, {"instant", "brake"});
   const auto range = [](const char* field, double v, double lo, double hi) {
     if (!(v >= lo && v <= hi))  // NaN fails too
       throw UsageError(field, "expected a value in [" + planners::format_double(lo) + ", " +
@@ -195,7 +181,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     const std::int64_t t0_us = now_us + micros(last_latency_s);
     const KinematicState s0 = act.at(t0_us);
     const maps::CollisionMap& map = planning_map();
-    Vec3 target = o.guide == "frontend" ? goal : local_target(s0.p);
+    Vec3 target = o.guide == Guide::kFrontEnd ? goal : local_target(s0.p);
     if (consecutive_failures > 0 && target != goal) target = seen_target(target, map);
     const auto wt = std::chrono::steady_clock::now();
     planners::trajopt::EgoProblem prob;
@@ -225,7 +211,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
         status = std::string("front_end_") + planners::to_string(fr.status);
       } else {
         std::vector<Vec3> wp = fr.waypoints;
-        if (o.guide == "frontend") {  // cut the path at horizon_m of arc length
+        if (o.guide == Guide::kFrontEnd) {  // cut the path at horizon_m of arc length
           std::vector<Vec3> cut = {wp.front()};
           double len = 0;
           const double h = horizon();
@@ -243,9 +229,9 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
         }
         wp.front() = s0.p;
         end = wp.back();
-        if (fr.goal_snapped && o.guide != "frontend") end = fr.goal_used;
+        if (fr.goal_snapped && o.guide != Guide::kFrontEnd) end = fr.goal_used;
         for (const auto& q : wp) path.push_back(v3(q));
-        if (!fr.trajectory.empty() && o.guide != "frontend")
+        if (!fr.trajectory.empty() && o.guide != Guide::kFrontEnd)
           prob.guide_trajectory = fr.trajectory;
         else
           prob.guide = wp;
@@ -313,7 +299,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     return true;
   };
 
-  std::string status;
+  MissionStatus status = MissionStatus::kStuck;
   std::int64_t t_us = 0;
   std::int64_t last_replan_us = -1;
   for (;; t_us += o.step_us, ++steps) {
@@ -329,7 +315,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     }
     const KinematicState ref = act.at(t_us);
     KinematicState s = ref;
-    if (o.tracking == "pd") s = tracker.step(ref, dt, steps == 0);
+    if (o.tracking == Tracking::kPd) s = tracker.step(ref, dt, steps == 0);
     // Metrics of this step.
     if (steps > 0) {
       distance += (s.p - prev.p).norm();
@@ -348,24 +334,24 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
     // Termination.
     const double dgoal = (s.p - goal).norm();
     if (c < o.radius_m) {
-      status = "collision";
+      status = MissionStatus::kCollision;
       out.message = "within " + std::to_string(c) +
                     " m of an occupied voxel at t = " + std::to_string(seconds(t_us)) + " s";
       break;
     }
     if (dgoal <= o.goal_tolerance_m) {
-      status = "reached";
+      status = MissionStatus::kReached;
       break;
     }
     if (seconds(t_us) > timeout_s) {
-      status = "timeout";
+      status = MissionStatus::kTimeout;
       out.message = "not at the goal after " + std::to_string(timeout_s) + " s";
       break;
     }
     best_dist = std::min(best_dist, dgoal);
     if (t_us - window_start_us >= micros(o.stuck_window_s)) {
       if (window_best - best_dist < o.stuck_progress_m) {
-        status = "stuck";
+        status = MissionStatus::kStuck;
         out.message = "under " + std::to_string(o.stuck_progress_m) + " m of progress in " +
                       std::to_string(o.stuck_window_s) + " s";
         break;
@@ -374,7 +360,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
       window_start_us = t_us;
     }
     if (failed >= o.max_failed_plans || emergencies >= o.max_emergency_stops) {
-      status = "stuck";
+      status = MissionStatus::kStuck;
       out.message =
           std::to_string(failed) + " failed plans, " + std::to_string(emergencies) + " emergency stops";
       break;
@@ -416,7 +402,7 @@ MissionResult run_mission(const maps::VoxelGrid& truth, const Vec3& start, const
         if (!ok && blocked_ahead && blocked_in_s < o.emergency_time_s) {  // EGO's emergency stop
           act.traj.reset();
           act.hover = ref.p;
-          if (o.emergency == "brake")
+          if (o.emergency == EmergencyStop::kBrake)
             act.brake = Brake{ref.p, ref.v, t_us, ego.options().max_acc};
           else
             act.brake.reset();

@@ -40,31 +40,32 @@ struct DepthCamera {
 
 }  // namespace
 
-SensorModel sensor_preset(const std::string& name) {
+SensorModel sensor_preset(SensorPreset p) {
   SensorModel s;
-  s.preset = name;
-  if (name == "d435i") return s;
-  if (name == "ego") {
-    s.hfov_deg = s.vfov_deg = 120.0;
-    s.min_range_m = 0.0;
-    s.occlusion = false;
-    s.cone = true;
-    s.max_dz_m = 2.89;
-    return s;
+  s.preset = p;
+  switch (p) {
+    case SensorPreset::kD435i:
+      break;
+    case SensorPreset::kEgo:
+      s.hfov_deg = s.vfov_deg = 120.0;
+      s.min_range_m = 0.0;
+      s.occlusion = false;
+      s.cone = true;
+      s.max_dz_m = 2.89;
+      break;
+    case SensorPreset::kFastPlanner:
+      s.hfov_deg = s.vfov_deg = 180.0;
+      s.min_range_m = 0.0;
+      s.occlusion = false;
+      s.half_space = true;
+      s.max_dz_m = 1.34;
+      break;
   }
-  if (name == "fastplanner") {
-    s.hfov_deg = s.vfov_deg = 180.0;
-    s.min_range_m = 0.0;
-    s.occlusion = false;
-    s.half_space = true;
-    s.max_dz_m = 1.34;
-    return s;
-  }
-  throw UsageError("--sensor", "expected d435i, ego or fastplanner, got '" + name + "'");
+  return s;
 }
 
 maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double yaw, const SensorModel& s,
-                            std::uint64_t seed, const std::string& map_update, int frames) {
+                            std::uint64_t seed, MapUpdate map_update, int frames) {
   VehicleMap map(truth.geometry(), 1e300, map_update);
   Rng rng(seed);
   const Clearance field(truth);

@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sarbench/core/error.hpp"
-
 namespace sarbench::sim {
 
 using maps::Index3;
 
-VehicleMap::VehicleMap(const maps::GridGeometry& g, double ceiling_m, const std::string& update)
+VehicleMap::VehicleMap(const maps::GridGeometry& g, double ceiling_m, MapUpdate update)
     : grid_(g, maps::VoxelState::kUnknown) {
   ceiling_z_ = static_cast<int>(std::clamp(std::floor((ceiling_m - g.origin.z()) / g.resolution), 0.0,
                                            static_cast<double>(g.size.z())));
@@ -17,14 +15,17 @@ VehicleMap::VehicleMap(const maps::GridGeometry& g, double ceiling_m, const std:
     for (int y = 0; y < g.size.y(); ++y)
       for (int x = 0; x < g.size.x(); ++x) grid_.set_state(Index3(x, y, z), maps::VoxelState::kOccupied);
   const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
-  if (update == "ego") {
-    hit_ = logit(0.65), miss_ = logit(0.35), lo_ = logit(0.12), hi_ = logit(0.90), occ_ = logit(0.80);
-  } else if (update == "octomap") {
-    hit_ = logit(0.7), miss_ = logit(0.4), lo_ = logit(0.1192), hi_ = logit(0.971), occ_ = logit(0.5);
-  } else if (update != "first_hit") {
-    throw UsageError("map_update", "expected first_hit, ego or octomap, got '" + update + "'");
+  switch (update) {
+    case MapUpdate::kEgo:
+      hit_ = logit(0.65), miss_ = logit(0.35), lo_ = logit(0.12), hi_ = logit(0.90), occ_ = logit(0.80);
+      break;
+    case MapUpdate::kOctomap:
+      hit_ = logit(0.7), miss_ = logit(0.4), lo_ = logit(0.1192), hi_ = logit(0.971), occ_ = logit(0.5);
+      break;
+    case MapUpdate::kFirstHit:
+      break;
   }
-  log_odds_ = update != "first_hit";
+  log_odds_ = update != MapUpdate::kFirstHit;
   if (log_odds_) {
     l_.assign(static_cast<std::size_t>(g.num_voxels()), 0.0f);
     stamp_.assign(static_cast<std::size_t>(g.num_voxels()), 0u);

@@ -71,13 +71,13 @@ TEST(Latency, WallBudgetAndZeroModes) {
   w.wall_s = 0.02;
   w.expansions = 10000;
   LatencyModel m;
-  m.mode = "wall";
+  m.mode = LatencyMode::kWall;
   m.wall_factor = 3.0;
   EXPECT_DOUBLE_EQ(modelled_latency(m, w), 0.06);
-  m.mode = "budget";
+  m.mode = LatencyMode::kBudget;
   m.budget_s = 0.25;
   EXPECT_DOUBLE_EQ(modelled_latency(m, w), 0.25);
-  m.mode = "zero";
+  m.mode = LatencyMode::kZero;
   EXPECT_EQ(modelled_latency(m, w), 0.0);
 }
 

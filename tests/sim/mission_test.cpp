@@ -70,7 +70,7 @@ TEST(Mission, SameSeedSameTraceByteForByte) {
   // `reached` or, after some optimizer changes, `collision` with that end unseen), it is the same twice.
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.message, b.message);
-  ASSERT_GE(a.metrics["replans"].get<int>(), 5) << a.status << " " << a.message;  // a real flight
+  ASSERT_GE(a.metrics["replans"].get<int>(), 5) << to_string(a.status) << " " << a.message;  // a real flight
   nlohmann::json ma = a.metrics, mb = b.metrics;
   for (auto* m : {&ma, &mb}) m->erase("wall_planning_seconds"), m->erase("simulation_wall_seconds");
   EXPECT_EQ(a.trace.dump(), b.trace.dump());
@@ -97,7 +97,7 @@ TEST(Mission, EmptyWorldIsCrossedNearMaxSpeed) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
   const MissionResult r = fly(world(), "bidir_astar", o);
-  ASSERT_EQ(r.status, "reached") << r.message;
+  ASSERT_EQ(r.status, MissionStatus::kReached) << r.message;
   EXPECT_GT(r.metrics["average_speed_mps"].get<double>(), 1.3);  // 18 m from rest to rest at v_max 2, a_max 3
   EXPECT_EQ(r.metrics["failed_plans"], 0);
   EXPECT_GT(r.metrics["min_clearance_m"].get<double>(), 0.5);
@@ -109,7 +109,7 @@ TEST(Mission, AWallUnknownAtTheStartIsDiscoveredAndPassed) {
   o.trace = true;
   o.sensor.ray_step_deg = 1.0;
   const MissionResult r = fly(w, "astar", o);
-  ASSERT_EQ(r.status, "reached") << r.message;
+  ASSERT_EQ(r.status, MissionStatus::kReached) << r.message;
   EXPECT_GT(r.metrics["distance_m"].get<double>(), 20.0);  // around the wall, not through it
   std::set<std::string> reasons;
   for (const auto& e : r.trace["events"]) reasons.insert(e["reason"].get<std::string>());
@@ -141,10 +141,10 @@ TEST(Mission, TimeoutAndStuckAreDetected) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
   o.timeout_s = 3.0;
-  EXPECT_EQ(fly(world(), "astar", o).status, "timeout");
+  EXPECT_EQ(fly(world(), "astar", o).status, MissionStatus::kTimeout);
   o.timeout_s = 60.0;
   const MissionResult blocked = fly(world(10.0), "astar", o);  // a wall from side to side
-  EXPECT_EQ(blocked.status, "stuck") << blocked.message;
+  EXPECT_EQ(blocked.status, MissionStatus::kStuck) << blocked.message;
 }
 
 TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
@@ -152,8 +152,8 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
   o.sensor.ray_step_deg = 2.0;
   const MissionResult fast = fly(world(7.0), "astar", o), slow = fly(world(7.0), "dijkstra", o);
   // The latencies compared below do not depend on how the flights end (see SameSeedSameTraceByteForByte).
-  ASSERT_GE(fast.metrics["replans"].get<int>(), 5) << fast.status << " " << fast.message;
-  ASSERT_GE(slow.metrics["replans"].get<int>(), 5) << slow.status << " " << slow.message;
+  ASSERT_GE(fast.metrics["replans"].get<int>(), 5) << to_string(fast.status) << " " << fast.message;
+  ASSERT_GE(slow.metrics["replans"].get<int>(), 5) << to_string(slow.status) << " " << slow.message;
   EXPECT_GT(slow.metrics["first_plan_latency_s"].get<double>(),
             fast.metrics["first_plan_latency_s"].get<double>());
   // Per plan (the totals also depend on how many replans each flight needed): 0.089 s vs 0.024 s.
@@ -164,7 +164,7 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
   EXPECT_GT(slow.metrics["hover_before_motion_s"].get<double>(),
             fast.metrics["hover_before_motion_s"].get<double>());
   // With a fixed budget the front ends wait the same.
-  o.latency.mode = "budget";
+  o.latency.mode = LatencyMode::kBudget;
   o.latency.budget_s = 0.5;
   const MissionResult b = fly(world(), "astar", o);
   EXPECT_NEAR(b.metrics["first_plan_latency_s"].get<double>(), 0.5, 1e-12);
@@ -174,13 +174,11 @@ TEST(Mission, LatencyModelMakesASlowerFrontEndWait) {
 TEST(Mission, PdTrackingFollowsTheTrajectoryClosely) {
   MissionOptions o;
   o.sensor.ray_step_deg = 2.0;
-  o.tracking = "pd";
+  o.tracking = Tracking::kPd;
   const MissionResult r = fly(world(7.0), "astar", o);
-  ASSERT_EQ(r.status, "reached") << r.message;
+  ASSERT_EQ(r.status, MissionStatus::kReached) << r.message;
   EXPECT_GT(r.metrics["max_tracking_error_m"].get<double>(), 0.0);
   EXPECT_LT(r.metrics["max_tracking_error_m"].get<double>(), 0.3);
-  o.tracking = "bogus";
-  EXPECT_THROW(fly(world(), "astar", o), UsageError);
 }
 
 TEST(Mission, DroppedFramesAreSeeded) {

@@ -24,14 +24,14 @@ TEST(Sensor, AWallHidesWhatIsBehindIt) {
   for (int y = 40; y < 60; ++y)     // and a pillar behind it
     for (int z = 0; z < 30; ++z) w.set_state(Index3(125, y, z), VoxelState::kOccupied);
   const Vec3 p(8.0, 5.0, 1.0);
-  const maps::VoxelGrid seen = sense_frame(w, p, 0.0, sensor_preset("d435i"));
+  const maps::VoxelGrid seen = sense_frame(w, p, 0.0, sensor_preset(SensorPreset::kD435i));
   EXPECT_EQ(seen.state(Index3(100, 50, 10)), VoxelState::kOccupied);  // the wall's face
   EXPECT_EQ(seen.state(Index3(95, 50, 10)), VoxelState::kFree);       // in front of it
   EXPECT_EQ(seen.state(Index3(125, 50, 10)), VoxelState::kUnknown);   // the pillar behind it
   EXPECT_EQ(seen.state(Index3(115, 50, 10)), VoxelState::kUnknown);
   EXPECT_EQ(seen.state(Index3(70, 50, 10)), VoxelState::kUnknown);  // behind the camera
   // EGO's simulator sees through walls.
-  const maps::VoxelGrid cone = sense_frame(w, p, 0.0, sensor_preset("ego"));
+  const maps::VoxelGrid cone = sense_frame(w, p, 0.0, sensor_preset(SensorPreset::kEgo));
   EXPECT_EQ(cone.state(Index3(115, 50, 10)), VoxelState::kFree);
   EXPECT_EQ(cone.state(Index3(125, 50, 10)), VoxelState::kOccupied);
 }
@@ -40,19 +40,19 @@ TEST(Sensor, LogOddsNeedsRepeatedHits) {
   maps::VoxelGrid w = world(10.0);
   const Vec3 p(8.0, 5.0, 1.0);
   const Index3 face(100, 50, 10), before(95, 50, 10);
-  const SensorModel s = sensor_preset("d435i");
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "first_hit", 1).state(face), VoxelState::kOccupied);
+  const SensorModel s = sensor_preset(SensorPreset::kD435i);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, MapUpdate::kFirstHit, 1).state(face), VoxelState::kOccupied);
   // EGO's log-odds: one hit (0.62) stays under the occupancy threshold (1.39); three hits pass it.
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 1).state(face), VoxelState::kFree);
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(face), VoxelState::kOccupied);
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "ego", 3).state(before), VoxelState::kFree);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, MapUpdate::kEgo, 1).state(face), VoxelState::kFree);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, MapUpdate::kEgo, 3).state(face), VoxelState::kOccupied);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, MapUpdate::kEgo, 3).state(before), VoxelState::kFree);
   // OctoMap's: one hit (0.85) is over its threshold (0).
-  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, "octomap", 1).state(face), VoxelState::kOccupied);
+  EXPECT_EQ(sense_frame(w, p, 0.0, s, 1, MapUpdate::kOctomap, 1).state(face), VoxelState::kOccupied);
 }
 
 TEST(Sensor, RangeNoiseIsSeeded) {
   const maps::VoxelGrid w = world(10.0);
-  SensorModel s = sensor_preset("d435i");
+  SensorModel s = sensor_preset(SensorPreset::kD435i);
   s.ray_step_deg = 1.0;
   s.range_noise_m = 0.2;
   const Vec3 p(8.0, 5.0, 1.0);
@@ -60,7 +60,7 @@ TEST(Sensor, RangeNoiseIsSeeded) {
   EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) == sense_frame(w, p, 0.0, s, 4));
   s.range_noise_m = 0.0;
   EXPECT_FALSE(sense_frame(w, p, 0.0, s, 3) ==
-               sense_frame(w, p, 0.0, sensor_preset("d435i"), 3));  // ray spacing
+               sense_frame(w, p, 0.0, sensor_preset(SensorPreset::kD435i), 3));  // ray spacing
 }
 
 // The ray tracer's sphere steps and voxel walk against an exact oracle: the slab intersection of the ray
@@ -130,10 +130,18 @@ TEST(Sensor, RayGroupsEqualSingleRays) {
   }
 }
 
-TEST(Sensor, UnknownPresetsAreRefused) {
-  EXPECT_EQ(sensor_preset("ego").max_dz_m, 2.89);
-  EXPECT_FALSE(sensor_preset("fastplanner").occlusion);
-  EXPECT_THROW(sensor_preset("kinect"), UsageError);
+TEST(Sensor, PresetsAreNamedOnce) {
+  EXPECT_EQ(sensor_preset(SensorPreset::kEgo).max_dz_m, 2.89);
+  EXPECT_FALSE(sensor_preset(SensorPreset::kFastPlanner).occlusion);
+  EXPECT_EQ(sensor_preset(kSensorPresets.parse("fastplanner", "sensor")).preset, SensorPreset::kFastPlanner);
+  try {
+    kSensorPresets.parse("kinect", "sensor");
+    ADD_FAILURE() << "kinect parsed";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(e.where(), "sensor");
+    EXPECT_STREQ(e.what(), "expected d435i, ego or fastplanner, got 'kinect'");
+  }
+  for (const auto& e : kSensorPresets.entries) EXPECT_STREQ(to_string(e.value), e.name);
 }
 
 }  // namespace

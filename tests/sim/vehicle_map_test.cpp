@@ -45,7 +45,7 @@ TEST(VehicleMap, FirstHitMarksAtOnceAndTracksStaleness) {
 // EGO's log-odds: a voxel is updated once per frame however many rays cross it; three hits in three
 // frames pass the 0.80 threshold, two do not.
 TEST(VehicleMap, LogOddsUpdateOncePerFrame) {
-  VehicleMap m(box(), 2.5, "ego");
+  VehicleMap m(box(), 2.5, MapUpdate::kEgo);
   const Index3 i(4, 4, 4);
   for (int k = 0; k < 5; ++k) m.mark(i, true);  // one frame
   EXPECT_EQ(m.grid().state(i), VoxelState::kFree);
@@ -55,7 +55,7 @@ TEST(VehicleMap, LogOddsUpdateOncePerFrame) {
   m.begin_frame();
   m.mark(i, true);
   EXPECT_EQ(m.grid().state(i), VoxelState::kOccupied);
-  EXPECT_THROW(VehicleMap(box(), 2.5, "bayes"), UsageError);
+  EXPECT_THROW(kMapUpdates.parse("bayes", "map_update"), UsageError);
 }
 
 }  // namespace

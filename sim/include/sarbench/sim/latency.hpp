@@ -7,12 +7,23 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/core/choices.hpp"
+
 namespace sarbench::sim {
 
 /// time = counted work x per-unit costs (`work`), measured wall time x factor (`wall`), zero, or a fixed
 /// budget.
+enum class LatencyMode { kWork, kWall, kZero, kBudget };
+inline constexpr Choices<LatencyMode, 4> kLatencyModes{{{{LatencyMode::kWork, "work"},
+                                                         {LatencyMode::kWall, "wall"},
+                                                         {LatencyMode::kZero, "zero"},
+                                                         {LatencyMode::kBudget, "budget"}}}};
+inline const char* to_string(LatencyMode m) {
+  return kLatencyModes.name(m);
+}
+
 struct LatencyModel {
-  std::string mode = "work";  ///< work, wall, zero, budget
+  LatencyMode mode = LatencyMode::kWork;
   double wall_factor = 1.0;
   double budget_s = 0.1;
   /// Per-unit costs (seconds): per front end, a fixed cost and a cost per expansion; the optimizer's

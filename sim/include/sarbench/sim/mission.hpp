@@ -17,8 +17,37 @@
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
 #include "sarbench/sim/latency.hpp"
 #include "sarbench/sim/sensor.hpp"
+#include "sarbench/sim/tracking.hpp"
+#include "sarbench/sim/vehicle_map.hpp"
 
 namespace sarbench::sim {
+
+/// What the local target follows: line (EGO: the straight line to the goal, a target horizon_m ahead) or
+/// frontend (the front end's path to the goal, cut at horizon_m).
+enum class Guide { kLine, kFrontEnd };
+inline constexpr Choices<Guide, 2> kGuides{{{{Guide::kLine, "line"}, {Guide::kFrontEnd, "frontend"}}}};
+inline const char* to_string(Guide g) {
+  return kGuides.name(g);
+}
+
+/// An emergency stop: instant (EGO: the vehicle holds its position) or brake (at a_max along the
+/// velocity).
+enum class EmergencyStop { kInstant, kBrake };
+inline constexpr Choices<EmergencyStop, 2> kEmergencyStops{
+    {{{EmergencyStop::kInstant, "instant"}, {EmergencyStop::kBrake, "brake"}}}};
+inline const char* to_string(EmergencyStop e) {
+  return kEmergencyStops.name(e);
+}
+
+/// How a mission ended.
+enum class MissionStatus { kReached, kCollision, kTimeout, kStuck };
+inline constexpr Choices<MissionStatus, 4> kMissionStatuses{{{{MissionStatus::kReached, "reached"},
+                                                              {MissionStatus::kCollision, "collision"},
+                                                              {MissionStatus::kTimeout, "timeout"},
+                                                              {MissionStatus::kStuck, "stuck"}}}};
+inline const char* to_string(MissionStatus s) {
+  return kMissionStatuses.name(s);
+}
 
 struct MissionOptions {
   std::int64_t step_us = 10000;  ///< simulation step
@@ -26,7 +55,7 @@ struct MissionOptions {
   double check_rate_hz = 20.0;   ///< collision check of the remaining trajectory
   SensorModel sensor;
   LatencyModel latency;
-  std::string guide = "line";      ///< line (EGO: straight to the goal) or frontend (the front end's path)
+  Guide guide = Guide::kLine;
   double replan_distance_m = 1.5;  ///< replan once this far along the current trajectory
   double no_replan_goal_m = 2.0;   ///< no distance-triggered replanning this close to the goal
   double horizon_m = 7.5;          ///< local target distance along the guide
@@ -35,15 +64,11 @@ struct MissionOptions {
   double emergency_time_s = 1.0;  ///< a collision this soon ahead and no new plan: emergency stop
   double ceiling_m = 2.5;         ///< virtual ceiling of the vehicle's map (EGO)
   double inflate_m = 0.099;       ///< inflation of the vehicle's map for planning
-  /// first_hit (one hit marks a voxel occupied), ego (EGO's log-odds: hit 0.65, miss 0.35, clamp
-  /// 0.12/0.90, occupied above 0.80) or octomap (0.7/0.4, clamp 0.1192/0.971, above 0.5).
-  std::string map_update = "first_hit";
-  /// ideal (the vehicle is where its trajectory says) or pd (a point mass, position gain 5.8, velocity
-  /// gain 3.5, a 1/30 s acceleration lag: EGO's SO(3) controller simplified).
-  std::string tracking = "ideal";
-  double pd_kp = 5.8, pd_kv = 3.5, pd_lag_s = 1.0 / 30.0;
-  std::string emergency = "instant";  ///< instant (EGO) or brake (at a_max along the velocity)
-  bool unknown_free = true;           ///< unknown voxels are free for planning (EGO)
+  MapUpdate map_update = MapUpdate::kFirstHit;
+  Tracking tracking = Tracking::kIdeal;
+  double pd_kp = 5.8, pd_kv = 3.5, pd_lag_s = 1.0 / 30.0;  ///< PdTracker's gains and lag
+  EmergencyStop emergency = EmergencyStop::kInstant;
+  bool unknown_free = true;  ///< unknown voxels are free for planning (EGO)
   double goal_tolerance_m = 0.3;
   double radius_m = 0.15;          ///< collision: within this of a TRUE occupied voxel centre
   double safety_distance_m = 0.3;  ///< reported: share of time closer than this to the true map
@@ -56,12 +81,13 @@ struct MissionOptions {
   std::uint64_t seed = 1;
 };
 
-/// Checks the named choices of `o` (latency, guide, map_update, tracking, emergency); throws UsageError
-/// naming the field. run_mission calls it; suites and the command line call it to report their own names.
+/// Checks every numeric option of `o` against its range, and that the timers' periods are whole numbers of
+/// simulation steps; throws UsageError naming the field. run_mission calls it; suites and the command
+/// line call it to report their own names.
 void validate_mission_options(const MissionOptions& o);
 
 struct MissionResult {
-  std::string status;  ///< reached, collision, timeout, stuck
+  MissionStatus status = MissionStatus::kStuck;
   std::string message;
   nlohmann::json
       metrics;  ///< mission_time_s, flight_time_s, distance_m, average_speed_mps, ... (docs/missions.md)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/core/rng.hpp"
 #include "sarbench/maps/voxel_grid.hpp"
 #include "sarbench/sim/clearance.hpp"
@@ -13,9 +14,19 @@
 
 namespace sarbench::sim {
 
+/// d435i (87 x 58 degrees, 0.2-5 m, occlusion), ego (a 120-degree cone, 5 m, |dz| <= 2.89 m, no
+/// occlusion), fastplanner (the half space in front, 5 m, |dz| <= 1.34 m, no occlusion).
+enum class SensorPreset { kD435i, kEgo, kFastPlanner };
+inline constexpr Choices<SensorPreset, 3> kSensorPresets{{{{SensorPreset::kD435i, "d435i"},
+                                                           {SensorPreset::kEgo, "ego"},
+                                                           {SensorPreset::kFastPlanner, "fastplanner"}}}};
+inline const char* to_string(SensorPreset p) {
+  return kSensorPresets.name(p);
+}
+
 struct SensorModel {
-  std::string preset = "d435i";
-  double hfov_deg = 87.0, vfov_deg = 58.0;  ///< a frustum (d435i) or a cone (ego: hfov = full cone angle)
+  SensorPreset preset = SensorPreset::kD435i;  ///< the preset the fields below started from
+  double hfov_deg = 87.0, vfov_deg = 58.0;     ///< a frustum (d435i) or a cone (ego: hfov = full cone angle)
   double min_range_m = 0.2, max_range_m = 5.0;
   double ray_step_deg = 0.5;   ///< angular spacing of the rays (occluding presets)
   bool occlusion = true;       ///< rays stop at the first occupied voxel of the TRUE world (3-D DDA)
@@ -25,9 +36,8 @@ struct SensorModel {
   double range_noise_m = 0.0;  ///< seeded Gaussian noise on each ray's hit distance
   double drop_probability = 0.0;  ///< seeded dropped frames
 };
-/// d435i (default), ego (a 120-degree cone, 5 m, |dz| <= 2.89 m, no occlusion), fastplanner (the half
-/// space in front, 5 m, |dz| <= 1.34 m, no occlusion). Throws UsageError for other names.
-SensorModel sensor_preset(const std::string& name);
+/// The model of a preset.
+SensorModel sensor_preset(SensorPreset p);
 
 /// One sensor frame from p looking along yaw (radians), fused into `map`. Occluding sensors: a depth image
 /// (one ray per pixel, traced on `truth`'s clearance field), then every voxel of the frustum whose centre
@@ -41,6 +51,6 @@ void sense(const maps::VoxelGrid& truth, const Clearance& truth_clearance, Vehic
 /// grid of the same geometry (unknown where unseen).
 maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const maps::Vec3& p, double yaw,
                             const SensorModel& s, std::uint64_t seed = 1,
-                            const std::string& map_update = "first_hit", int frames = 1);
+                            MapUpdate map_update = MapUpdate::kFirstHit, int frames = 1);
 
 }  // namespace sarbench::sim

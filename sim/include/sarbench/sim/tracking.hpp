@@ -5,10 +5,18 @@
 #include <cstdint>
 #include <optional>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/maps/geometry.hpp"
 #include "sarbench/planners/trajopt/bspline.hpp"
 
 namespace sarbench::sim {
+
+/// ideal (the vehicle is where its reference says) or pd (PdTracker).
+enum class Tracking { kIdeal, kPd };
+inline constexpr Choices<Tracking, 2> kTrackings{{{{Tracking::kIdeal, "ideal"}, {Tracking::kPd, "pd"}}}};
+inline const char* to_string(Tracking t) {
+  return kTrackings.name(t);
+}
 
 /// Position, velocity, acceleration and jerk.
 struct KinematicState {

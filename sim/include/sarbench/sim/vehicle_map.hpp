@@ -6,17 +6,25 @@
 #include <string>
 #include <vector>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/maps/voxel_grid.hpp"
 
 namespace sarbench::sim {
 
-/// Voxels above the virtual ceiling start (and stay) occupied. Update models: first_hit (one hit marks a
-/// voxel occupied, a ray through it frees it), ego (EGO's log-odds: hit 0.65, miss 0.35, clamp 0.12/0.90,
-/// occupied above 0.80) and octomap (OctoMap's defaults: 0.7/0.4, clamp 0.1192/0.971, occupied above 0.5).
+/// How observations update a voxel: first_hit (one hit marks a voxel occupied, a ray through it frees it),
+/// ego (EGO's log-odds: hit 0.65, miss 0.35, clamp 0.12/0.90, occupied above 0.80) and octomap (OctoMap's
+/// defaults: 0.7/0.4, clamp 0.1192/0.971, occupied above 0.5).
+enum class MapUpdate { kFirstHit, kEgo, kOctomap };
+inline constexpr Choices<MapUpdate, 3> kMapUpdates{
+    {{{MapUpdate::kFirstHit, "first_hit"}, {MapUpdate::kEgo, "ego"}, {MapUpdate::kOctomap, "octomap"}}}};
+inline const char* to_string(MapUpdate u) {
+  return kMapUpdates.name(u);
+}
+
+/// Voxels above the virtual ceiling start (and stay) occupied.
 class VehicleMap {
  public:
-  /// Throws UsageError for an unknown update model.
-  VehicleMap(const maps::GridGeometry& g, double ceiling_m, const std::string& update = "first_hit");
+  VehicleMap(const maps::GridGeometry& g, double ceiling_m, MapUpdate update = MapUpdate::kFirstHit);
 
   /// Log-odds models update a voxel at most once per frame (as EGO's raycasting does).
   void begin_frame() { ++frame_; }
