@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include <tbb/global_control.h>
 
@@ -91,6 +93,35 @@ TEST(Mission, TheDepthImageDoesNotDependOnTheThreadCount) {
   }
   EXPECT_EQ(many.trace.dump(), one.trace.dump());
   EXPECT_EQ(many.metrics["distance_m"], one.metrics["distance_m"]);
+}
+
+// Stepping a mission by hand is run_mission: the same outcome and trace; the clock advances by the step;
+// the vehicle's map grows as it senses; no step after the end.
+TEST(Mission, SteppingByHandIsRunMission) {
+  const auto w = world(7.0);
+  MissionOptions o;
+  o.trace = true;
+  o.sensor.ray_step_deg = 2.0;
+  const MissionResult whole = fly(w, "astar", o);
+  auto front = planners::default_registry().create("astar");
+  planners::trajopt::EgoOptimizer ego;
+  MissionState m(w, Vec3(1, 2, 1), Vec3(19, 2, 1), front.get(), ego, o);
+  std::optional<MissionStatus> end;
+  std::int64_t steps = 0, known_before = 0;
+  bool map_grew = false;
+  while (!(end = m.step())) {
+    ++steps;
+    EXPECT_EQ(m.time_us(), steps * o.step_us);
+    map_grew = map_grew || m.vehicle_map().known() > known_before;
+    known_before = m.vehicle_map().known();
+  }
+  EXPECT_TRUE(map_grew);
+  EXPECT_EQ(*end, whole.status);
+  const MissionResult r = m.result();
+  EXPECT_EQ(r.trace.dump(), whole.trace.dump());
+  EXPECT_EQ(r.metrics["distance_m"], whole.metrics["distance_m"]);
+  EXPECT_EQ(r.metrics["mission_duration_s"].get<double>(), static_cast<double>(m.time_us()) * 1e-6);
+  EXPECT_THROW(m.step(), std::logic_error);
 }
 
 TEST(Mission, EmptyWorldIsCrossedNearMaxSpeed) {

@@ -7,6 +7,8 @@
 // PD law (tracking.hpp). Same inputs and seed give the same trace, byte for byte.
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +94,34 @@ struct MissionResult {
   nlohmann::json
       metrics;  ///< mission_time_s, flight_time_s, distance_m, average_speed_mps, ... (docs/missions.md)
   nlohmann::json trace;  ///< with MissionOptions::trace
+};
+
+/// A mission in flight, one simulation step at a time (run_mission steps one to its end). An embedding
+/// program can step it and look at the vehicle and its map between steps. `truth`, `front` and `ego` must
+/// outlive it; the options are copied (and validated: UsageError naming the field).
+class MissionState {
+ public:
+  MissionState(const maps::VoxelGrid& truth, const maps::Vec3& start, const maps::Vec3& goal,
+               planners::Planner* front, planners::trajopt::EgoOptimizer& ego, const MissionOptions& o);
+  ~MissionState();
+  MissionState(const MissionState&) = delete;
+  MissionState& operator=(const MissionState&) = delete;
+
+  /// One simulation step: switch to a finished plan, move, record, check for the end, sense, check the
+  /// trajectory ahead, replan. The outcome once the mission has ended; no step after that.
+  std::optional<MissionStatus> step();
+  /// Simulated time of the current step, microseconds.
+  std::int64_t time_us() const;
+  /// The vehicle's state at the last step.
+  const KinematicState& vehicle() const;
+  /// What the vehicle knows of the world.
+  const VehicleMap& vehicle_map() const;
+  /// The outcome, metrics and trace; only once step() has returned an outcome.
+  MissionResult result() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Flies from start to goal (at rest) in `truth`. `front` is the front end (nullptr: EGO's polynomial
