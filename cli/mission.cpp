@@ -2,7 +2,8 @@
 // shows it), replanning with a front end into the EGO optimizer.
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
+#include <map>
+#include <optional>
 
 #include "common.hpp"
 #include "sarbench/core/error.hpp"
@@ -22,55 +23,23 @@ struct MissionArgs {
   sim::SensorPreset sensor = sim::SensorPreset::kD435i;
   std::vector<std::string> params;
   sim::MissionOptions o;
-  double ray_step_deg = -1;
+  std::optional<double> ray_step_deg;  ///< --ray-step (default: the sensor preset's)
   std::string optimizer = "ego";
   bool inflate_given = false;  ///< --inflate on the command line; otherwise the vehicle's radius
 };
 
-nlohmann::json options_json(const sim::MissionOptions& o) {
-  const auto& s = o.sensor;
-  return {{"step_us", o.step_us},
-          {"sense_rate_hz", o.sense_rate_hz},
-          {"check_rate_hz", o.check_rate_hz},
-          {"sensor",
-           {{"preset", to_string(s.preset)},
-            {"hfov_deg", s.hfov_deg},
-            {"vfov_deg", s.vfov_deg},
-            {"min_range_m", s.min_range_m},
-            {"max_range_m", s.max_range_m},
-            {"ray_step_deg", s.ray_step_deg},
-            {"occlusion", s.occlusion},
-            {"cone", s.cone},
-            {"half_space", s.half_space},
-            {"max_dz_m", s.max_dz_m},
-            {"range_noise_m", s.range_noise_m},
-            {"drop_probability", s.drop_probability}}},
-          {"latency",
-           {{"mode", to_string(o.latency.mode)},
-            {"wall_factor", o.latency.wall_factor},
-            {"budget_s", o.latency.budget_s},
-            {"profile", o.latency.profile.is_null() ? sim::default_work_profile() : o.latency.profile}}},
-          {"guide", to_string(o.guide)},
-          {"replan_distance_m", o.replan_distance_m},
-          {"no_replan_goal_m", o.no_replan_goal_m},
-          {"horizon_m", o.horizon_m},
-          {"emergency_time_s", o.emergency_time_s},
-          {"ceiling_m", o.ceiling_m},
-          {"inflate_m", o.inflate_m},
-          {"unknown_free", o.unknown_free},
-          {"goal_tolerance_m", o.goal_tolerance_m},
-          {"radius_m", o.radius_m},
-          {"safety_distance_m", o.safety_distance_m},
-          {"timeout_s", o.timeout_s},
-          {"stuck_window_s", o.stuck_window_s},
-          {"stuck_progress_m", o.stuck_progress_m},
-          {"max_failed_plans", o.max_failed_plans},
-          {"max_emergency_stops", o.max_emergency_stops},
-          {"map_update", to_string(o.map_update)},
-          {"tracking", to_string(o.tracking)},
-          {"pd", {{"kp", o.pd_kp}, {"kv", o.pd_kv}, {"lag_s", o.pd_lag_s}}},
-          {"emergency", to_string(o.emergency)},
-          {"seed", o.seed}};
+// The command-line flag of a mission option (validate_mission_options names the option's field).
+std::string flag_of(const std::string& field) {
+  static const std::map<std::string, std::string> flags = {{"sensor.ray_step_deg", "--ray-step"},
+                                                           {"latency.wall_factor", "--wall-factor"},
+                                                           {"latency.budget_s", "--budget-s"},
+                                                           {"horizon_m", "--horizon"},
+                                                           {"replan_distance_m", "--replan-distance"},
+                                                           {"timeout_s", "--timeout"},
+                                                           {"radius_m", "--radius"},
+                                                           {"inflate_m", "--inflate"}};
+  const auto it = flags.find(field);
+  return it == flags.end() ? field : it->second;
 }
 
 void run_mission_command(MissionArgs& a) {
@@ -87,19 +56,17 @@ void run_mission_command(MissionArgs& a) {
   const auto front = eval::make_planner(c);
   const auto ego_ptr = eval::make_ego(c);
   planners::trajopt::EgoOptimizer& ego = *ego_ptr;
-  try {
-    sim::validate_mission_options(a.o);
-  } catch (const UsageError& e) {  // the option's name on the command line
-    std::string flag = "--" + e.where();
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    throw UsageError(flag, e.what());
-  }
   a.o.sensor = sim::sensor_preset(a.sensor);
-  if (a.ray_step_deg > 0) a.o.sensor.ray_step_deg = a.ray_step_deg;
+  if (a.ray_step_deg) a.o.sensor.ray_step_deg = *a.ray_step_deg;
   // A vehicle of known radius is not flown into obstacles by default: without --inflate the vehicle's map
   // is inflated by its radius (0.15 m rounds up to 0.2 m at 0.1 m voxels, clear of the collision check).
   if (!a.inflate_given) a.world.inflate_m = a.o.radius_m;
   a.o.inflate_m = a.world.inflate_m;
+  try {
+    sim::validate_mission_options(a.o);
+  } catch (const UsageError& e) {  // the option's flag on the command line
+    throw UsageError(flag_of(e.where()), e.what());
+  }
   if (!a.profile.empty()) {
     a.o.latency.profile = eval::read_json_file(a.profile);
     sim::check_work_profile(a.o.latency.profile, a.profile);
@@ -113,13 +80,13 @@ void run_mission_command(MissionArgs& a) {
   nlohmann::json planner_json = eval::config_json(c);
   const nlohmann::json optimizer_json = planner_json["optimizer"];
   nlohmann::json report = {
-      {"schema_version", 1},
+      {"schema_version", 2},
       {"kind", "mission"},
       {"provenance", eval::provenance(process_argv())},
       {"world", world_json(w, nullptr, a.world)},
       {"planner", planner_json},
       {"problem", {{"start", {start.x(), start.y(), start.z()}}, {"goal", {goal.x(), goal.y(), goal.z()}}}},
-      {"options", options_json(a.o)},
+      {"options", sim::to_json(a.o)},
       {"inflation_source", a.inflate_given ? "--inflate" : "radius_m (default)"},
       {"optimizer", optimizer_json},
       {"result", {{"status", to_string(r.status)}, {"message", r.message}, {"metrics", r.metrics}}}};

@@ -8,5 +8,6 @@ sarbench_library(sim
     src/latency.cpp
     src/tracking.cpp
     src/mission.cpp
+    src/mission_options.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps sarbench::planners nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)

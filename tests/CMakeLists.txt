@@ -67,7 +67,7 @@ add_dependencies(eval_tests sarbench)
 
 sarbench_test(sim_tests
   SOURCES sim/vehicle_map_test.cpp sim/sensor_test.cpp sim/latency_test.cpp sim/tracking_test.cpp
-          sim/mission_test.cpp
+          sim/mission_test.cpp sim/mission_options_test.cpp
   LIBS sarbench::sim TBB::tbb)
 
 sarbench_test(datasets_tests

@@ -283,13 +283,14 @@ Shard check_shard(const detail::Field& s) {
 void check_report(const nlohmann::json& r, const std::string& path) {
   if (!r.is_object() || !r.contains("kind") || r["kind"] != "benchmark")
     throw InputError(path, "expected a benchmark report (kind benchmark) or a journal");
-  // Schema 3 only added keys (suite.input, endpoint offsets): schema 2 reports read as before.
+  // Schemas 3 and 4 changed no key a reader of runs uses (3 added suite.input and endpoint offsets, 4 the
+  // full mission options): schema 2 and 3 reports read as before.
   const int version = r.contains("schema_version") && r["schema_version"].is_number_integer()
                           ? r["schema_version"].get<int>()
                           : 0;
-  if (version != kReportSchemaVersion && version != 2)
+  if (version < 2 || version > kReportSchemaVersion)
     throw InputError(path, "schema_version " + r.value("schema_version", nlohmann::json(0)).dump() +
-                               " (expected 2 or " + std::to_string(kReportSchemaVersion) + ")");
+                               " (expected 2 to " + std::to_string(kReportSchemaVersion) + ")");
   for (const char* k : {"suite", "matrix", "worlds", "runs", "summary"})
     if (!r.contains(k)) throw InputError(path, std::string("not a complete benchmark report (no ") + k + ")");
   // Every field a reader of reports relies on, checked once here and named when missing or mistyped.

@@ -69,7 +69,7 @@ constexpr const char* kTable2Suite =
     {"label": "dijkstra mission", "planner": "dijkstra", "optimizer": "ego", "mode": "mission"},
     {"label": "astar mission", "planner": "astar", "optimizer": "ego", "mode": "mission"}
   ],
-  "mission": {"sensor": "d435i", "ray_step_deg": 1.0, "latency": "work", "guide": "line"},
+  "mission": {"sensor": {"preset": "d435i", "ray_step_deg": 1.0}, "latency": "work", "guide": "line"},
   "ratios": [
     {"numerator": "bidir_astar", "denominator": "astar", "metric": "front_end_time_s"},
     {"numerator": "bidir_astar", "denominator": "astar", "metric": "expansions"},
@@ -405,54 +405,20 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
         throw InputError(f.path("worlds") + "[" + std::to_string(i) + "].planners",
                          "names no planner label: '" + l + "'");
   if (f.has("mission")) {
-    Fields mf(f.raw("mission"), f.path("mission"));
-    sim::MissionOptions& m = s.mission;
-    const auto choice = [&](const char* key, const auto& choices, auto def) {
-      try {
-        return choices.parse(mf.str(key, choices.name(def)), key);
-      } catch (const UsageError& e) {
-        throw InputError(mf.path(key), e.what());
-      }
+    const nlohmann::json& mj = f.raw("mission");
+    // Set per run, not per suite: the run's seed, the world's inflation; bench keeps no traces.
+    if (mj.is_object())
+      for (const char* k : {"seed", "inflate_m", "trace"})
+        if (mj.contains(k))
+          throw InputError(f.path("mission") + "." + k,
+                           "set per run (the run's seed, the world's inflate_m; bench records no traces)");
+    const auto load_profile = [&](const std::string& file, const std::string& field) {
+      const std::string path = resolve_path(expand_env(file, field), base_dir);
+      nlohmann::json profile = read_json_file(path);
+      sim::check_work_profile(profile, path);
+      return profile;
     };
-    m.sensor = sim::sensor_preset(choice("sensor", sim::kSensorPresets, sim::SensorPreset::kD435i));
-    m.sensor.ray_step_deg = mf.num("ray_step_deg", m.sensor.ray_step_deg);
-    m.sensor.range_noise_m = mf.num("range_noise_m", 0.0);
-    m.sensor.drop_probability = mf.num("drop_probability", 0.0);
-    m.latency.mode = choice("latency", sim::kLatencyModes, sim::LatencyMode::kWork);
-    m.latency.wall_factor = mf.num("wall_factor", 1.0);
-    m.latency.budget_s = mf.num("budget_s", 0.1);
-    m.guide = choice("guide", sim::kGuides, sim::Guide::kLine);
-    m.horizon_m = mf.num("horizon_m", m.horizon_m);
-    m.replan_distance_m = mf.num("replan_distance_m", m.replan_distance_m);
-    m.timeout_s = mf.num("timeout_s", m.timeout_s);
-    m.radius_m = mf.num("radius_m", m.radius_m);
-    m.ceiling_m = mf.num("ceiling_m", m.ceiling_m);
-    m.unknown_free = mf.boolean("unknown_free", true);
-    m.map_update = choice("map_update", sim::kMapUpdates, sim::MapUpdate::kFirstHit);
-    m.tracking = choice("tracking", sim::kTrackings, sim::Tracking::kIdeal);
-    m.emergency = choice("emergency", sim::kEmergencyStops, sim::EmergencyStop::kInstant);
-    try {
-      sim::validate_mission_options(m);
-    } catch (const UsageError& e) {
-      throw InputError(mf.path(e.where()), e.what());
-    }
-    if (mf.has("profile")) {
-      const auto& pr = mf.raw("profile");
-      if (pr.is_string()) {
-        const std::string file =
-            resolve_path(expand_env(pr.get<std::string>(), mf.path("profile")), base_dir);
-        m.latency.profile = read_json_file(file);
-        sim::check_work_profile(m.latency.profile, file);
-      } else if (pr.is_object()) {
-        m.latency.profile = pr;
-        sim::check_work_profile(m.latency.profile, mf.path("profile"));
-      } else {
-        throw InputError(mf.path("profile"), "expected a profile file or object (sarbench calibrate)");
-      }
-    } else {
-      mf.str("profile", "");
-    }
-    mf.done();
+    s.mission = sim::mission_options_from_json(mj, f.path("mission"), {}, load_profile);
   } else {
     f.str("mission", "");
   }
@@ -535,26 +501,11 @@ Suite select_configs(Suite s, const std::vector<std::string>& labels, const std:
 
 namespace {
 
-// The blocks suite_json and suite_input_json share (the same keys in both).
+// The suite's mission options: every option but those each run sets (docs/suites.md).
 nlohmann::json mission_json(const sim::MissionOptions& m) {
-  return {{"sensor", to_string(m.sensor.preset)},
-          {"ray_step_deg", m.sensor.ray_step_deg},
-          {"range_noise_m", m.sensor.range_noise_m},
-          {"drop_probability", m.sensor.drop_probability},
-          {"latency", to_string(m.latency.mode)},
-          {"wall_factor", m.latency.wall_factor},
-          {"budget_s", m.latency.budget_s},
-          {"profile", m.latency.profile.is_null() ? sim::default_work_profile() : m.latency.profile},
-          {"guide", to_string(m.guide)},
-          {"horizon_m", m.horizon_m},
-          {"replan_distance_m", m.replan_distance_m},
-          {"timeout_s", m.timeout_s},
-          {"radius_m", m.radius_m},
-          {"ceiling_m", m.ceiling_m},
-          {"unknown_free", m.unknown_free},
-          {"map_update", to_string(m.map_update)},
-          {"tracking", to_string(m.tracking)},
-          {"emergency", to_string(m.emergency)}};
+  nlohmann::json j = sim::to_json(m);
+  for (const char* k : {"seed", "inflate_m", "trace"}) j.erase(k);
+  return j;
 }
 
 nlohmann::json ratios_json(const std::vector<RatioSpec>& ratios) {

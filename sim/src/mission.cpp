@@ -94,20 +94,14 @@ void validate_mission_options(const MissionOptions& o) {
   range("stuck_window_s", o.stuck_window_s, 1e-3, 1e9);
   range("stuck_progress_m", o.stuck_progress_m, 0, 1e6);
   range("plan_time_limit_s", o.plan_time_limit_s, 1e-6, 1e6);
-  range("pd_kp", o.pd_kp, 0, 1e6);
-  range("pd_kv", o.pd_kv, 0, 1e6);
-  range("pd_lag_s", o.pd_lag_s, 0, 10);
-  range("wall_factor", o.latency.wall_factor, 0, 1e6);
-  range("budget_s", o.latency.budget_s, 0, 1e6);
+  range("pd.kp", o.pd_kp, 0, 1e6);
+  range("pd.kv", o.pd_kv, 0, 1e6);
+  range("pd.lag_s", o.pd_lag_s, 0, 10);
+  range("latency.wall_factor", o.latency.wall_factor, 0, 1e6);
+  range("latency.budget_s", o.latency.budget_s, 0, 1e6);
   if (o.max_failed_plans < 1) throw UsageError("max_failed_plans", "expected at least 1");
   if (o.max_emergency_stops < 0) throw UsageError("max_emergency_stops", "expected at least 0");
-  range("sensor.hfov_deg", o.sensor.hfov_deg, 1e-3, 360);
-  range("sensor.vfov_deg", o.sensor.vfov_deg, 1e-3, 180);
-  range("sensor.min_range_m", o.sensor.min_range_m, 0, 1e6);
-  range("sensor.max_range_m", o.sensor.max_range_m, std::max(1e-3, o.sensor.min_range_m), 1e6);
-  range("sensor.ray_step_deg", o.sensor.ray_step_deg, 1e-3, 90);
-  range("sensor.range_noise_m", o.sensor.range_noise_m, 0, 100);
-  range("sensor.drop_probability", o.sensor.drop_probability, 0, 1);
+  validate_sensor(o.sensor);
 }
 
 // The state of a mission in flight and its step functions. The loop of one step: switch to a finished plan,

@@ -12,6 +12,7 @@
 
 #include "ray_tracer.hpp"
 #include "sarbench/core/error.hpp"
+#include "sarbench/planners/params.hpp"
 
 namespace sarbench::sim {
 
@@ -210,7 +211,6 @@ SensorModel sensor_preset(SensorPreset p) {
       s.hfov_deg = s.vfov_deg = 120.0;
       s.min_range_m = 0.0;
       s.occlusion = false;
-      s.cone = true;
       s.max_dz_m = 2.89;
       break;
     case SensorPreset::kFastPlanner:
@@ -222,6 +222,40 @@ SensorModel sensor_preset(SensorPreset p) {
       break;
   }
   return s;
+}
+
+std::int64_t depth_image_pixels(const SensorModel& s) {
+  if (!s.occlusion) return 0;
+  const DepthCamera cam(s);
+  return static_cast<std::int64_t>(cam.width) * cam.height;
+}
+
+void validate_sensor(const SensorModel& s) {
+  const auto range = [](const char* field, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))  // NaN fails too
+      throw UsageError(field, "expected a value in [" + planners::format_double(lo) + ", " +
+                                  planners::format_double(hi) + "], got " + planners::format_double(v));
+  };
+  // A depth camera's image plane spans tan(fov / 2): it must stay below 90 degrees each side.
+  range("sensor.hfov_deg", s.hfov_deg, 1e-3, s.occlusion ? 170 : 360);
+  range("sensor.vfov_deg", s.vfov_deg, 1e-3, s.occlusion ? 170 : 180);
+  range("sensor.min_range_m", s.min_range_m, 0, 1e6);
+  range("sensor.max_range_m", s.max_range_m, std::max(1e-3, s.min_range_m), 1e6);
+  range("sensor.ray_step_deg", s.ray_step_deg, 1e-3, 90);
+  range("sensor.max_dz_m", s.max_dz_m, 0, 1e300);
+  range("sensor.range_noise_m", s.range_noise_m, 0, 100);
+  range("sensor.drop_probability", s.drop_probability, 0, 1);
+  // Settings that would have no effect are refused rather than recorded as if they had run.
+  if (s.occlusion && (s.half_space || s.max_dz_m < 1e9))
+    throw UsageError(s.half_space ? "sensor.half_space" : "sensor.max_dz_m",
+                     "applies to sensors without occlusion only (the depth camera sees its frustum)");
+  if (!s.occlusion && s.range_noise_m > 0)
+    throw UsageError("sensor.range_noise_m", "applies to the depth camera (occlusion) only");
+  if (depth_image_pixels(s) > kMaxDepthPixels)
+    throw UsageError("sensor.ray_step_deg", "a depth image of " + std::to_string(depth_image_pixels(s)) +
+                                                " pixels at " + planners::format_double(s.ray_step_deg) +
+                                                " degrees is over the limit of " +
+                                                std::to_string(kMaxDepthPixels) + ": use a larger ray step");
 }
 
 maps::VoxelGrid sense_frame(const maps::VoxelGrid& truth, const Vec3& p, double yaw, const SensorModel& s,

@@ -71,6 +71,38 @@ TEST(Suite, ErrorsNameTheField) {
   EXPECT_NE(error_of(j).find("need optimizer ego"), std::string::npos) << error_of(j);
 }
 
+// The suite's mission block takes every mission option (the form mission reports record), records all of
+// them, and replays from what it records; the options each run sets are refused.
+TEST(Suite, MissionBlockTakesEveryOptionAndRecordsThem) {
+  auto j = minimal();
+  j["mission"] = {{"sensor", {{"preset", "d435i"}, {"max_range_m", 4.0}}},
+                  {"step_us", 5000},
+                  {"target_speed_fraction", 0.5},
+                  {"pd", {{"kp", 4.0}}},
+                  {"latency", {{"mode", "budget"}, {"budget_s", 0.2}}}};
+  const Suite s = parse_suite(j, "s.json");
+  EXPECT_EQ(s.mission.sensor.max_range_m, 4.0);
+  EXPECT_EQ(s.mission.step_us, 5000);
+  EXPECT_EQ(s.mission.target_speed_fraction, 0.5);
+  EXPECT_EQ(s.mission.pd_kp, 4.0);
+  EXPECT_EQ(s.mission.latency.budget_s, 0.2);
+  nlohmann::json recorded = sim::to_json(s.mission);
+  for (const char* k : {"seed", "inflate_m", "trace"}) recorded.erase(k);
+  EXPECT_EQ(suite_json(s)["mission"], recorded);
+  const Suite again = parse_suite(suite_input_json(s), "input");
+  EXPECT_EQ(suite_json(again)["mission"], recorded);
+  EXPECT_EQ(suite_fingerprint(again), suite_fingerprint(s));
+  for (const char* k : {"seed", "inflate_m", "trace"}) {
+    j = minimal();
+    j["mission"] = {{k, 1}};
+    EXPECT_NE(error_of(j).find(std::string("s.json.mission.") + k + ": set per run"), std::string::npos)
+        << error_of(j);
+  }
+  j = minimal();
+  j["mission"] = {{"sensor", {{"ray_step_deg", 0}}}};
+  EXPECT_EQ(error_of(j), "s.json.mission.sensor.ray_step_deg: expected a value in [0.001, 90], got 0");
+}
+
 TEST(Suite, FilesAllowCommentsAndResolvePathsAgainstTheirDirectory) {
   const auto dir = std::filesystem::temp_directory_path() / "sarbench_suite_test";
   std::filesystem::create_directories(dir);

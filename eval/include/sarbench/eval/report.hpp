@@ -12,7 +12,8 @@
 
 namespace sarbench::eval {
 
-inline constexpr int kReportSchemaVersion = 3;  // 3: suite.input (replay), endpoint offsets
+// 3: suite.input (replay), endpoint offsets; 4: suite.mission holds every mission option (sim::to_json)
+inline constexpr int kReportSchemaVersion = 4;
 
 /// Everything a report is built from.
 struct ReportInputs {

@@ -7,6 +7,7 @@
 // PD law (tracking.hpp). Same inputs and seed give the same trace, byte for byte.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,6 +88,24 @@ struct MissionOptions {
 /// simulation steps; throws UsageError naming the field. run_mission calls it; suites and the command
 /// line call it to report their own names.
 void validate_mission_options(const MissionOptions& o);
+
+/// Every option as JSON, the one form mission reports and suites record (docs/missions.md "Options"):
+/// sensor, latency (with the work profile in use) and pd as objects, choices by name.
+nlohmann::json to_json(const MissionOptions& o);
+nlohmann::json to_json(const SensorModel& s);
+
+/// Loads a work profile named by a file in the JSON (relative to whatever the caller resolves against);
+/// `where` is the field's path for messages.
+using ProfileLoader = std::function<nlohmann::json(const std::string& file, const std::string& where)>;
+
+/// Reads what to_json writes, starting from `defaults`: every key optional, an unknown key, a wrong type or
+/// a value out of range an InputError at `where`.key. "sensor" may be a preset's name or an object (the
+/// preset's fields, then the given ones), "latency" a mode's name or an object; a profile given as a file
+/// needs `load`. Also reads the flat keys of earlier suites (ray_step_deg, range_noise_m,
+/// drop_probability, wall_factor, budget_s, profile).
+MissionOptions mission_options_from_json(const nlohmann::json& j, const std::string& where,
+                                         const MissionOptions& defaults = {},
+                                         const ProfileLoader& load = nullptr);
 
 struct MissionResult {
   MissionStatus status = MissionStatus::kStuck;

@@ -26,18 +26,30 @@ inline const char* to_string(SensorPreset p) {
 
 struct SensorModel {
   SensorPreset preset = SensorPreset::kD435i;  ///< the preset the fields below started from
-  double hfov_deg = 87.0, vfov_deg = 58.0;     ///< a frustum (d435i) or a cone (ego: hfov = full cone angle)
+  /// A depth camera (rays stop at the first occupied voxel of the TRUE world), or, without occlusion, the
+  /// reference simulators' region seen through walls: a cone of full angle hfov_deg (EGO), or with
+  /// half_space everything in front of the vehicle (Fast-Planner).
+  bool occlusion = true;
+  double hfov_deg = 87.0, vfov_deg = 58.0;  ///< the camera's field of view; a cone's angle is hfov_deg
   double min_range_m = 0.2, max_range_m = 5.0;
-  double ray_step_deg = 0.5;   ///< angular spacing of the rays (occluding presets)
-  bool occlusion = true;       ///< rays stop at the first occupied voxel of the TRUE world (3-D DDA)
-  bool cone = false;           ///< round field of view of angle hfov (EGO's simulator) instead of a frustum
-  bool half_space = false;     ///< everything in front of the vehicle (Fast-Planner's simulator)
-  double max_dz_m = 1e9;       ///< only voxels within this height difference
-  double range_noise_m = 0.0;  ///< seeded Gaussian noise on each ray's hit distance
+  double ray_step_deg = 0.5;      ///< angular spacing of the camera's rays
+  bool half_space = false;        ///< (without occlusion)
+  double max_dz_m = 1e9;          ///< only voxels within this height difference (without occlusion)
+  double range_noise_m = 0.0;     ///< seeded Gaussian noise on each ray's hit distance (the camera)
   double drop_probability = 0.0;  ///< seeded dropped frames
 };
 /// The model of a preset.
 SensorModel sensor_preset(SensorPreset p);
+
+/// The largest depth image a frame may trace (2^22 pixels, about 4 M rays: the d435i model at 0.05 degrees
+/// is 2.8 M).
+inline constexpr std::int64_t kMaxDepthPixels = std::int64_t{1} << 22;
+/// Pixels of the depth image of an occluding sensor (0 for the others).
+std::int64_t depth_image_pixels(const SensorModel& s);
+
+/// Checks every field of `s` against its range (a depth camera's field of view below 180 degrees and its
+/// image at most kMaxDepthPixels); throws UsageError naming the field ("sensor.ray_step_deg").
+void validate_sensor(const SensorModel& s);
 
 /// One sensor frame from p looking along yaw (radians), fused into `map`. Occluding sensors: a depth image
 /// (one ray per pixel, traced on `truth`'s clearance field), then every voxel of the frustum whose centre
