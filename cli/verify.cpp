@@ -30,8 +30,8 @@ void register_verify_command(CLI::App& app) {
         spdlog::error(
             "run {} ({} / {}): recorded {}, re-checked {} (inflated map {}, limits {}, ends {} / {} m)",
             c.run, c.world, c.config, c.recorded_status, c.verified_success ? "success" : "failure",
-            c.free_inflated ? "free" : "hit", c.within_limits ? "met" : "exceeded", c.start_offset_m,
-            c.goal_offset_m);
+            c.dense.free_inflated ? "free" : "hit", c.dense.within_limits ? "met" : "exceeded",
+            c.dense.start_offset_m, c.dense.goal_offset_m);
     }
     if (r.disagreements)
       throw Failure{kExitFailed, "verify",

@@ -28,6 +28,7 @@ sarbench_library(planners
     src/trajopt/bspline.cpp
     src/trajopt/costs.cpp
     src/trajopt/ego_optimizer.cpp
+    src/trajopt/verifier.cpp
     src/ompl_planner.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps Eigen3::Eigen
   PRIVATE_DEPS sarbench_ompl)

@@ -47,6 +47,7 @@ sarbench_test(planners_tests
     planners/trajopt/bspline_test.cpp
     planners/trajopt/costs_test.cpp
     planners/trajopt/ego_optimizer_test.cpp
+    planners/trajopt/verifier_test.cpp
   LIBS sarbench::planners sarbench::eval)
 
 sarbench_test(eval_tests

@@ -62,8 +62,9 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   out.status = planners::trajopt::to_string(out.ego.status);
   const auto tv = std::chrono::steady_clock::now();
   if (out.ego.trajectory.size() >= 4) {
-    out.metrics = planners::trajopt::evaluate_trajectory(out.ego.trajectory, map, raw, ego.options(),
-                                                         verify_dt_s, prob.start, prob.goal);
+    out.metrics = planners::trajopt::evaluate_trajectory(
+        out.ego.trajectory, map, raw, planners::trajopt::verification_limits(ego.options()), verify_dt_s,
+        prob.start, prob.goal);
     if (out.ego.ok()) {
       if (!out.metrics.collision_free_full)
         out.status = "collides";

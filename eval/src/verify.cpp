@@ -58,7 +58,6 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
     const LoadedSuiteWorld world = load_suite_world(spec);
     const maps::CollisionMap& map = *world.map;
     const maps::BitGrid& raw = world.world.grid.occupied_bits();
-    const maps::GridGeometry& g = map.geometry();
     for (const nlohmann::json* rp : it->second) {
       const nlohmann::json& r = *rp;
       TrajectoryCheck c;
@@ -81,32 +80,13 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
       const planners::trajopt::UniformBspline b = trajectory_from_json(opt["trajectory"], rw + ".trajectory");
       const Vec3 start = vec_of(opt.contains("start_used") ? opt["start_used"] : r["start"], rw + ".start");
       const Vec3 goal = vec_of(opt.contains("goal_used") ? opt["goal_used"] : r["goal"], rw + ".goal");
-      // Samples no more than step_m apart: the derivative control points bound the speed.
-      const double vbound = std::max(b.derivative_points(1).rowwise().norm().maxCoeff(), 1e-9);
-      const double T = b.duration();
-      const auto n = static_cast<std::size_t>(std::ceil(T * vbound / o.step_m)) + 1;
-      for (std::size_t k = 0; k <= n; ++k) {
-        const double t = T * static_cast<double>(k) / static_cast<double>(n);
-        const Vec3 p = b.position(t);
-        const maps::Index3 v = g.index_of(p);
-        if (map.blocked(v) && c.free_inflated) {
-          c.free_inflated = false;
-          c.first_hit_inflated_s = t;
-        }
-        if ((!g.in_bounds(v) || raw.get(v)) && c.free_raw) {
-          c.free_raw = false;
-          c.first_hit_raw_s = t;
-        }
-        c.max_vel_axis = c.max_vel_axis.cwiseMax(b.velocity(t).cwiseAbs());
-        c.max_acc_axis = c.max_acc_axis.cwiseMax(b.acceleration(t).cwiseAbs());
-      }
-      c.samples = n + 1;
-      c.within_limits =
-          c.max_vel_axis.maxCoeff() <= vmax * (1 + tol) && c.max_acc_axis.maxCoeff() <= amax * (1 + tol);
-      c.start_offset_m = (b.position(0) - start).norm();
-      c.goal_offset_m = (b.position(T) - goal).norm();
-      c.endpoints_ok = c.start_offset_m <= end_tol && c.goal_offset_m <= end_tol;
-      c.verified_success = c.free_inflated && c.within_limits && c.endpoints_ok;
+      planners::trajopt::VerificationLimits limits;
+      limits.max_vel = vmax;
+      limits.max_acc = amax;
+      limits.feasibility_tolerance = tol;
+      limits.endpoint_tolerance_m = end_tol;
+      c.dense = planners::trajopt::check_dense(b, map, raw, limits, o.step_m, start, goal);
+      c.verified_success = c.dense.success();
       c.agrees = !c.compared || c.verified_success == c.recorded_success;
       out.compared += c.compared;
       out.disagreements += !c.agrees;
@@ -120,24 +100,24 @@ nlohmann::json verify_json(const VerifyResult& r) {
   nlohmann::json runs = nlohmann::json::array();
   std::size_t free_raw = 0;
   for (const TrajectoryCheck& c : r.checks) {
-    free_raw += c.free_raw;
+    free_raw += c.dense.free_raw;
     runs.push_back({{"run", c.run},
                     {"world", c.world},
                     {"config", c.config},
                     {"recorded_status", c.recorded_status},
                     {"recorded_success", c.recorded_success},
                     {"compared", c.compared},
-                    {"samples", c.samples},
-                    {"free_inflated", c.free_inflated},
-                    {"free_raw", c.free_raw},
-                    {"first_hit_inflated_s", c.first_hit_inflated_s},
-                    {"first_hit_raw_s", c.first_hit_raw_s},
-                    {"max_vel_axis", vec3_json(c.max_vel_axis)},
-                    {"max_acc_axis", vec3_json(c.max_acc_axis)},
-                    {"within_limits", c.within_limits},
-                    {"start_offset_m", c.start_offset_m},
-                    {"goal_offset_m", c.goal_offset_m},
-                    {"endpoints_ok", c.endpoints_ok},
+                    {"samples", c.dense.samples},
+                    {"free_inflated", c.dense.free_inflated},
+                    {"free_raw", c.dense.free_raw},
+                    {"first_hit_inflated_s", c.dense.first_hit_inflated_s},
+                    {"first_hit_raw_s", c.dense.first_hit_raw_s},
+                    {"max_vel_axis", vec3_json(c.dense.max_vel_axis)},
+                    {"max_acc_axis", vec3_json(c.dense.max_acc_axis)},
+                    {"within_limits", c.dense.within_limits},
+                    {"start_offset_m", c.dense.start_offset_m},
+                    {"goal_offset_m", c.dense.goal_offset_m},
+                    {"endpoints_ok", c.dense.endpoints_ok},
                     {"verified_success", c.verified_success},
                     {"agrees", c.agrees}});
   }

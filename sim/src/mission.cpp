@@ -310,14 +310,12 @@ void MissionState::Impl::check_ahead() {
   blocked_ahead = false;
   blocked_in_s = 1e9;
   if (!act.traj) return;
-  const maps::CollisionMap& map = planning_map();
-  const double T = act.traj->duration();
-  for (double t = std::max(0.0, seconds(t_us - act.t0_us)); t <= T; t += 0.05)
-    if (map.blocked_at(act.traj->position(t))) {
-      blocked_ahead = true;
-      blocked_in_s = t - seconds(t_us - act.t0_us);
-      return;
-    }
+  const double hit = planners::trajopt::first_blocked_sample(*act.traj, planning_map(),
+                                                             std::max(0.0, seconds(t_us - act.t0_us)), 0.05);
+  if (hit >= 0) {
+    blocked_ahead = true;
+    blocked_in_s = hit - seconds(t_us - act.t0_us);
+  }
 }
 
 // Replanning (one computation at a time), and EGO's emergency stop when a collision is close ahead and the

@@ -30,10 +30,12 @@ TEST(Verify, StoredTrajectoriesAgreeWithTheirRecords) {
   EXPECT_EQ(v.checks.size() + v.runs_without_trajectory, 12U);
   EXPECT_EQ(v.disagreements, 0U);
   for (const TrajectoryCheck& c : v.checks) {
-    EXPECT_GT(c.samples, 100U);
+    EXPECT_GT(c.dense.samples, 100U);
     if (c.recorded_success) {
-      EXPECT_TRUE(c.free_inflated && c.free_raw && c.within_limits && c.endpoints_ok) << c.run;
-      EXPECT_LE(std::max(c.start_offset_m, c.goal_offset_m), 0.01);  // EGO's polynomial: within millimetres
+      EXPECT_TRUE(c.dense.free_inflated && c.dense.free_raw && c.dense.within_limits && c.dense.endpoints_ok)
+          << c.run;
+      EXPECT_LE(std::max(c.dense.start_offset_m, c.dense.goal_offset_m),
+                0.01);  // EGO's polynomial: within millimetres
     }
   }
   EXPECT_THROW(verify_report(report_with_trajectories(false), "report"), InputError);  // none stored
@@ -56,7 +58,7 @@ TEST(Verify, ATamperedTrajectoryDisagrees) {
   EXPECT_EQ(v.disagreements, 1U);
   bool found = false;
   for (const auto& c : v.checks)
-    if (c.run == r["runs"][i]["run"].get<std::size_t>()) found = !c.endpoints_ok;
+    if (c.run == r["runs"][i]["run"].get<std::size_t>()) found = !c.dense.endpoints_ok;
   EXPECT_TRUE(found);
 }
 

@@ -345,17 +345,9 @@ class Run {
   }
 
   // First time the curve (sampled about every half voxel, chords traversed exactly) is blocked, or -1.
+  /// The verifier's chord check, samples half a voxel apart at the speed limit.
   double first_collision(const UniformBspline& b) const {
-    const double T = b.duration();
-    const double dt = 0.5 * res_ / std::max(o_.max_vel, 1e-3);
-    Vec3 prev = b.position(0);
-    for (double t = dt; t < T + dt; t += dt) {
-      const double tt = std::min(t, T);
-      const Vec3 p = b.position(tt);
-      if (!maps::segment_free(map_, prev, p)) return tt;
-      prev = p;
-    }
-    return -1;
+    return trajopt::first_collision(b, map_, 0.5 * res_ / std::max(o_.max_vel, 1e-3));
   }
 
   void check_budget() const {
@@ -862,64 +854,9 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
     }
   }
   // Verification: limits on the final curve's derivative control points (convex hull bound).
-  const UniformBspline& fin = r.trajectory;
-  const double tol = 1 + o.feasibility_tolerance;
-  if (fin.derivative_points(1).cwiseAbs().maxCoeff() > o.max_vel * tol ||
-      fin.derivative_points(2).cwiseAbs().maxCoeff() > o.max_acc * tol)
+  if (!hull_within_limits(r.trajectory, verification_limits(o)))
     return done(EgoStatus::kInfeasible, "the trajectory exceeds the velocity or acceleration limit");
   return done(EgoStatus::kSuccess, "");
-}
-
-TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::CollisionMap& map,
-                                      const maps::BitGrid& raw, const EgoOptions& o, double dt_s,
-                                      const std::optional<Vec3>& start, const std::optional<Vec3>& goal) {
-  TrajectoryMetrics m;
-  const double T = b.duration();
-  m.duration_s = T;
-  const maps::GridGeometry& g = map.geometry();
-  std::vector<double> ts;
-  for (double t = 0; t < T; t += dt_s) ts.push_back(t);
-  ts.push_back(T);
-  std::vector<Vec3> ps;
-  for (const double t : ts) ps.push_back(b.position(t));
-  m.min_clearance_m = 1.0;  // clearances above 1 m are reported as 1 m
-  Index3 last_voxel = Index3::Constant(-1);
-  m.collision_free_full = m.collision_free_two_thirds = true;
-  double jerk2 = 0;
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    const Vec3 v = b.velocity(ts[i]), a = b.acceleration(ts[i]), j = b.jerk(ts[i]);
-    m.max_speed = std::max(m.max_speed, v.norm());
-    m.max_acc = std::max(m.max_acc, a.norm());
-    m.max_jerk = std::max(m.max_jerk, j.norm());
-    m.max_vel_axis = m.max_vel_axis.cwiseMax(v.cwiseAbs());
-    m.max_acc_axis = m.max_acc_axis.cwiseMax(a.cwiseAbs());
-    m.max_jerk_axis = m.max_jerk_axis.cwiseMax(j.cwiseAbs());
-    if (i > 0) {
-      const double h = ts[i] - ts[i - 1];
-      jerk2 += j.squaredNorm() * h;
-      m.length_m += (ps[i] - ps[i - 1]).norm();
-      if (!maps::segment_free(map, ps[i - 1], ps[i])) {
-        if (m.collision_free_full) m.first_collision_s = ts[i];
-        m.collision_free_full = false;
-        if (ts[i] <= 2.0 * T / 3.0) m.collision_free_two_thirds = false;
-      }
-    }
-    // Each new voxel is searched only within the clearance found so far: the same minimum as a distance
-    // field over the trajectory's box, without its memory traffic (the verification's median fell from 3.6
-    // to 0.2 ms per run on scripts/bench_ego's 400-pillar set).
-    if (const Index3 voxel = g.index_of(ps[i]); voxel != last_voxel && g.in_bounds(voxel)) {
-      m.min_clearance_m = maps::nearest_occupied_distance(g, raw, voxel, m.min_clearance_m);
-      last_voxel = voxel;
-    }
-  }
-  m.integrated_squared_jerk = jerk2;
-  m.mean_speed_mps = T > 0 ? m.length_m / T : 0;
-  const double tol = 1 + o.feasibility_tolerance;
-  m.feasible = m.max_vel_axis.maxCoeff() <= o.max_vel * tol && m.max_acc_axis.maxCoeff() <= o.max_acc * tol;
-  if (start) m.start_offset_m = (b.position(0) - *start).norm();
-  if (goal) m.goal_offset_m = (b.position(T) - *goal).norm();
-  m.endpoints_exact = m.start_offset_m <= o.endpoint_tolerance_m && m.goal_offset_m <= o.endpoint_tolerance_m;
-  return m;
 }
 
 }  // namespace sarbench::planners::trajopt

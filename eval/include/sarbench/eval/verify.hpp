@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sarbench/maps/geometry.hpp"
+#include "sarbench/planners/trajopt/verifier.hpp"
 
 namespace sarbench::eval {
 
@@ -23,15 +24,9 @@ struct TrajectoryCheck {
   std::string world, config, recorded_status;
   bool recorded_success = false;
   bool compared = false;  ///< the optimizer finished (its verification gave the recorded status)
-  std::size_t samples = 0;
-  bool free_inflated = true, free_raw = true;
-  double first_hit_inflated_s = -1, first_hit_raw_s = -1;
-  maps::Vec3 max_vel_axis = maps::Vec3::Zero(), max_acc_axis = maps::Vec3::Zero();
-  bool within_limits = true;
-  double start_offset_m = 0, goal_offset_m = 0;
-  bool endpoints_ok = true;
-  bool verified_success = false;  ///< free of the inflated map, within limits, ends on start and goal
-  bool agrees = true;             ///< verified_success == recorded_success (compared runs)
+  planners::trajopt::DenseCheck dense;  ///< the verifier's dense re-check
+  bool verified_success = false;        ///< free of the inflated map, within limits, ends on start and goal
+  bool agrees = true;                   ///< verified_success == recorded_success (compared runs)
 };
 
 struct VerifyResult {

@@ -14,6 +14,7 @@
 #include "sarbench/planners/termination.hpp"
 #include "sarbench/planners/trajopt/bspline.hpp"
 #include "sarbench/planners/trajopt/costs.hpp"
+#include "sarbench/planners/trajopt/verifier.hpp"
 
 namespace sarbench::planners::trajopt {
 
@@ -142,30 +143,5 @@ class EgoOptimizer {
   std::string smoothness_name_ = "paper", feasibility_name_ = "paper";
   std::unique_ptr<Impl> impl_;
 };
-
-/// What the verification measures on a trajectory (all at fine sampling).
-struct TrajectoryMetrics {
-  double duration_s = 0, length_m = 0, mean_speed_mps = 0;
-  double max_speed = 0, max_acc = 0, max_jerk = 0;  ///< norms
-  Vec3 max_vel_axis = Vec3::Zero(), max_acc_axis = Vec3::Zero(), max_jerk_axis = Vec3::Zero();
-  double integrated_squared_jerk = 0;
-  double min_clearance_m =
-      0;  ///< to the nearest occupied voxel of the raw (uninflated) grid, centre distance, capped at 1 m
-  bool collision_free_full = false;        ///< every sample and chord free in the planning (inflated) map
-  bool collision_free_two_thirds = false;  ///< EGO's own criterion: the first 2/3 of the duration
-  bool feasible = false;
-  double first_collision_s = -1;
-  /// Distance of the trajectory's first / last position from the start / goal it was planned for, m.
-  double start_offset_m = 0, goal_offset_m = 0;
-  bool endpoints_exact = true;  ///< both offsets within EgoOptions::endpoint_tolerance_m
-};
-
-/// Samples the trajectory every `dt_s` and checks it against `map` (inflated; chords through the exact
-/// voxel traversal) and `raw_occupied` (clearance, exact EDT), and its ends against `start` and `goal`
-/// (when given).
-TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::CollisionMap& map,
-                                      const maps::BitGrid& raw_occupied, const EgoOptions& limits,
-                                      double dt_s, const std::optional<Vec3>& start = std::nullopt,
-                                      const std::optional<Vec3>& goal = std::nullopt);
 
 }  // namespace sarbench::planners::trajopt
