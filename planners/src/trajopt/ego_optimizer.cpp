@@ -687,45 +687,90 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   return second;
 }
 
-EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination,
-                                const EgoOptions& o) {
-  const auto t0 = Clock::now();
-  EgoResult r;
-  EgoStats& st = r.stats;
-  // The phase running when the plan ends is timed too (a failed plan reports its rebound time).
-  std::optional<Clock::time_point> rebound_open, refine_open;
-  auto done = [&](EgoStatus s, const std::string& msg) {
-    r.status = s;
-    r.message = msg;
-    if (rebound_open) st.rebound_s = since(*rebound_open);
-    if (refine_open) st.refine_s = since(*refine_open);
-    st.total_s = since(t0);
-    return r;
-  };
-  const maps::CollisionMap& map = *problem.map;
-  // Time stretching changes the boundary velocity and acceleration too: exact only from rest to rest.
-  const bool at_rest = problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
-                       problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9;
-  if (map.blocked_at(problem.start) || map.blocked_at(problem.goal))
-    return done(EgoStatus::kEndpointInCollision,
-                map.blocked_at(problem.start) ? "start is blocked" : "goal is blocked");
-  UniformBspline curve;
-  std::string why;
-  if (!initial_curve(o, problem, curve, why)) return done(EgoStatus::kOptimizerFailed, why);
-  ControlPoints q = curve.control_points();
-  const double dt = curve.dt();
-  const int n = static_cast<int>(q.rows());
-  st.control_points = n;
-  Run run(o, problem, segment_search_planner(), termination, st);
-  std::vector<std::vector<PvPair>> pairs(n);
-  st.init_s = since(t0);
+namespace {
 
-  const FeasibilityLimits lim{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda};
-  const auto pre_rebound = smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition);
-  // ---- Rebound phase: f = l_s J_s + l_c J_c + l_d J_d.
-  rebound_open = Clock::now();
-  double lambda_c = o.lambda_collision;
-  try {
+// How a phase ended the attempt.
+struct Ended {
+  EgoStatus status;
+  std::string why;
+};
+
+// One attempt at a plan, in EGO's phases: initialisation (the initial curve), rebound (smoothness,
+// collision and feasibility, with collision restarts), refinement (time reallocation and anisotropic
+// fitting), the final stretch, and the verification of the limits. Each phase times itself; the phase
+// running when the attempt ends is timed too (a failed plan reports its rebound time).
+class Attempt {
+ public:
+  Attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o, Planner& search)
+      : t0_(Clock::now()),
+        p_(problem),
+        term_(termination),
+        o_(o),
+        map_(*problem.map),
+        search_(search),
+        lim_{o.max_vel, o.max_acc, o.max_jerk, o.feasibility_lambda},
+        // Time stretching changes the boundary velocity and acceleration too: exact only from rest to rest.
+        at_rest_(problem.start_vel.norm() < 1e-9 && problem.start_acc.norm() < 1e-9 &&
+                 problem.goal_vel.norm() < 1e-9 && problem.goal_acc.norm() < 1e-9) {}
+
+  EgoResult run() {
+    if (auto e = initialise()) return finish(*e);
+    Run run(o_, p_, search_, term_, st());
+    std::vector<std::vector<PvPair>> pairs(n_);
+    st().init_s = since(t0_);
+    try {
+      if (auto e = rebound(run, pairs)) return finish(*e);
+      if (auto e = refine(run)) return finish(*e);
+    } catch (const PlanEnd& e) {
+      if (term_.check(0) == StopReason::kDeadline)  // the budget check or a search was cut by it
+        return finish({EgoStatus::kTimeout, OutOfBudget{}.why});
+      return finish({EgoStatus::kOptimizerFailed, e.why});
+    }
+    final_stretch();
+    // Verification: limits on the final curve's derivative control points (convex hull bound).
+    if (!hull_within_limits(r_.trajectory, verification_limits(o_)))
+      return finish({EgoStatus::kInfeasible, "the trajectory exceeds the velocity or acceleration limit"});
+    return finish({EgoStatus::kSuccess, ""});
+  }
+
+ private:
+  EgoStats& st() { return r_.stats; }
+
+  EgoResult finish(const Ended& e) {
+    r_.status = e.status;
+    r_.message = e.why;
+    if (rebound_open_) st().rebound_s = since(*rebound_open_);
+    if (refine_open_) st().refine_s = since(*refine_open_);
+    st().total_s = since(t0_);
+    return r_;
+  }
+
+  // Endpoints free, and the initial curve (from the guide, or EGO's polynomial).
+  std::optional<Ended> initialise() {
+    if (map_.blocked_at(p_.start) || map_.blocked_at(p_.goal))
+      return Ended{EgoStatus::kEndpointInCollision,
+                   map_.blocked_at(p_.start) ? "start is blocked" : "goal is blocked"};
+    UniformBspline curve;
+    std::string why;
+    if (!initial_curve(o_, p_, curve, why)) return Ended{EgoStatus::kOptimizerFailed, why};
+    q_ = curve.control_points();
+    dt_ = curve.dt();
+    n_ = static_cast<int>(q_.rows());
+    st().control_points = n_;
+    return std::nullopt;
+  }
+
+  // Rebound phase: f = l_s J_s + l_c J_c + l_d J_d until the curve is collision-free, l_c doubled at each
+  // collision restart.
+  std::optional<Ended> rebound(Run& run, std::vector<std::vector<PvPair>>& pairs) {
+    EgoStats& st = r_.stats;
+    const EgoOptions& o = o_;
+    const int n = n_;
+    const double dt = dt_;
+    ControlPoints& q = q_;
+    const auto pre_rebound = smoothness_preconditioner(n, dt, o.smoothness, o.lambda_smooth, o.precondition);
+    rebound_open_ = Clock::now();
+    double lambda_c = o.lambda_collision;
     if (!run.pairs_for_runs(q, 1.0, pairs)) throw SearchFailed{};
     bool success = false;
     for (int restart = 0; restart <= o.max_restarts && !success; ++restart) {
@@ -735,7 +780,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         auto cost = [&](const ControlPoints& w, ControlPoints& g) {
           const double js = smoothness_cost(w, dt, o.smoothness, &gs);
           const double jc = collision_cost(w, pairs, o.clearance_m, &gc);
-          const double jd = feasibility_cost(w, dt, lim, o.feasibility, &gd);
+          const double jd = feasibility_cost(w, dt, lim_, o.feasibility, &gd);
           g = o.lambda_smooth * gs + lambda_c * gc + o.lambda_feasibility * gd;
           st.final_smoothness = js;
           st.final_collision = jc;
@@ -754,32 +799,40 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
           return o.lambda_smooth * js + lambda_c * jc + o.lambda_feasibility * jd;
         };
         if (run.minimize(q, o.gtol_rebound, pre_rebound, cost) != Run::End::kRebound) break;
-        if (++st.rebounds > o.max_rebounds) return done(EgoStatus::kOptimizerFailed, "rebounds exhausted");
+        if (++st.rebounds > o.max_rebounds) return Ended{EgoStatus::kOptimizerFailed, "rebounds exhausted"};
       }
       const double hit = run.first_collision(UniformBspline(q, dt));
       if (hit < 0) {
         success = true;
         break;
       }
-      if (hit < dt) return done(EgoStatus::kOptimizerFailed, "collision within the first knot span");
+      if (hit < dt) return Ended{EgoStatus::kOptimizerFailed, "collision within the first knot span"};
       const std::int64_t before = run.pair_changes();
       if (!run.pairs_for_runs(q, 1.0, pairs)) throw SearchFailed{};
       if (run.pair_changes() == before && !run.pairs_for_curve_hit(UniformBspline(q, dt), hit, pairs))
         throw SearchFailed{};
       lambda_c *= 2;
     }
-    if (!success) return done(EgoStatus::kOptimizerFailed, "collision restarts exhausted");
-    st.rebound_s = since(*rebound_open);
-    rebound_open.reset();
+    if (!success) return Ended{EgoStatus::kOptimizerFailed, "collision restarts exhausted"};
+    st.rebound_s = since(*rebound_open_);
+    rebound_open_.reset();
+    return std::nullopt;
+  }
 
-    // ---- Refinement: time reallocation (eq. 11) and anisotropic fitting (eq. 12).
-    refine_open = Clock::now();
-    UniformBspline safe(q, dt);
+  // Refinement: time reallocation (eq. 11) and anisotropic fitting (eq. 12) when a limit is exceeded, the
+  // fitness weight doubled at each retry whose curve collides; the stretch fallback when every retry does.
+  std::optional<Ended> refine(Run& run) {
+    EgoStats& st = r_.stats;
+    const EgoOptions& o = o_;
+    const int n = n_;
+    const double dt = dt_;
+    refine_open_ = Clock::now();
+    UniformBspline safe(q_, dt);
     const auto [rv, ra, rj] = limit_ratios(safe, o);
     const double ratio = std::max({rv, std::sqrt(ra), o.time_ratio_jerk ? std::cbrt(rj) : 0.0, 1.0});
     const bool exceeded = rv > 1 + o.refine_tolerance || ra > 1 + o.refine_tolerance ||
                           (o.time_ratio_jerk && rj > 1 + o.refine_tolerance);
-    r.trajectory = safe;
+    r_.trajectory = safe;
     if (exceeded) {
       st.refined = true;
       const double T = safe.duration();
@@ -797,10 +850,10 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       // fitness weight changes.
       const double ndt = ratio * dt;
       const UniformBspline fitted =
-          o.clamped_fit ? UniformBspline::fit_clamped(ref, ndt, problem.start_vel, problem.start_acc,
-                                                      safe.velocity(T), problem.goal_acc)
-                        : UniformBspline::fit(ref, ndt, problem.start_vel, problem.start_acc,
-                                              safe.velocity(T), problem.goal_acc);
+          o.clamped_fit
+              ? UniformBspline::fit_clamped(ref, ndt, p_.start_vel, p_.start_acc, safe.velocity(T),
+                                            p_.goal_acc)
+              : UniformBspline::fit(ref, ndt, p_.start_vel, p_.start_acc, safe.velocity(T), p_.goal_acc);
       const auto pre_refine =
           smoothness_preconditioner(n, ndt, o.smoothness, o.lambda_smooth, o.precondition);
       double lambda_f = o.lambda_fitness;
@@ -811,7 +864,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         ControlPoints gs, gd, gf;
         auto cost = [&](const ControlPoints& w, ControlPoints& g) {
           const double js = smoothness_cost(w, ndt, o.smoothness, &gs);
-          const double jd = feasibility_cost(w, ndt, lim, o.feasibility, &gd);
+          const double jd = feasibility_cost(w, ndt, lim_, o.feasibility, &gd);
           const double jf = fitness_cost(w, ref, tan, o.fitness_a2, o.fitness_b2, &gf);
           g = o.lambda_smooth * gs + o.lambda_feasibility * gd + lambda_f * gf;
           st.final_fitness = jf;
@@ -820,7 +873,7 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
         run.minimize(qr, o.gtol_refine, pre_refine, cost);
         UniformBspline cand(qr, ndt);
         if (run.first_collision(cand) < 0) {
-          r.trajectory = cand;
+          r_.trajectory = cand;
           refined_ok = true;
         } else {
           lambda_f *= 2;
@@ -829,34 +882,49 @@ EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& te
       if (!refined_ok) {
         // Fallback (sarbench): stretching the knot span of the collision-free curve keeps its geometry
         // exactly and divides velocity by the ratio and acceleration by its square, so the limits hold.
-        if (!o.stretch_fallback || !at_rest)
-          return done(EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry");
-        r.trajectory = UniformBspline(q, ratio * dt);
+        if (!o.stretch_fallback || !at_rest_)
+          return Ended{EgoStatus::kCollidesAfterRefinement, "the refined curve collides after every retry"};
+        r_.trajectory = UniformBspline(q_, ratio * dt);
         st.stretch_fallback = true;
       }
     }
-    if (refine_open) st.refine_s = since(*refine_open);
-    refine_open.reset();
-  } catch (const PlanEnd& e) {
-    if (termination.check(0) == StopReason::kDeadline)  // the budget check or a search was cut by it
-      return done(EgoStatus::kTimeout, OutOfBudget{}.why);
-    return done(EgoStatus::kOptimizerFailed, e.why);
+    if (refine_open_) st.refine_s = since(*refine_open_);
+    refine_open_.reset();
+    return std::nullopt;
   }
+
   // A refined curve can still exceed the limits (the fitness term pulls its shape); for rest-to-rest plans a
   // final time stretch fixes that without changing the geometry (sarbench's stretch fallback).
-  {
-    UniformBspline& b = r.trajectory;
-    const LimitRatios lr = limit_ratios(b, o);
+  void final_stretch() {
+    UniformBspline& b = r_.trajectory;
+    const LimitRatios lr = limit_ratios(b, o_);
     const double ratio = std::max({lr.vel, std::sqrt(lr.acc), 1.0});
-    if (o.stretch_fallback && at_rest && ratio > 1 + o.feasibility_tolerance) {
+    if (o_.stretch_fallback && at_rest_ && ratio > 1 + o_.feasibility_tolerance) {
       b.set_dt(b.dt() * ratio);
-      st.stretch_fallback = true;
+      st().stretch_fallback = true;
     }
   }
-  // Verification: limits on the final curve's derivative control points (convex hull bound).
-  if (!hull_within_limits(r.trajectory, verification_limits(o)))
-    return done(EgoStatus::kInfeasible, "the trajectory exceeds the velocity or acceleration limit");
-  return done(EgoStatus::kSuccess, "");
+
+  const Clock::time_point t0_;
+  const EgoProblem& p_;
+  const Termination& term_;
+  const EgoOptions& o_;
+  const maps::CollisionMap& map_;
+  Planner& search_;
+  const FeasibilityLimits lim_;
+  const bool at_rest_;
+  EgoResult r_;
+  ControlPoints q_;  // the control points being optimised
+  double dt_ = 0;
+  int n_ = 0;
+  std::optional<Clock::time_point> rebound_open_, refine_open_;
+};
+
+}  // namespace
+
+EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination,
+                                const EgoOptions& o) {
+  return Attempt(problem, termination, o, segment_search_planner()).run();
 }
 
 }  // namespace sarbench::planners::trajopt
