@@ -34,6 +34,11 @@ std::int64_t micros(double s) {
 nlohmann::json v3(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
+// An embedding program may have set the optimizer's options directly: checked once per mission.
+void check_optimizer(const planners::trajopt::EgoOptimizer& ego) {
+  std::string why;
+  if (!ego.options().validate(&why)) throw UsageError("optimizer", why);
+}
 const MissionOptions& checked(const MissionOptions& o) {
   validate_mission_options(o);
   return o;
@@ -563,7 +568,7 @@ MissionResult MissionState::Impl::result() const {
 MissionState::MissionState(const maps::VoxelGrid& truth, const Vec3& start, const Vec3& goal,
                            planners::Planner* front, planners::trajopt::EgoOptimizer& ego,
                            const MissionOptions& o)
-    : impl_(std::make_unique<Impl>(truth, start, goal, front, ego, o)) {}
+    : impl_((check_optimizer(ego), std::make_unique<Impl>(truth, start, goal, front, ego, o))) {}
 MissionState::~MissionState() = default;
 
 std::optional<MissionStatus> MissionState::step() {

@@ -96,78 +96,97 @@ struct EgoOptimizer::Impl {
   std::string search_name;
 };
 
-EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
-  EgoOptions& o = options_;
-  params_.declare_double("ctrl_pt_dist", &o.ctrl_pt_dist_m, "control-point spacing, m", 0.01, 10);
-  params_.declare_double("max_vel", &o.max_vel, "velocity limit, m/s", 0.01, 100);
-  params_.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
-  params_.declare_double("max_jerk", &o.max_jerk, "jerk limit, m/s^3 (paper terms only)", 0.01, 1000);
-  params_.declare_double("lambda_smooth", &o.lambda_smooth,
-                         "smoothness weight; 0 = automatic (1.0 with smoothness=reference, 1e-3 with paper)",
-                         0, 1e6);
-  params_.declare_double("lambda_collision", &o.lambda_collision, "collision weight", 0, 1e6);
-  params_.declare_double("lambda_feasibility", &o.lambda_feasibility, "feasibility weight", 0, 1e6);
-  params_.declare_double("lambda_fitness", &o.lambda_fitness, "refinement fitness weight", 0, 1e6);
-  params_.declare_double("clearance", &o.clearance_m, "safety clearance s_f, m", 0.01, 10);
-  params_.declare_choice("smoothness", &smoothness_name_,
-                         "paper: sum |A|^2 + |J|^2 (eq. 3); reference: EGO's jerk-only, unscaled",
-                         {"paper", "reference"});
-  params_.declare_choice("feasibility", &feasibility_name_,
-                         "paper: piecewise cubic on V, A, J (eq. 8); reference: quadratic on V and A",
-                         {"paper", "reference"});
-  params_.declare_double("feasibility_lambda", &o.feasibility_lambda, "eq. 8 lambda", 0.1, 2);
-  params_.declare_bool("time_ratio_jerk", &o.time_ratio_jerk,
-                       "eq. 11 with the jerk term (false: the reference)");
-  params_.declare_int("lbfgs_memory", &o.lbfgs_memory, "L-BFGS memory", 1, 100);
-  params_.declare_choice(
-      "line_search", &o.line_search,
-      "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
-      {"nocedal_wright", "more_thuente"});
-  params_.declare_double(
-      "precondition", &o.precondition,
-      "L-BFGS preconditioner: the smoothness Hessian plus this times the identity (sarbench; "
-      "0 = none, the reference)",
-      0, 1e6);
-  params_.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
-  params_.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
-  params_.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
-  params_.declare_int("max_rebounds", &o.max_rebounds, "rebounds per plan", 0, 10000);
-  params_.declare_int("max_restarts", &o.max_restarts, "collision restarts per plan", 0, 1000);
-  params_.declare_int("max_refine_retries", &o.max_refine_retries,
-                      "refinement retries with doubled fitness weight", 0, 100);
-  params_.declare_double("rebound_check_fraction", &o.rebound_check_fraction,
-                         "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
-  params_.declare_bool(
+namespace {
+
+// Every option as a named parameter with its range: the optimizer's ParamSet and EgoOptions::validate.
+void declare_params(ParamSet& ps, EgoOptions& o) {
+  ps.declare_double("ctrl_pt_dist", &o.ctrl_pt_dist_m, "control-point spacing, m", 0.01, 10);
+  ps.declare_double("max_vel", &o.max_vel, "velocity limit, m/s", 0.01, 100);
+  ps.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
+  ps.declare_double("max_jerk", &o.max_jerk, "jerk limit, m/s^3 (paper terms only)", 0.01, 1000);
+  ps.declare_double("lambda_smooth", &o.lambda_smooth,
+                    "smoothness weight; 0 = automatic (1.0 with smoothness=reference, 1e-3 with paper)", 0,
+                    1e6);
+  ps.declare_double("lambda_collision", &o.lambda_collision, "collision weight", 0, 1e6);
+  ps.declare_double("lambda_feasibility", &o.lambda_feasibility, "feasibility weight", 0, 1e6);
+  ps.declare_double("lambda_fitness", &o.lambda_fitness, "refinement fitness weight", 0, 1e6);
+  ps.declare_double("clearance", &o.clearance_m, "safety clearance s_f, m", 0.01, 10);
+  ps.declare_choice("smoothness", &o.smoothness,
+                    "paper: sum |A|^2 + |J|^2 (eq. 3); reference: EGO's jerk-only, unscaled",
+                    kSmoothnessModels);
+  ps.declare_choice("feasibility", &o.feasibility,
+                    "paper: piecewise cubic on V, A, J (eq. 8); reference: quadratic on V and A",
+                    kFeasibilityModels);
+  ps.declare_double("feasibility_lambda", &o.feasibility_lambda, "eq. 8 lambda", 0.1, 2);
+  ps.declare_bool("time_ratio_jerk", &o.time_ratio_jerk, "eq. 11 with the jerk term (false: the reference)");
+  ps.declare_int("lbfgs_memory", &o.lbfgs_memory, "L-BFGS memory", 1, 100);
+  ps.declare_choice("line_search", &o.line_search,
+                    "strong-Wolfe line search: nocedal_wright, or more_thuente (the reference's LBFGS-Lite)",
+                    kLineSearches);
+  ps.declare_double("precondition", &o.precondition,
+                    "L-BFGS preconditioner: the smoothness Hessian plus this times the identity (sarbench; "
+                    "0 = none, the reference)",
+                    0, 1e6);
+  ps.declare_int("max_iterations", &o.max_iterations, "iterations per L-BFGS run", 1, 100000);
+  ps.declare_double("gtol_rebound", &o.gtol_rebound, "gradient tolerance, rebound phase", 1e-12, 1);
+  ps.declare_double("gtol_refine", &o.gtol_refine, "gradient tolerance, refinement", 1e-12, 1);
+  ps.declare_int("max_rebounds", &o.max_rebounds, "rebounds per plan", 0, 10000);
+  ps.declare_int("max_restarts", &o.max_restarts, "collision restarts per plan", 0, 1000);
+  ps.declare_int("max_refine_retries", &o.max_refine_retries,
+                 "refinement retries with doubled fitness weight", 0, 100);
+  ps.declare_double("rebound_check_fraction", &o.rebound_check_fraction,
+                    "share of control points checked for new obstacles (reference: 0.667)", 0.01, 1);
+  ps.declare_bool(
       "stretch_fallback", &o.stretch_fallback,
       "rest-to-rest plans whose refinement collides keep the safe curve, time-stretched (sarbench)");
-  params_.declare_bool(
+  ps.declare_bool(
       "path_fallback", &o.path_fallback,
       "a failed plan from the polynomial initialisation is planned again from the segment search's "
       "start-goal path (sarbench)");
-  params_.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more",
-                         0, 10);
-  params_.declare_double("feasibility_tolerance", &o.feasibility_tolerance,
-                         "verification tolerance on limits", 0, 10);
-  params_.declare_bool("clamped_fit", &o.clamped_fit,
-                       "curves from a front end's path and refined curves meet the start and goal states "
-                       "exactly (sarbench; false: EGO's least-squares fit, whose ends may miss them)");
-  params_.declare_double("endpoint_tolerance", &o.endpoint_tolerance_m,
-                         "verification: largest distance of the trajectory's ends from start and goal, m", 0,
-                         10);
-  params_.declare_int64("max_evaluations", &o.max_evaluations, "cost evaluations per plan (budget)", 1,
-                        1000000000);
-  params_.declare_double("smooth_enough", &o.smooth_enough,
-                         "rebound checks start when the reference jerk cost per free control point is below "
-                         "this",
-                         0, 1e12);
-  params_.declare_double("fitness_a2", &o.fitness_a2, "refinement fitness: weight along the tangent (eq. 12)",
-                         0, 1e6);
-  params_.declare_double("fitness_b2", &o.fitness_b2,
-                         "refinement fitness: weight across the tangent (eq. 12)", 0, 1e6);
-  params_.declare_double("segment_snap", &o.segment_snap_m,
-                         "blocked segment-search endpoints snap to free voxels within this, m", 0, 10);
-  params_.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
-                         {"bidir_astar", "astar", "dijkstra"});
+  ps.declare_double("refine_tolerance", &o.refine_tolerance, "refine when a limit is exceeded by more", 0,
+                    10);
+  ps.declare_double("feasibility_tolerance", &o.feasibility_tolerance, "verification tolerance on limits", 0,
+                    10);
+  ps.declare_bool("clamped_fit", &o.clamped_fit,
+                  "curves from a front end's path and refined curves meet the start and goal states "
+                  "exactly (sarbench; false: EGO's least-squares fit, whose ends may miss them)");
+  ps.declare_double("endpoint_tolerance", &o.endpoint_tolerance_m,
+                    "verification: largest distance of the trajectory's ends from start and goal, m", 0, 10);
+  ps.declare_int64("max_evaluations", &o.max_evaluations, "cost evaluations per plan (budget)", 1,
+                   1000000000);
+  ps.declare_double("smooth_enough", &o.smooth_enough,
+                    "rebound checks start when the reference jerk cost per free control point is below "
+                    "this",
+                    0, 1e12);
+  ps.declare_double("fitness_a2", &o.fitness_a2, "refinement fitness: weight along the tangent (eq. 12)", 0,
+                    1e6);
+  ps.declare_double("fitness_b2", &o.fitness_b2, "refinement fitness: weight across the tangent (eq. 12)", 0,
+                    1e6);
+  ps.declare_double("segment_snap", &o.segment_snap_m,
+                    "blocked segment-search endpoints snap to free voxels within this, m", 0, 10);
+  ps.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
+                    {"bidir_astar", "astar", "dijkstra"});
+}
+
+}  // namespace
+
+EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
+  declare_params(params_, options_);
+}
+
+bool EgoOptions::validate(std::string* error) const {
+  EgoOptions copy = *this;
+  ParamSet ps;
+  declare_params(ps, copy);
+  for (const ParamInfo& p : ps.all()) {
+    try {
+      ps.set(p.name, p.get(), "ego." + p.name);  // each value through its own setter's checks
+    } catch (const UsageError& e) {
+      if (error) *error = e.where() + ": " + e.what();
+      return false;
+    }
+  }
+  return true;
 }
 
 EgoOptimizer::~EgoOptimizer() = default;
@@ -425,7 +444,7 @@ class Run {
     double fx;
     t_line_searches = 0;
     try {
-      if (o_.line_search == "more_thuente") {
+      if (o_.line_search == LineSearch::kMoreThuente) {
         LBFGSpp::LBFGSSolver<double, Counted<LineSearchMoreThuente>::Search> solver(param);
         solver.minimize(fun, y, fx);
       } else {
@@ -643,8 +662,6 @@ Planner& EgoOptimizer::segment_search_planner() {
 EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& termination) {
   const auto t0 = Clock::now();
   EgoOptions o = options_;
-  o.smoothness = smoothness_name_ == "paper" ? SmoothnessModel::kPaper : SmoothnessModel::kReference;
-  o.feasibility = feasibility_name_ == "paper" ? FeasibilityModel::kPaper : FeasibilityModel::kReference;
   if (o.lambda_smooth <= 0) o.lambda_smooth = o.smoothness == SmoothnessModel::kPaper ? 1e-3 : 1.0;
   EgoResult first = attempt(problem, termination, o);
   const bool polynomial = problem.guide.empty() && problem.guide_trajectory.empty();

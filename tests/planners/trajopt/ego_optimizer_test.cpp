@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/maps/generators.hpp"
@@ -180,6 +182,42 @@ TEST(EgoOptimizer, EveryOptionIsAParameter) {
   EXPECT_EQ(ego.options().fitness_a2, 12.5);
   ego.params().set("segment_snap", "0.25", "test");
   EXPECT_EQ(ego.options().segment_snap_m, 0.25);
+}
+
+// Options set directly (an embedding program) are checked by validate(), against the ranges the parameters
+// declare; the typed choices set directly reach the run and the recorded parameters.
+TEST(EgoOptimizer, OptionsValidateAndTypedChoicesReachTheRun) {
+  EgoOptions o;
+  std::string why;
+  EXPECT_TRUE(o.validate(&why)) << why;
+  o.max_vel = -1;
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_EQ(why.substr(0, 34), "ego.max_vel: bad value '-1': expec");
+  o = EgoOptions{};
+  o.gtol_refine = std::nan("");
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_EQ(why.substr(0, 16), "ego.gtol_refine:");
+  o = EgoOptions{};
+  o.max_iterations = 0;
+  EXPECT_FALSE(o.validate());
+
+  const maps::VoxelGrid grid = box_world(true);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  const auto plan = [&](EgoOptimizer& ego) {
+    return eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5),
+                              1.0);
+  };
+  EgoOptimizer by_name, direct, paper;
+  by_name.params().set("smoothness", "reference", "test");
+  by_name.params().set("line_search", "more_thuente", "test");
+  direct.options().smoothness = SmoothnessModel::kReference;
+  direct.options().line_search = LineSearch::kMoreThuente;
+  EXPECT_EQ(direct.params().values().at("smoothness"), "reference");
+  EXPECT_EQ(direct.params().values().at("line_search"), "more_thuente");
+  const eval::PipelineResult a = plan(by_name), b = plan(direct), c = plan(paper);
+  EXPECT_EQ(a.ego.stats.evaluations, b.ego.stats.evaluations);
+  EXPECT_EQ(a.ego.trajectory.control_points(), b.ego.trajectory.control_points());
+  EXPECT_NE(a.ego.stats.evaluations, c.ego.stats.evaluations);  // the choice changed the run
 }
 
 TEST(EgoOptimizer, UnknownParameterIsAnError) {

@@ -2,11 +2,14 @@
 // Name-addressable planner parameters (after OMPL's ParamSet): each has a documented default and a
 // typed setter that validates its value. Unknown names are an error, never ignored (style lesson 4).
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "sarbench/core/choices.hpp"
 
 namespace sarbench::planners {
 
@@ -35,6 +38,21 @@ class ParamSet {
   void declare_bool(const std::string& name, bool* field, const std::string& doc);
   void declare_choice(const std::string& name, std::string* field, const std::string& doc,
                       const std::vector<std::string>& choices);
+  /// A typed choice: set by the names of `choices` (a table with static storage), stored as its value.
+  template <class E, std::size_t N>
+  void declare_choice(const std::string& name, E* field, const std::string& doc,
+                      const Choices<E, N>& choices) {
+    std::string list;
+    for (const auto& e : choices.entries) list += (list.empty() ? "" : "|") + std::string(e.name);
+    params_.push_back({name, doc + " (" + list + ")", choices.name(*field),
+                       [field, &choices](const std::string& s) {
+                         const auto v = choices.find(s);
+                         if (!v) return false;
+                         *field = *v;
+                         return true;
+                       },
+                       [field, &choices] { return std::string(choices.name(*field)); }});
+  }
   /// A free-form value checked by `on_set`, which receives every value and returns false to reject it
   /// (OMPL's own parameters are checked by OMPL).
   void declare_string(const std::string& name, const std::string& default_value, const std::string& doc,

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/planners/trajopt/bspline.hpp"
 
 namespace sarbench::planners::trajopt {
@@ -18,6 +19,11 @@ enum class FeasibilityModel {
   kPaper,      ///< eq. 8-9: per axis of V, A and J, cubic beyond lambda*c_m, then quadratic (C2) (default)
   kReference,  ///< EGO's code: per axis (|V| - v_max)^2 / dt^2 and (|A| - a_max)^2, no jerk term
 };
+
+inline constexpr Choices<SmoothnessModel, 2> kSmoothnessModels{
+    {{{SmoothnessModel::kPaper, "paper"}, {SmoothnessModel::kReference, "reference"}}}};
+inline constexpr Choices<FeasibilityModel, 2> kFeasibilityModels{
+    {{{FeasibilityModel::kPaper, "paper"}, {FeasibilityModel::kReference, "reference"}}}};
 
 double smoothness_cost(const ControlPoints& q, double dt, SmoothnessModel model, ControlPoints* grad);
 

@@ -18,6 +18,12 @@
 
 namespace sarbench::planners::trajopt {
 
+/// L-BFGS's strong-Wolfe line search: Nocedal and Wright's (LBFGSpp's default) or More and Thuente's (the
+/// reference's LBFGS-Lite).
+enum class LineSearch { kNocedalWright, kMoreThuente };
+inline constexpr Choices<LineSearch, 2> kLineSearches{
+    {{{LineSearch::kNocedalWright, "nocedal_wright"}, {LineSearch::kMoreThuente, "more_thuente"}}}};
+
 /// Every bound and weight of the optimizer (defaults: the reference's, except where marked).
 struct EgoOptions {
   double ctrl_pt_dist_m = 0.4;  ///< control-point spacing
@@ -36,9 +42,7 @@ struct EgoOptions {
   double feasibility_lambda = 1.0;                          ///< eq. 8's lambda
   bool time_ratio_jerk = true;  ///< eq. 11 with the jerk term (paper, default); false: the reference
   int lbfgs_memory = 16;
-  /// Strong-Wolfe line search of L-BFGS: "nocedal_wright" (default) or "more_thuente" (the reference's
-  /// LBFGS-Lite).
-  std::string line_search = "nocedal_wright";
+  LineSearch line_search = LineSearch::kNocedalWright;
   int max_iterations = 200;  ///< per L-BFGS run
   /// L-BFGS runs preconditioned by P = (smoothness Hessian on the free control points) + precondition x I,
   /// i.e. in the variables L^T x with L L^T = P (sarbench addition, default 1; 0 = plain L-BFGS, the
@@ -73,6 +77,12 @@ struct EgoOptions {
   double endpoint_tolerance_m = 0.01;
   std::string segment_search = "bidir_astar";  ///< grid front end that resolves colliding segments
   double segment_snap_m = 0.5;  ///< blocked segment endpoints snap to free voxels within this radius
+
+  /// Whether every option is within the range its parameter declares (as Ceres's
+  /// Solver::Options::IsValid): false with "ego.<name>: <why>" in *error for the first that is not.
+  /// Options set through EgoOptimizer::params() are checked as they are set; an embedding program that
+  /// sets options() directly checks them here (optimize() does not, per replan).
+  bool validate(std::string* error = nullptr) const;
 };
 
 enum class EgoStatus {
@@ -140,7 +150,6 @@ class EgoOptimizer {
   EgoResult attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o);
   EgoOptions options_;
   ParamSet params_;
-  std::string smoothness_name_ = "paper", feasibility_name_ = "paper";
   std::unique_ptr<Impl> impl_;
 };
 
