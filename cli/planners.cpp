@@ -26,6 +26,7 @@ void register_planners_command(CLI::App& app) {
                      {"kind", "front_end"},
                      {"description", s.description},
                      {"optimal", s.optimal},
+                     {"grid", s.grid},
                      {"bidirectional", s.bidirectional},
                      {"kinodynamic", s.kinodynamic},
                      {"anytime", s.anytime},
@@ -52,7 +53,7 @@ void register_planners_command(CLI::App& app) {
       std::cout << p["name"].get<std::string>() << ": " << p["description"].get<std::string>() << "\n";
       if (p["kind"] == "front_end") {
         std::cout << "  capabilities:";
-        for (const char* cap : {"optimal", "bidirectional", "kinodynamic", "anytime", "sampling"})
+        for (const char* cap : {"optimal", "grid", "bidirectional", "kinodynamic", "anytime", "sampling"})
           if (p[cap].get<bool>()) std::cout << " " << cap;
         std::cout << "\n";
       }

@@ -51,7 +51,7 @@ planners::Termination run_termination(const WorldRuns& w, const PlannerConfig& c
 }  // namespace
 
 std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
-  auto p = planners::default_registry().create(c.name);
+  auto p = c.planner_registry().create(c.name);
   // A sampling front end flies missions with its path simplified unless the configuration says otherwise:
   // raw RRT paths wander metres off the line, and the replanning vehicle chased them past the goal until it
   // was stuck. Set here, on the one construction path, so that the recorded parameters are the ones flown.
@@ -68,7 +68,7 @@ std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
 }
 
 std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c) {
-  auto e = std::make_unique<planners::trajopt::EgoOptimizer>();
+  auto e = std::make_unique<planners::trajopt::EgoOptimizer>(c.planner_registry());
   apply_ego_settings(*e, c.ego_settings);
   if (c.init == "polynomial") {
     // The configuration's planner is the segment search, with its parameters.

@@ -214,9 +214,11 @@ QuerySpec parse_queries(const nlohmann::json& j, const std::string& where, const
   return q;
 }
 
-PlannerConfig parse_config(const nlohmann::json& j, const std::string& where) {
+PlannerConfig parse_config(const nlohmann::json& j, const std::string& where,
+                           const planners::PlannerRegistry& registry) {
   Fields f(j, where);
   PlannerConfig c;
+  c.registry = &registry;
   c.name = f.str("planner", "");
   if (c.name.empty()) throw InputError(f.path("planner"), "expected a planner name (see sarbench planners)");
   c.label = f.str("label", c.name);
@@ -317,7 +319,8 @@ maps::UnknownPolicy WorldSpec::unknown_policy() const {
   return *p;
 }
 
-Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir) {
+Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir,
+                  const planners::PlannerRegistry& registry) {
   Fields f(j, where);
   Suite s;
   s.name = f.str("name", "custom");
@@ -395,7 +398,7 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
   const auto& configs = f.raw("planners");
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const std::string cp = f.path("planners") + "[" + std::to_string(i) + "]";
-    PlannerConfig c = parse_config(configs[i], cp);
+    PlannerConfig c = parse_config(configs[i], cp, registry);
     if (!labels.insert(c.label).second) throw InputError(cp + ".label", "duplicate label '" + c.label + "'");
     s.configs.push_back(c);
   }
@@ -442,7 +445,7 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
   return s;
 }
 
-Suite load_suite_file(const std::string& path) {
+Suite load_suite_file(const std::string& path, const planners::PlannerRegistry& registry) {
   const std::string text = read_input_file(path, "suite file");
   check_json_depth(path, text);
   nlohmann::json j;
@@ -459,7 +462,7 @@ Suite load_suite_file(const std::string& path) {
     const std::string what = e.what();
     throw InputError(path, "invalid JSON (" + what.substr(what.find(']') + 2) + ")");
   }
-  return parse_suite(j, path, std::filesystem::path(path).parent_path().string());
+  return parse_suite(j, path, std::filesystem::path(path).parent_path().string(), registry);
 }
 
 std::vector<std::string> builtin_suite_names() {

@@ -50,6 +50,7 @@ AStarPlanner::AStarPlanner(bool use_heuristic)
                           ? "A* with the consistent 3-D octile heuristic (weighted A* with weight > 1)"
                           : "Dijkstra's algorithm (the A* engine without a heuristic)";
   spec_.optimal = true;
+  spec_.grid = true;
   detail::declare_grid_params(params_, options_, use_heuristic);
 }
 

@@ -39,6 +39,7 @@ BidirectionalAStarPlanner::BidirectionalAStarPlanner() : impl_(std::make_unique<
   spec_.description =
       "bidirectional A* (the seed paper's front end), optimal stopping rule for consistent heuristics";
   spec_.optimal = true;
+  spec_.grid = true;
   spec_.bidirectional = true;
   detail::declare_grid_params(params_, options_.grid, false);
   params_.declare_choice(

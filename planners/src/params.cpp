@@ -82,6 +82,17 @@ void ParamSet::declare_choice(const std::string& name, std::string* field, const
                      [field] { return *field; }});
 }
 
+void ParamSet::declare_checked(const std::string& name, std::string* field, const std::string& doc,
+                               std::function<bool(const std::string&)> accept) {
+  params_.push_back({name, doc, *field,
+                     [field, accept](const std::string& s) {
+                       if (!accept(s)) return false;
+                       *field = s;
+                       return true;
+                     },
+                     [field] { return *field; }});
+}
+
 void ParamSet::declare_string(const std::string& name, const std::string& default_value,
                               const std::string& doc, std::function<bool(const std::string&)> on_set) {
   auto value = std::make_shared<std::string>(default_value);

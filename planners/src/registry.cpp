@@ -11,24 +11,44 @@
 namespace sarbench::planners {
 
 void PlannerRegistry::add(const std::string& name, Factory factory) {
-  entries_.emplace_back(name, std::move(factory));
+  if (has(name)) throw UsageError(name, "a planner of this name is registered already");
+  // One instance tells the planner's capabilities (for segment searches, listings and reports).
+  const std::unique_ptr<Planner> probe = factory();
+  if (!probe || probe->spec().name != name)
+    throw UsageError(name, "the factory's planner is named '" + (probe ? probe->spec().name : "") +
+                               "' (a registered planner carries its registry name)");
+  entries_.push_back({name, std::move(factory), probe->spec()});
 }
 
 bool PlannerRegistry::has(const std::string& name) const {
-  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == name; });
+  return std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.name == name; });
 }
 
 std::unique_ptr<Planner> PlannerRegistry::create(const std::string& name) const {
-  for (const auto& [n, f] : entries_)
-    if (n == name) return f();
+  for (const Entry& e : entries_)
+    if (e.name == name) return e.factory();
   std::string known;
-  for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.first;
+  for (const Entry& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
   throw UsageError(name, "unknown planner" + did_you_mean(name, names()) + "; known: " + known);
+}
+
+const PlannerSpec& PlannerRegistry::spec(const std::string& name) const {
+  for (const Entry& e : entries_)
+    if (e.name == name) return e.spec;
+  create(name);  // throws the unknown-planner error
+  throw UsageError(name, "unknown planner");
 }
 
 std::vector<std::string> PlannerRegistry::names() const {
   std::vector<std::string> out;
-  for (const auto& e : entries_) out.push_back(e.first);
+  for (const Entry& e : entries_) out.push_back(e.name);
+  return out;
+}
+
+std::vector<std::string> PlannerRegistry::segment_searches() const {
+  std::vector<std::string> out;
+  for (const Entry& e : entries_)
+    if (e.spec.grid && e.spec.optimal) out.push_back(e.name);
   return out;
 }
 
@@ -40,12 +60,14 @@ void register_builtin_planners(PlannerRegistry& registry) {
   register_ompl_planners(registry);
 }
 
+PlannerRegistry builtin_registry() {
+  PlannerRegistry r;
+  register_builtin_planners(r);
+  return r;
+}
+
 const PlannerRegistry& default_registry() {
-  static const PlannerRegistry registry = [] {
-    PlannerRegistry r;
-    register_builtin_planners(r);
-    return r;
-  }();
+  static const PlannerRegistry registry = builtin_registry();
   return registry;
 }
 

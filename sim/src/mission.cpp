@@ -37,7 +37,7 @@ nlohmann::json v3(const Vec3& v) {
 // An embedding program may have set the optimizer's options directly: checked once per mission.
 void check_optimizer(const planners::trajopt::EgoOptimizer& ego) {
   std::string why;
-  if (!ego.options().validate(&why)) throw UsageError("optimizer", why);
+  if (!ego.options().validate(&why, ego.registry())) throw UsageError("optimizer", why);
 }
 const MissionOptions& checked(const MissionOptions& o) {
   validate_mission_options(o);

@@ -74,7 +74,7 @@ sarbench_cli_test(dataset_stats_empty_labels EXIT 3 STDERR "empty_labels: no ima
 
 # Front ends and the optimizer from the command line.
 set(SMALL "forest:seed=2,pillars=30,hoops=5,size_x=10,size_y=10,start_x=-4,goal_x=4")
-sarbench_cli_test(planners_list EXIT 0 STDOUT "bidir_astar:.*capabilities: optimal bidirectional.*--param bidir_astar.alternation=smaller_open"
+sarbench_cli_test(planners_list EXIT 0 STDOUT "bidir_astar:.*capabilities: optimal grid bidirectional.*--param bidir_astar.alternation=smaller_open"
   ARGS planners)
 sarbench_cli_test(plan_solved EXIT 0 FILE ${OUT}/plan.json
   ARGS plan --world ${SMALL} --inflate 0.099 --start -4,0,1 --goal 4,0,1 --planner bidir_astar -o ${OUT}/plan.json)

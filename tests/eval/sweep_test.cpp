@@ -16,6 +16,7 @@
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/report.hpp"
+#include "sarbench/planners/grid_search.hpp"
 #include "tests/eval/report_inputs.hpp"
 
 extern char** environ;
@@ -66,6 +67,45 @@ TEST(Sweep, ThreadCountDoesNotChangeResults) {
   ASSERT_EQ(one.runs.size(), (5U + 4U) * 4 * 2);
   EXPECT_FALSE(one.interrupted);
   expect_same(strip_timings(report_of(s, one)), strip_timings(report_of(s, three)));
+}
+
+// A planner registered by an embedding program runs in a suite through the registry the suite was parsed
+// with: the same results as the built-in it wraps, its own name in the report.
+TEST(Sweep, SuitesRunPlannersOfTheRegistryTheyAreGiven) {
+  class Renamed : public planners::Planner {
+   public:
+    Renamed() {
+      spec_ = inner_.spec();
+      spec_.name = "my_astar";
+    }
+    const planners::PlannerSpec& spec() const override { return spec_; }
+    planners::PlanResult solve(const planners::PlanningProblem& p, const planners::Termination& t) override {
+      return inner_.solve(p, t);
+    }
+
+   private:
+    planners::AStarPlanner inner_{true};
+    planners::PlannerSpec spec_;
+  };
+  planners::PlannerRegistry reg = planners::builtin_registry();
+  reg.add("my_astar", [] { return std::make_unique<Renamed>(); });
+  const auto suite = [](const char* planner) {
+    nlohmann::json j = nlohmann::json::parse(R"({"name": "reg", "seed": 2,
+      "worlds": [{"name": "m", "source": "maze:cells_x=3,cells_y=3,cells_z=1,resolution=0.2", "queries": {"random": 4}}],
+      "planners": [{"planner": "astar", "optimizer": "ego", "ego": {"segment_search": "astar"}}]})");
+    j["planners"][0]["planner"] = planner;
+    j["planners"][0]["ego"]["segment_search"] = planner;
+    return j;
+  };
+  EXPECT_THROW(parse_suite(suite("my_astar"), "s.json"), InputError);  // not a built-in
+  const SweepResult mine = run_sweep(parse_suite(suite("my_astar"), "s.json", "", reg), {});
+  const SweepResult builtin = run_sweep(parse_suite(suite("astar"), "s.json"), {});
+  ASSERT_EQ(mine.runs.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(mine.runs[i]["planner"], "my_astar");
+    EXPECT_EQ(mine.runs[i]["metrics"]["expansions"], builtin.runs[i]["metrics"]["expansions"]) << i;
+    EXPECT_EQ(mine.runs[i]["status"], builtin.runs[i]["status"]) << i;
+  }
 }
 
 // OMPL's isolated runs fork; they run after the world's other runs (the journal is in execution order),

@@ -5,6 +5,8 @@
 #include <type_traits>
 
 #include "sarbench/core/error.hpp"
+#include "sarbench/planners/grid_search.hpp"
+#include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
 namespace sarbench::planners {
 namespace {
@@ -73,6 +75,76 @@ TEST(Registry, SstRecordsTheRadiiItRuns) {
   EXPECT_EQ(p->params().values().at("pruning_radius"), "auto");
   EXPECT_TRUE(apply_setting(*p, "ompl:SST.pruning_radius=0.2"));
   EXPECT_TRUE(apply_setting(*p, "ompl:SST.pruning_radius=auto"));
+}
+
+}  // namespace
+}  // namespace sarbench::planners
+
+namespace sarbench::planners {
+namespace {
+
+// A planner an embedding program registers: a straight-line-first grid search (here A* under another name,
+// counting its calls), to show that every consumer takes the registry it is given.
+class CountingGridSearch : public Planner {
+ public:
+  explicit CountingGridSearch(int* calls) : calls_(calls) {
+    spec_ = inner_.spec();
+    spec_.name = "counting_grid";
+    spec_.description = "A* that counts its calls (test)";
+  }
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& p, const Termination& t) override {
+    ++*calls_;
+    return inner_.solve(p, t);
+  }
+
+ private:
+  AStarPlanner inner_{true};
+  PlannerSpec spec_;
+  int* calls_;
+};
+
+TEST(Registry, EmbeddingProgramsRegisterTheirOwnPlanners) {
+  int calls = 0;
+  PlannerRegistry reg = builtin_registry();
+  reg.add("counting_grid", [&calls] { return std::make_unique<CountingGridSearch>(&calls); });
+  EXPECT_TRUE(reg.has("counting_grid"));
+  EXPECT_FALSE(default_registry().has("counting_grid"));
+  EXPECT_EQ(reg.segment_searches(),
+            (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "counting_grid"}));
+  EXPECT_TRUE(reg.spec("counting_grid").grid);
+  EXPECT_FALSE(reg.spec("kino_astar").grid);
+  EXPECT_THROW(reg.add("astar", [] { return std::make_unique<AStarPlanner>(true); }), UsageError);  // taken
+  EXPECT_THROW(reg.add("renamed", [] { return std::make_unique<AStarPlanner>(true); }),
+               UsageError);  // its name
+
+  // The EGO optimizer takes its segment searches from its registry, by capability: an optimal grid search.
+  trajopt::EgoOptimizer ego(reg);
+  ego.params().set("segment_search", "counting_grid", "test");
+  trajopt::EgoOptimizer builtin;
+  EXPECT_THROW(builtin.params().set("segment_search", "counting_grid", "test"), UsageError);
+  EXPECT_THROW(ego.params().set("segment_search", "kino_astar", "test"), UsageError);
+  std::string why;
+  EXPECT_TRUE(ego.options().validate(&why, reg)) << why;
+  EXPECT_FALSE(ego.options().validate(&why));  // not in the default registry
+  // A wall across the line: the optimizer resolves colliding segments with the registered search.
+  maps::GridGeometry g;
+  g.origin = Vec3(-1, -4, 0);
+  g.resolution = 0.1;
+  g.size = Index3(100, 80, 30);
+  maps::VoxelGrid grid(g, maps::VoxelState::kFree);
+  for (int y = 28; y < 44; ++y)
+    for (int z = 0; z < 30; ++z)
+      for (int x = 49; x < 51; ++x) grid.set_state(Index3(x, y, z), maps::VoxelState::kOccupied);
+  const maps::CollisionMap map(grid, {0.099, maps::InflationKernel::kCube}, maps::UnknownPolicy::kFree);
+  trajopt::EgoProblem prob;
+  prob.map = &map;
+  prob.start = Vec3(0, 0, 1.5);
+  prob.goal = Vec3(7.5, 0, 1.5);
+  const trajopt::EgoResult r = ego.optimize(prob, Termination::after_seconds(10));
+  EXPECT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.stats.segment_searches, 0);
+  EXPECT_EQ(calls, r.stats.segment_searches);
 }
 
 }  // namespace

@@ -92,6 +92,7 @@ struct SearchFailed : PlanEnd {  // a segment search found no path (or was cut b
 }  // namespace
 
 struct EgoOptimizer::Impl {
+  const PlannerRegistry* registry;
   std::unique_ptr<Planner> search;
   std::string search_name;
 };
@@ -99,7 +100,7 @@ struct EgoOptimizer::Impl {
 namespace {
 
 // Every option as a named parameter with its range: the optimizer's ParamSet and EgoOptions::validate.
-void declare_params(ParamSet& ps, EgoOptions& o) {
+void declare_params(ParamSet& ps, EgoOptions& o, const PlannerRegistry& registry) {
   ps.declare_double("ctrl_pt_dist", &o.ctrl_pt_dist_m, "control-point spacing, m", 0.01, 10);
   ps.declare_double("max_vel", &o.max_vel, "velocity limit, m/s", 0.01, 100);
   ps.declare_double("max_acc", &o.max_acc, "acceleration limit, m/s^2", 0.01, 100);
@@ -164,20 +165,26 @@ void declare_params(ParamSet& ps, EgoOptions& o) {
                     1e6);
   ps.declare_double("segment_snap", &o.segment_snap_m,
                     "blocked segment-search endpoints snap to free voxels within this, m", 0, 10);
-  ps.declare_choice("segment_search", &o.segment_search, "grid front end resolving colliding segments",
-                    {"bidir_astar", "astar", "dijkstra"});
+  std::string searches;
+  for (const std::string& n : registry.segment_searches()) searches += (searches.empty() ? "" : "|") + n;
+  ps.declare_checked("segment_search", &o.segment_search,
+                     "grid front end resolving colliding segments: an optimal grid search (" + searches + ")",
+                     [&registry](const std::string& name) {
+                       return registry.has(name) && registry.spec(name).grid && registry.spec(name).optimal;
+                     });
 }
 
 }  // namespace
 
-EgoOptimizer::EgoOptimizer() : impl_(std::make_unique<Impl>()) {
-  declare_params(params_, options_);
+EgoOptimizer::EgoOptimizer(const PlannerRegistry& registry) : impl_(std::make_unique<Impl>()) {
+  impl_->registry = &registry;
+  declare_params(params_, options_, registry);
 }
 
-bool EgoOptions::validate(std::string* error) const {
+bool EgoOptions::validate(std::string* error, const PlannerRegistry& registry) const {
   EgoOptions copy = *this;
   ParamSet ps;
-  declare_params(ps, copy);
+  declare_params(ps, copy, registry);
   for (const ParamInfo& p : ps.all()) {
     try {
       ps.set(p.name, p.get(), "ego." + p.name);  // each value through its own setter's checks
@@ -651,9 +658,13 @@ bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out
 
 }  // namespace
 
+const PlannerRegistry& EgoOptimizer::registry() const {
+  return *impl_->registry;
+}
+
 Planner& EgoOptimizer::segment_search_planner() {
   if (!impl_->search || impl_->search_name != options_.segment_search) {
-    impl_->search = default_registry().create(options_.segment_search);
+    impl_->search = impl_->registry->create(options_.segment_search);
     impl_->search_name = options_.segment_search;
   }
   return *impl_->search;

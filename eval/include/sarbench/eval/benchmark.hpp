@@ -17,13 +17,17 @@
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/planners/planner.hpp"
+#include "sarbench/planners/registry.hpp"
 #include "sarbench/sim/mission.hpp"
 
 namespace sarbench::eval {
 
 /// A planner configuration: a front end, its parameters, and optionally the EGO optimizer after it.
 struct PlannerConfig {
-  std::string name;                   ///< registry name of the front end
+  std::string name;  ///< registry name of the front end
+  /// The registry `name` (and the optimizer's segment search) come from; null: planners::default_registry().
+  /// It must outlive every planner made from this configuration.
+  const planners::PlannerRegistry* registry = nullptr;
   std::string label;                  ///< name in reports (unique within a suite)
   std::vector<std::string> settings;  ///< "name.param=value"
   std::string optimizer = "none";     ///< none, or ego
@@ -39,6 +43,9 @@ struct PlannerConfig {
   /// checks); -1: the suite's. A run bounded by work ends the same way on an idle and a loaded machine.
   std::int64_t expansion_budget = -1;
 
+  const planners::PlannerRegistry& planner_registry() const {
+    return registry ? *registry : planners::default_registry();
+  }
   bool ego() const { return optimizer == "ego"; }
   bool mission() const { return mode == "mission"; }
 };

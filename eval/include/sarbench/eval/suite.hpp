@@ -80,10 +80,13 @@ nlohmann::json suite_input_json(const Suite& s);
 
 /// Parses a suite; `where` prefixes errors (the file name). Relative world and query paths are resolved
 /// against `base_dir`, and ${VAR} is replaced by the environment variable VAR. Throws InputError.
-Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir = "");
+/// Planner names are looked up in `registry` (which must outlive the suite's planners).
+Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir = "",
+                  const planners::PlannerRegistry& registry = planners::default_registry());
 
 /// Reads and parses a suite file (JSON with // and /* */ comments).
-Suite load_suite_file(const std::string& path);
+Suite load_suite_file(const std::string& path,
+                      const planners::PlannerRegistry& registry = planners::default_registry());
 
 /// Names of the suites embedded in the binary, and their JSON text.
 std::vector<std::string> builtin_suite_names();

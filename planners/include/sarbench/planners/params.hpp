@@ -38,6 +38,9 @@ class ParamSet {
   void declare_bool(const std::string& name, bool* field, const std::string& doc);
   void declare_choice(const std::string& name, std::string* field, const std::string& doc,
                       const std::vector<std::string>& choices);
+  /// A text value stored in `field`, accepted when `accept` says so (`doc` says what is accepted).
+  void declare_checked(const std::string& name, std::string* field, const std::string& doc,
+                       std::function<bool(const std::string&)> accept);
   /// A typed choice: set by the names of `choices` (a table with static storage), stored as its value.
   template <class E, std::size_t N>
   void declare_choice(const std::string& name, E* field, const std::string& doc,

@@ -82,6 +82,7 @@ struct PlannerSpec {
   std::string name;
   std::string description;
   bool optimal = false;  ///< returns an optimal path under its cost model (with default parameters)
+  bool grid = false;     ///< searches the voxel grid's 26-neighbourhood (can be EGO's segment search)
   bool bidirectional = false;
   bool kinodynamic = false;
   bool anytime = false;

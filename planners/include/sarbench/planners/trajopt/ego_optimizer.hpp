@@ -11,6 +11,7 @@
 #include "sarbench/maps/collision_map.hpp"
 #include "sarbench/planners/params.hpp"
 #include "sarbench/planners/planner.hpp"
+#include "sarbench/planners/registry.hpp"
 #include "sarbench/planners/termination.hpp"
 #include "sarbench/planners/trajopt/bspline.hpp"
 #include "sarbench/planners/trajopt/costs.hpp"
@@ -75,14 +76,17 @@ struct EgoOptions {
   bool clamped_fit = true;
   /// Verification: the trajectory's first and last positions within this of the start and goal, m.
   double endpoint_tolerance_m = 0.01;
-  std::string segment_search = "bidir_astar";  ///< grid front end that resolves colliding segments
+  /// The planner that resolves colliding segments: an optimal grid search of the registry
+  /// (PlannerRegistry::segment_searches()).
+  std::string segment_search = "bidir_astar";
   double segment_snap_m = 0.5;  ///< blocked segment endpoints snap to free voxels within this radius
 
   /// Whether every option is within the range its parameter declares (as Ceres's
   /// Solver::Options::IsValid): false with "ego.<name>: <why>" in *error for the first that is not.
   /// Options set through EgoOptimizer::params() are checked as they are set; an embedding program that
   /// sets options() directly checks them here (optimize() does not, per replan).
-  bool validate(std::string* error = nullptr) const;
+  /// The segment search must be one of `registry`'s segment searches (optimal grid searches).
+  bool validate(std::string* error = nullptr, const PlannerRegistry& registry = default_registry()) const;
 };
 
 enum class EgoStatus {
@@ -131,12 +135,15 @@ struct EgoResult {
 
 class EgoOptimizer {
  public:
-  EgoOptimizer();
+  /// Segment searches come from `registry` (which must outlive the optimizer).
+  explicit EgoOptimizer(const PlannerRegistry& registry = default_registry());
   ~EgoOptimizer();
   EgoOptimizer(const EgoOptimizer&) = delete;  // the ParamSet's setters point into this object
   EgoOptimizer& operator=(const EgoOptimizer&) = delete;
   EgoOptions& options() { return options_; }
   const EgoOptions& options() const { return options_; }
+  /// Where its segment searches come from.
+  const PlannerRegistry& registry() const;
   ParamSet& params() { return params_; }
   const ParamSet& params() const { return params_; }
   EgoResult optimize(const EgoProblem& problem, const Termination& termination);
