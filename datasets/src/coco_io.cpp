@@ -1,4 +1,4 @@
-// COCO ground truth and results files, parsed with simdjson (a 48 MB results file in a fraction of a second);
+// COCO ground truth and results files, parsed with simdjson (on demand, at parse speed);
 // a malformed file is parsed again with nlohmann::json only to say at which line and column it breaks.
 #include <simdjson.h>
 

@@ -292,9 +292,9 @@ std::size_t run_world(const WorldRuns& w, const std::vector<RunKey>& keys, int j
     return s;
   });
   // Runs of planners that fork (OMPL's isolation) go last: after a fork this process's pages are
-  // copy-on-write and its next writes fault, which would land in the timings of the runs that follow
-  // (A* searches of 0.06 ms on the ETH forest_gen maps measured at 1.1 ms). Results are recorded by run
-  // index, so only timings depend on the order.
+  // copy-on-write and its next writes fault, which would land in the timings of the runs that follow (as
+  // measured on the optimizer's first writes after a fork: results/measurements/ego.md). Results are recorded
+  // by run index, so only timings depend on the order.
   std::vector<char> forks(configs.size());
   for (std::size_t c = 0; c < configs.size(); ++c) forks[c] = per_thread.local().planners[c]->forks_per_run();
   std::vector<RunKey> order = keys;

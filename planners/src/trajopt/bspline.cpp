@@ -64,9 +64,8 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double dt, 
   // the normal equations A^T A x = A^T b are pentadiagonal: they are assembled row by row (no dense A) and
   // solved by a banded Cholesky factorisation. A is well conditioned (the collocation rows alone give
   // eigenvalues of A^T A in [1/9, 1]), and the solution agrees with a QR solve of A x = b within 1e-11
-  // (test). EGO's initialisation, which was mostly the column-pivoting QR of the dense (K + 4) x (K + 2)
-  // matrix, fell from 0.041 to 0.019 ms with the normal equations and a dense Cholesky (median of 300 local
-  // replans, README); the band storage came after that measurement.
+  // (test). The column-pivoting QR of the dense (K + 4) x (K + 2) matrix had been most of EGO's
+  // initialisation (results/measurements/ego.md).
   const int K = static_cast<int>(samples.size());
   const int n = K + 2;
   detail::BandedCholesky N(n, 2);

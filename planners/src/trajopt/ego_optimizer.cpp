@@ -394,8 +394,8 @@ class Run {
   // ||grad_x|| <= gtol max(1, ||x||) (the reference's test), checked at every evaluation; a convergence or
   // a rebound request ends the run at that evaluation, and q is its point.
   //
-  // The stop is not an exception (a throw caught three frames up costs about 3 us here, and the
-  // 400-pillar local replans threw 11.5 per replan, rethrows included): the stopping evaluation returns
+  // The stop is not an exception (a local replan stops several L-BFGS runs, and unwinding three frames per
+  // stop was a measurable share of a replan: results/measurements/ego.md): the stopping evaluation returns
   // -infinity with a zero gradient, which both strong-Wolfe line searches accept at once (sufficient
   // decrease and curvature hold) and which LBFGSpp's gradient test (epsilon 0) then ends, before any other
   // evaluation.

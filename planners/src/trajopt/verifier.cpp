@@ -77,8 +77,7 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
       }
     }
     // Each new voxel is searched only within the clearance found so far: the same minimum as a distance
-    // field over the trajectory's box, without its memory traffic (the verification's median fell from 3.6
-    // to 0.2 ms per run on scripts/bench_ego's 400-pillar set).
+    // field over the trajectory's box, without building one per trajectory (results/measurements/ego.md).
     if (const Index3 voxel = g.index_of(ps[i]); voxel != last_voxel && g.in_bounds(voxel)) {
       m.min_clearance_m = maps::nearest_occupied_distance(g, raw, voxel, m.min_clearance_m);
       last_voxel = voxel;
