@@ -162,7 +162,8 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
   q.stride = a.query_stride;
   q.max = a.max_queries;
   s.worlds.push_back(w);
-  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
+  const eval::OptimizerKind optimizer =
+      a.mission ? eval::OptimizerKind::kEgo : eval::kOptimizerKinds.parse(a.optimizer, "--optimizer");
   std::vector<std::string> ego_settings;
   for (const std::string& p : a.params) {
     const std::string prefix = p.substr(0, p.find('.'));
@@ -177,10 +178,10 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
     c.name = c.label = name;
     for (const std::string& p : a.params)
       if (p.rfind(name + ".", 0) == 0) c.settings.push_back(p);
-    c.optimizer = a.mission ? "ego" : a.optimizer;
-    if (a.mission) c.mode = "mission";
+    c.optimizer = optimizer;
+    if (a.mission) c.mode = eval::RunMode::kMission;
     if (c.ego()) {
-      c.init = a.init;
+      c.init = eval::kEgoInits.parse(a.init, "--init");
       c.ego_settings = ego_settings;
       c.segment_search = a.segment_search;
     }

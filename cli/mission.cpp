@@ -46,9 +46,9 @@ void run_mission_command(MissionArgs& a) {
   const maps::Vec3 start = parse_vec3("--start", a.start), goal = parse_vec3("--goal", a.goal);
   eval::PlannerConfig c;
   c.name = c.label = a.planner;
-  c.optimizer = "ego";
-  c.mode = "mission";
-  c.init = a.init;
+  c.optimizer = eval::OptimizerKind::kEgo;
+  c.mode = eval::RunMode::kMission;
+  c.init = eval::kEgoInits.parse(a.init, "--init");
   for (const std::string& s : a.params) (s.rfind("ego.", 0) == 0 ? c.ego_settings : c.settings).push_back(s);
   eval::validate_config(c);
   // The same construction path as bench's mission runs: with --init polynomial the planner is the segment
@@ -76,7 +76,7 @@ void run_mission_command(MissionArgs& a) {
   maps::VoxelGrid truth = w.grid;
   if (!truth.all_known()) truth.mark_all_known();  // the true world: unknown voxels of a file are free
   const sim::MissionResult r =
-      sim::run_mission(truth, start, goal, a.init == "polynomial" ? nullptr : front.get(), ego, a.o);
+      sim::run_mission(truth, start, goal, c.polynomial() ? nullptr : front.get(), ego, a.o);
   nlohmann::json planner_json = eval::config_json(c);
   const nlohmann::json optimizer_json = planner_json["optimizer"];
   nlohmann::json report = {

@@ -31,10 +31,9 @@ constexpr double kEgoDefaultInflationM = 0.099;
 // The configuration the flags describe: the same construction path as bench's suites (eval::make_planner,
 // eval::make_ego), so a plan and a one-query bench run the same settings.
 eval::PlannerConfig plan_config(const PlanArgs& a) {
-  if (a.optimizer != "none" && a.optimizer != "ego") throw UsageError("--optimizer", "expected none or ego");
   eval::PlannerConfig c;
   c.name = c.label = a.planner;
-  c.optimizer = a.optimizer;
+  c.optimizer = eval::kOptimizerKinds.parse(a.optimizer, "--optimizer");
   for (const std::string& s : a.params) {
     const bool ego = s.rfind("ego.", 0) == 0;
     if (ego && a.optimizer == "none")
@@ -44,7 +43,7 @@ eval::PlannerConfig plan_config(const PlanArgs& a) {
     (ego ? c.ego_settings : c.settings).push_back(s);
   }
   if (c.ego()) {
-    c.init = a.init;
+    c.init = eval::kEgoInits.parse(a.init, "--init");
     c.segment_search = a.segment_search;
   } else if (!a.segment_search.empty() || a.init != "frontend") {
     throw UsageError(!a.segment_search.empty() ? "--segment-search" : "--init", "needs --optimizer ego");
@@ -91,15 +90,15 @@ int run_plan(PlanArgs a) {
                              {"expansion_budget", a.budget},
                              {"seed", a.seed}}}};
   if (ego) {
-    report["problem"]["init"] = config.init;
+    report["problem"]["init"] = to_string(config.init);
     report["optimizer"] = optimizer_json;
-    const eval::PipelineResult r = eval::run_pipeline(config.init == "polynomial" ? nullptr : planner.get(),
-                                                      *ego, prob, w.grid.occupied_bits(), term);
+    const eval::PipelineResult r = eval::run_pipeline(config.polynomial() ? nullptr : planner.get(), *ego,
+                                                      prob, w.grid.occupied_bits(), term);
     report["result"] = eval::pipeline_json(r, a.sample_rate_hz);
     write_json(a.output, report);
     if (!a.output.empty() && r.success)
       spdlog::info("{} + ego: {}, {:.2f} m, {:.2f} s at up to {:.2f} m/s, planned in {:.1f} ms; wrote {}",
-                   config.init == "polynomial" ? "polynomial" : a.planner, r.status, r.metrics.length_m,
+                   config.polynomial() ? "polynomial" : a.planner, r.status, r.metrics.length_m,
                    r.metrics.duration_s, r.metrics.max_speed, 1e3 * r.total_s, a.output);
     if (!r.success)
       throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};

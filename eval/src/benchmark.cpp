@@ -70,7 +70,7 @@ std::unique_ptr<Planner> make_planner(const PlannerConfig& c) {
 std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c) {
   auto e = std::make_unique<planners::trajopt::EgoOptimizer>(c.planner_registry());
   apply_ego_settings(*e, c.ego_settings);
-  if (c.init == "polynomial") {
+  if (c.polynomial()) {
     // The configuration's planner is the segment search, with its parameters.
     if (!c.segment_search.empty() && c.segment_search != c.name)
       throw UsageError(c.label + ": segment_search", "with init polynomial the planner ('" + c.name +
@@ -86,14 +86,8 @@ std::unique_ptr<planners::trajopt::EgoOptimizer> make_ego(const PlannerConfig& c
 }
 
 void validate_config(const PlannerConfig& c) {
-  if (c.optimizer != "none" && c.optimizer != "ego")
-    throw UsageError(c.label + ": optimizer", "expected none or ego, got '" + c.optimizer + "'");
-  if (c.init != "frontend" && c.init != "polynomial")
-    throw UsageError(c.label + ": init", "expected frontend or polynomial, got '" + c.init + "'");
-  if (c.mode != "plan" && c.mode != "mission")
-    throw UsageError(c.label + ": mode", "expected plan or mission, got '" + c.mode + "'");
   if (c.mission() && !c.ego()) throw UsageError(c.label + ": mode", "missions need optimizer ego");
-  if (!c.ego() && (!c.ego_settings.empty() || !c.segment_search.empty() || c.init != "frontend"))
+  if (!c.ego() && (!c.ego_settings.empty() || !c.segment_search.empty() || c.polynomial()))
     throw UsageError(c.label, "optimizer settings (ego.*, segment_search, init) need optimizer ego");
   make_planner(c);
   if (c.ego()) make_ego(c);
@@ -103,8 +97,9 @@ nlohmann::json config_json(const PlannerConfig& c) {
   const auto p = make_planner(c);
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : p->params().values()) params[k] = v;
-  nlohmann::json j = {{"label", c.label}, {"planner", c.name}, {"optimal", p->optimal_with_current_params()},
-                      {"params", params}, {"mode", c.mode},    {"optimizer", nullptr}};
+  nlohmann::json j = {
+      {"label", c.label}, {"planner", c.name},         {"optimal", p->optimal_with_current_params()},
+      {"params", params}, {"mode", to_string(c.mode)}, {"optimizer", nullptr}};
   if (c.expansion_budget >= 0) j["expansion_budget"] = c.expansion_budget;
   if (c.ego()) {
     const auto e = make_ego(c);
@@ -112,7 +107,8 @@ nlohmann::json config_json(const PlannerConfig& c) {
     for (const auto& [k, v] : e->params().values()) ep[k] = v;
     nlohmann::json sp = nlohmann::json::object();
     for (const auto& [k, v] : e->segment_search_planner().params().values()) sp[k] = v;
-    j["optimizer"] = {{"name", "ego"}, {"init", c.init}, {"params", ep}, {"segment_search_params", sp}};
+    j["optimizer"] = {
+        {"name", "ego"}, {"init", to_string(c.init)}, {"params", ep}, {"segment_search_params", sp}};
   }
   return j;
 }
@@ -188,7 +184,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
     mo.seed = seed;
     mo.inflate_m = w.inflate_m;
     const sim::MissionResult mr =
-        sim::run_mission(*w.truth, q.start, q.goal, cfg.init == "polynomial" ? nullptr : &planner, *ego, mo);
+        sim::run_mission(*w.truth, q.start, q.goal, cfg.polynomial() ? nullptr : &planner, *ego, mo);
     rec["status"] = to_string(mr.status);
     rec["success"] = mr.status == sim::MissionStatus::kReached;
     rec["message"] = mr.message;
@@ -198,7 +194,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
     return rec;
   }
   if (ego) {
-    const PipelineResult pr = run_pipeline(cfg.init == "polynomial" ? nullptr : &planner, *ego,
+    const PipelineResult pr = run_pipeline(cfg.polynomial() ? nullptr : &planner, *ego,
                                            run_problem(w, q, seed), *w.raw_occupied, run_termination(w, cfg));
     have_front = pr.front.has_value();
     if (have_front) front = *pr.front;

@@ -222,10 +222,17 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where,
   c.name = f.str("planner", "");
   if (c.name.empty()) throw InputError(f.path("planner"), "expected a planner name (see sarbench planners)");
   c.label = f.str("label", c.name);
-  c.optimizer = f.str("optimizer", "none");
-  c.init = f.str("init", "frontend");
+  const auto choice = [&](const char* key, const auto& choices, auto def) {
+    try {
+      return choices.parse(f.str(key, choices.name(def)), key);
+    } catch (const UsageError& e) {
+      throw InputError(f.path(key), e.what());
+    }
+  };
+  c.optimizer = choice("optimizer", kOptimizerKinds, OptimizerKind::kNone);
+  c.init = choice("init", kEgoInits, EgoInit::kFrontEnd);
   c.segment_search = f.str("segment_search", "");
-  c.mode = f.str("mode", "plan");
+  c.mode = choice("mode", kRunModes, RunMode::kPlan);
   c.expansion_budget = f.integer("expansion_budget", -1);
   if (c.expansion_budget < -1)
     throw InputError(f.path("expansion_budget"), "expected -1 (the suite's) or >= 0");
@@ -566,9 +573,9 @@ nlohmann::json suite_input_json(const Suite& s) {
   for (const PlannerConfig& c : s.configs) {
     nlohmann::json j = {{"label", c.label},
                         {"planner", c.name},
-                        {"optimizer", c.optimizer},
-                        {"init", c.init},
-                        {"mode", c.mode},
+                        {"optimizer", to_string(c.optimizer)},
+                        {"init", to_string(c.init)},
+                        {"mode", to_string(c.mode)},
                         {"params", settings_object(c.settings)},
                         {"ego", settings_object(c.ego_settings)}};
     if (!c.segment_search.empty()) j["segment_search"] = c.segment_search;

@@ -46,12 +46,12 @@ BidirectionalAStarPlanner::BidirectionalAStarPlanner() : impl_(std::make_unique<
       "alternation", &options_.alternation,
       "which side expands next: strictly alternate, the side with the smaller open list, or the "
       "side with the lower best f",
-      {"alternate", "smaller_open", "lower_f"});
+      kAlternations);
   params_.declare_choice(
       "stop", &options_.stop,
       "optimal: stop when mu <= max(min f_F, min f_B); first_meet: stop at the first meeting "
       "(not optimal)",
-      {"optimal", "first_meet"});
+      kBidirectionalStops);
 }
 
 BidirectionalAStarPlanner::~BidirectionalAStarPlanner() = default;
@@ -73,8 +73,8 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
   double mu = detail::kInf;
   Index3 meet = s;
   if (s == g) mu = 0.0;
-  const bool first_meet = options_.stop == "first_meet";
-  const int policy = options_.alternation == "alternate" ? 0 : options_.alternation == "smaller_open" ? 1 : 2;
+  const bool first_meet = options_.stop == BidirectionalStop::kFirstMeet;
+  const Alternation policy = options_.alternation;
   bool forward_turn = true;
   std::int64_t peak_open = 0;
   std::uint32_t slot;
@@ -96,15 +96,15 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
     const double ff = F.top_f(), fb = B.top_f();  // infinity when a list is empty
     if (mu <= std::max(ff, fb)) break;            // the stopping rule (covers empty lists: max = inf)
     peak_open = std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(F.open_size() + B.open_size()));
-    bool fwd;
+    bool fwd = true;
     switch (policy) {
-      case 0:
+      case Alternation::kAlternate:
         fwd = forward_turn;
         break;
-      case 1:
+      case Alternation::kSmallerOpen:
         fwd = F.open_size() <= B.open_size();
         break;
-      default:
+      case Alternation::kLowerF:
         fwd = ff <= fb;
         break;
     }

@@ -10,7 +10,7 @@ void declare_grid_params(ParamSet& params, GridSearchOptions& o, bool with_weigh
     params.declare_double("weight", &o.weight, "heuristic weight; > 1 is weighted A* (faster, not optimal)",
                           1.0, 100.0);
   params.declare_choice("tie_break", &o.tie_break, "among equal f, expand the larger or the smaller g first",
-                        {"high_g", "low_g"});
+                        kTieBreaks);
   params.declare_double(
       "snap_radius", &o.snap_radius_m,
       "move a blocked start/goal to the nearest free voxel within this many metres (0: off)", 0.0, 100.0);
@@ -24,7 +24,7 @@ SearchConfig make_config(const GridSearchOptions& o, const CollisionMap& map, bo
   c.heuristic = heuristic;
   c.manhattan = o.connectivity == 6;
   c.weight = heuristic ? o.weight : 1.0;
-  c.high_g = o.tie_break == "high_g";
+  c.high_g = o.tie_break == TieBreak::kHighG;
   c.reopen_closed = heuristic && o.weight > 1.0;
   return c;
 }

@@ -452,7 +452,7 @@ OmplPlanner::OmplPlanner(const std::string& ompl_name) : ompl_name_(ompl_name) {
       "mode", &options_.mode,
       "first_solution: optimizing planners stop at their first exact solution; anytime: run the "
       "whole time budget",
-      {"first_solution", "anytime"});
+      kOmplModes);
   params_.declare_bool("simplify", &options_.simplify,
                        "OMPL path simplification (raw and simplified length reported)");
   params_.declare_bool("isolate", &options_.isolate,
@@ -553,7 +553,8 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(s.si);
   // first_solution: any exact solution satisfies the objective, so optimizing planners stop at the first one
   // (otherwise OMPL 1.5's optimizing planners always run to the limit).
-  objective->setCostThreshold(options_.mode == "first_solution" ? objective->infiniteCost() : ob::Cost(0.0));
+  objective->setCostThreshold(options_.mode == OmplMode::kFirstSolution ? objective->infiniteCost()
+                                                                        : ob::Cost(0.0));
   pdef->setOptimizationObjective(objective);
   ob::PlannerPtr planner = make_ompl(ompl_name_, s.si);
   if (ompl_name_ == "SST") {  // the radii's "auto" (see the constructor), unless set by name below

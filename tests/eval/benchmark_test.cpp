@@ -84,7 +84,7 @@ TEST(Benchmark, ResultsDoNotDependOnThreadCountAndFailuresAreRecorded) {
 TEST(Benchmark, EgoPipelineRecordsMissionMetrics) {
   const Fixture f = make();
   PlannerConfig c = config("bidir_astar");
-  c.optimizer = "ego";
+  c.optimizer = OptimizerKind::kEgo;
   const auto runs = run_all(f, {c}, 1);
   int ok = 0;
   for (const auto& r : runs) {
@@ -104,8 +104,8 @@ TEST(Benchmark, EgoPipelineRecordsMissionMetrics) {
 TEST(Benchmark, PolynomialInitSegmentSearchTakesThePlannersParameters) {
   const Fixture f = make();
   PlannerConfig a = config("bidir_astar");
-  a.optimizer = "ego";
-  a.init = "polynomial";
+  a.optimizer = OptimizerKind::kEgo;
+  a.init = EgoInit::kPolynomial;
   PlannerConfig b = a;
   b.label = "lower_f";
   b.settings = {"bidir_astar.alternation=lower_f"};
@@ -122,7 +122,7 @@ TEST(Benchmark, PolynomialInitSegmentSearchTakesThePlannersParameters) {
 
 PlannerConfig ego_config(const std::string& name, std::vector<std::string> settings = {}) {
   PlannerConfig c = config(name, std::move(settings));
-  c.optimizer = "ego";
+  c.optimizer = OptimizerKind::kEgo;
   return c;
 }
 
@@ -158,7 +158,7 @@ TEST(Benchmark, EgoPipelineFrontEndGetsTheBudgetSnapRadiusAndSeed) {
   // With EGO's polynomial initialisation the snap radius applies too, and an endpoint that needs no snap
   // stays the query's own point.
   PlannerConfig poly = ego_config("astar");
-  poly.init = "polynomial";
+  poly.init = EgoInit::kPolynomial;
   const auto poly_snapped = run_all(g, {poly}, 1, snap)[0];
   EXPECT_NE(poly_snapped["status"], "front_end_failed") << poly_snapped["message"];
   EXPECT_NE(poly_snapped["optimizer"]["start_used"], poly_snapped["start"]);
@@ -214,7 +214,7 @@ TEST(Benchmark, EgoTrajectoriesStartAndEndExactlyAtTheQuery) {
 // segment search (with its settings); with init frontend the segment search is bidir_astar unless chosen.
 TEST(Benchmark, OneConstructionPathForTheConfiguredOptimizer) {
   PlannerConfig c = ego_config("astar", {"astar.tie_break=low_g"});
-  c.init = "polynomial";
+  c.init = EgoInit::kPolynomial;
   auto e = make_ego(c);
   EXPECT_EQ(e->options().segment_search, "astar");
   EXPECT_EQ(e->segment_search_planner().params().values().at("tie_break"), "low_g");
@@ -266,7 +266,7 @@ TEST(Benchmark, UnknownPlannerOrParameterFailsBeforeRunning) {
   PlannerConfig c = config("astar");
   c.ego_settings = {"ego.max_vel=3"};
   EXPECT_THROW(validate_config(c), UsageError);  // optimizer settings without the optimizer
-  c.optimizer = "ego";
+  c.optimizer = OptimizerKind::kEgo;
   EXPECT_NO_THROW(validate_config(c));
   c.ego_settings = {"ego.bogus=3"};
   EXPECT_THROW(validate_config(c), UsageError);

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/queries.hpp"
 #include "sarbench/planners/planner.hpp"
@@ -23,6 +24,29 @@
 namespace sarbench::eval {
 
 /// A planner configuration: a front end, its parameters, and optionally the EGO optimizer after it.
+/// A configuration's optimizer: none (the front end's path is the result) or EGO's B-spline optimizer.
+enum class OptimizerKind { kNone, kEgo };
+inline constexpr Choices<OptimizerKind, 2> kOptimizerKinds{
+    {{{OptimizerKind::kNone, "none"}, {OptimizerKind::kEgo, "ego"}}}};
+/// EGO's initialisation: frontend (the front end's path) or polynomial (EGO's own; the front end is then
+/// the segment search).
+enum class EgoInit { kFrontEnd, kPolynomial };
+inline constexpr Choices<EgoInit, 2> kEgoInits{
+    {{{EgoInit::kFrontEnd, "frontend"}, {EgoInit::kPolynomial, "polynomial"}}}};
+/// plan (one query, front end then optimizer) or mission (a closed-loop flight from the query's start to its
+/// goal through the unknown world, replanning; needs the optimizer).
+enum class RunMode { kPlan, kMission };
+inline constexpr Choices<RunMode, 2> kRunModes{{{{RunMode::kPlan, "plan"}, {RunMode::kMission, "mission"}}}};
+inline const char* to_string(OptimizerKind k) {
+  return kOptimizerKinds.name(k);
+}
+inline const char* to_string(EgoInit i) {
+  return kEgoInits.name(i);
+}
+inline const char* to_string(RunMode m) {
+  return kRunModes.name(m);
+}
+
 struct PlannerConfig {
   std::string name;  ///< registry name of the front end
   /// The registry `name` (and the optimizer's segment search) come from; null: planners::default_registry().
@@ -30,15 +54,11 @@ struct PlannerConfig {
   const planners::PlannerRegistry* registry = nullptr;
   std::string label;                  ///< name in reports (unique within a suite)
   std::vector<std::string> settings;  ///< "name.param=value"
-  std::string optimizer = "none";     ///< none, or ego
-  /// EGO initialisation: frontend (the front end's path) or polynomial (EGO's own; the front end is then
-  /// the segment search).
-  std::string init = "frontend";
+  OptimizerKind optimizer = OptimizerKind::kNone;
+  EgoInit init = EgoInit::kFrontEnd;
   std::vector<std::string> ego_settings;  ///< "ego.name=value"
   std::string segment_search;             ///< empty: the optimizer's default (bidir_astar)
-  /// plan (one query, front end then optimizer) or mission (a closed-loop flight from the query's start to
-  /// its goal through the unknown world, replanning; needs the optimizer).
-  std::string mode = "plan";
+  RunMode mode = RunMode::kPlan;
   /// Work budget of this configuration's front end (its expansions counter: grid expansions, OMPL motion
   /// checks); -1: the suite's. A run bounded by work ends the same way on an idle and a loaded machine.
   std::int64_t expansion_budget = -1;
@@ -46,8 +66,9 @@ struct PlannerConfig {
   const planners::PlannerRegistry& planner_registry() const {
     return registry ? *registry : planners::default_registry();
   }
-  bool ego() const { return optimizer == "ego"; }
-  bool mission() const { return mode == "mission"; }
+  bool ego() const { return optimizer == OptimizerKind::kEgo; }
+  bool polynomial() const { return init == EgoInit::kPolynomial; }
+  bool mission() const { return mode == RunMode::kMission; }
 };
 
 /// Per-run limits and checks.

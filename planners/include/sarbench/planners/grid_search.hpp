@@ -18,16 +18,36 @@
 #include <memory>
 #include <string>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/planners/planner.hpp"
 
 namespace sarbench::planners {
+
+/// Among equal f: expand the larger g first (deeper, the default) or the smaller.
+enum class TieBreak { kHighG, kLowG };
+inline constexpr Choices<TieBreak, 2> kTieBreaks{
+    {{{TieBreak::kHighG, "high_g"}, {TieBreak::kLowG, "low_g"}}}};
+
+/// Which side bidirectional A* expands next: alternate (F, B, F, ...), smaller_open (the side with fewer
+/// open entries, Pohl's cardinality criterion) or lower_f (the side whose best f is lower).
+enum class Alternation { kAlternate, kSmallerOpen, kLowerF };
+inline constexpr Choices<Alternation, 3> kAlternations{{{{Alternation::kAlternate, "alternate"},
+                                                         {Alternation::kSmallerOpen, "smaller_open"},
+                                                         {Alternation::kLowerF, "lower_f"}}}};
+
+/// When bidirectional A* stops: optimal (when mu <= max(min f_F, min f_B); proof in
+/// bidirectional_astar.cpp) or first_meet (at the first meeting: faster, NOT optimal, what many
+/// implementations do).
+enum class BidirectionalStop { kOptimal, kFirstMeet };
+inline constexpr Choices<BidirectionalStop, 2> kBidirectionalStops{
+    {{{BidirectionalStop::kOptimal, "optimal"}, {BidirectionalStop::kFirstMeet, "first_meet"}}}};
 
 struct GridSearchOptions {
   int connectivity = 26;        ///< 6, 18 or 26
   bool corner_cutting = false;  ///< allow diagonal moves past blocked box voxels (off: MovingAI rule)
   double weight = 1.0;          ///< heuristic weight; > 1 is weighted A* (bounded suboptimal, not optimal)
-  std::string tie_break = "high_g";  ///< among equal f: high_g (deeper first) or low_g
-  double snap_radius_m = 0.0;        ///< overrides the problem's snap radius when > 0
+  TieBreak tie_break = TieBreak::kHighG;
+  double snap_radius_m = 0.0;  ///< overrides the problem's snap radius when > 0
 };
 
 /// A* (heuristic on) or Dijkstra (heuristic off), single-target, stopping when the goal is expanded.
@@ -51,12 +71,8 @@ class AStarPlanner : public Planner {
 
 struct BidirectionalOptions {
   GridSearchOptions grid;
-  /// Which side to expand next: alternate (F, B, F, ...), smaller_open (default: the side with fewer open
-  /// entries, Pohl's cardinality criterion) or lower_f (the side whose best f is lower).
-  std::string alternation = "smaller_open";
-  /// optimal: stop when mu <= max(min f_F, min f_B) (proof in bidirectional_astar.cpp);
-  /// first_meet: stop at the first meeting (faster, NOT optimal: what many implementations do).
-  std::string stop = "optimal";
+  Alternation alternation = Alternation::kSmallerOpen;
+  BidirectionalStop stop = BidirectionalStop::kOptimal;
 };
 
 class BidirectionalAStarPlanner : public Planner {
@@ -66,7 +82,7 @@ class BidirectionalAStarPlanner : public Planner {
   const PlannerSpec& spec() const override { return spec_; }
   PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
   bool optimal_with_current_params() const override {
-    return options_.grid.weight <= 1.0 && options_.stop == "optimal";
+    return options_.grid.weight <= 1.0 && options_.stop == BidirectionalStop::kOptimal;
   }
   BidirectionalOptions& options() { return options_; }
 

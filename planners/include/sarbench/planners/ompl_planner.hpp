@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/planners/planner.hpp"
 
 namespace sarbench::planners {
@@ -23,10 +24,14 @@ class PlannerRegistry;
 /// Registers every planner of ompl_planner_names() as "ompl:<Name>".
 void register_ompl_planners(PlannerRegistry& registry);
 
+/// first_solution: optimizing planners stop at their first exact solution (cost threshold infinity);
+/// anytime: run the whole time budget and report the final cost.
+enum class OmplMode { kFirstSolution, kAnytime };
+inline constexpr Choices<OmplMode, 2> kOmplModes{
+    {{{OmplMode::kFirstSolution, "first_solution"}, {OmplMode::kAnytime, "anytime"}}}};
+
 struct OmplOptions {
-  /// first_solution: optimizing planners stop at their first exact solution (cost threshold infinity);
-  /// anytime: run the whole time budget and report the final cost.
-  std::string mode = "first_solution";
+  OmplMode mode = OmplMode::kFirstSolution;
   bool simplify = false;  ///< OMPL's path simplification (raw and simplified length are reported)
   bool isolate = true;    ///< plan in a forked child (seeding, crash isolation)
   /// Stop (budget_exhausted) after this many termination checks, which OMPL's planners make once per
