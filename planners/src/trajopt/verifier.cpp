@@ -93,6 +93,12 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::Colli
   return m;
 }
 
+TrajectoryMetrics evaluate_trajectory(const UniformBspline& b, const maps::CollisionMap& map,
+                                      const maps::BitGrid& raw, const EgoOptions& o, double dt_s,
+                                      const std::optional<Vec3>& start, const std::optional<Vec3>& goal) {
+  return evaluate_trajectory(b, map, raw, verification_limits(o), dt_s, start, goal);
+}
+
 DenseCheck check_dense(const UniformBspline& b, const maps::CollisionMap& map, const maps::BitGrid& raw,
                        const VerificationLimits& l, double step_m, const Vec3& start, const Vec3& goal) {
   DenseCheck c;

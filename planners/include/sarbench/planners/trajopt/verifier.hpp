@@ -61,6 +61,12 @@ TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::Co
                                       double dt_s, const std::optional<maps::Vec3>& start = std::nullopt,
                                       const std::optional<maps::Vec3>& goal = std::nullopt);
 
+/// The same against the optimizer's limits (verification_limits(o)).
+TrajectoryMetrics evaluate_trajectory(const UniformBspline& traj, const maps::CollisionMap& map,
+                                      const maps::BitGrid& raw_occupied, const EgoOptions& o, double dt_s,
+                                      const std::optional<maps::Vec3>& start = std::nullopt,
+                                      const std::optional<maps::Vec3>& goal = std::nullopt);
+
 /// A dense re-check by positions alone, independent of the chord traversal: samples no more than step_m
 /// apart (the derivative control points bound the speed), each position's voxel in the inflated map and in
 /// the raw grid (outside the grid counts as occupied there), the per-axis limits at the samples, the ends.
