@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else if (what == "gate_rules") {
       (void)eval::parse_gate_rules(eval::read_json_file(path), path);
     } else {
-      sim::check_work_profile(eval::read_json_file(path), path);
+      sarbench::sim::check_work_profile(eval::read_json_file(path), path);
     }
   });
 }
