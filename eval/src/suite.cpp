@@ -223,11 +223,7 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where,
   if (c.name.empty()) throw InputError(f.path("planner"), "expected a planner name (see sarbench planners)");
   c.label = f.str("label", c.name);
   const auto choice = [&](const char* key, const auto& choices, auto def) {
-    try {
-      return choices.parse(f.str(key, choices.name(def)), key);
-    } catch (const UsageError& e) {
-      throw InputError(f.path(key), e.what());
-    }
+    return choices.template parse<InputError>(f.str(key, choices.name(def)), f.path(key));
   };
   c.optimizer = choice("optimizer", kOptimizerKinds, OptimizerKind::kNone);
   c.init = choice("init", kEgoInits, EgoInit::kFrontEnd);

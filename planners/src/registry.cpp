@@ -24,19 +24,20 @@ bool PlannerRegistry::has(const std::string& name) const {
   return std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.name == name; });
 }
 
-std::unique_ptr<Planner> PlannerRegistry::create(const std::string& name) const {
+const PlannerRegistry::Entry& PlannerRegistry::entry(const std::string& name) const {
   for (const Entry& e : entries_)
-    if (e.name == name) return e.factory();
+    if (e.name == name) return e;
   std::string known;
   for (const Entry& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
   throw UsageError(name, "unknown planner" + did_you_mean(name, names()) + "; known: " + known);
 }
 
+std::unique_ptr<Planner> PlannerRegistry::create(const std::string& name) const {
+  return entry(name).factory();
+}
+
 const PlannerSpec& PlannerRegistry::spec(const std::string& name) const {
-  for (const Entry& e : entries_)
-    if (e.name == name) return e.spec;
-  create(name);  // throws the unknown-planner error
-  throw UsageError(name, "unknown planner");
+  return entry(name).spec;
 }
 
 std::vector<std::string> PlannerRegistry::names() const {

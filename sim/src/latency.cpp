@@ -121,7 +121,8 @@ double modelled_latency(const LatencyModel& m, const PlanWork& w) {
     case LatencyMode::kWork:
       break;
   }
-  const nlohmann::json& profile = m.profile.is_null() ? default_work_profile() : m.profile;
+  static const nlohmann::json kDefault = default_work_profile();  // built once, not per replan
+  const nlohmann::json& profile = m.profile.is_null() ? kDefault : m.profile;
   const auto& fronts = profile["front_end"];
   const auto& fp = !w.front_end_ran               ? nlohmann::json::object()
                    : fronts.contains(w.front_end) ? fronts[w.front_end]

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "check_range.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
 #include "sarbench/maps/collision_map.hpp"
@@ -64,11 +65,7 @@ std::vector<Vec3> cut_at_length(const std::vector<Vec3>& wp, double h) {
 }  // namespace
 
 void validate_mission_options(const MissionOptions& o) {
-  const auto range = [](const char* field, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi))  // NaN fails too
-      throw UsageError(field, "expected a value in [" + planners::format_double(lo) + ", " +
-                                  planners::format_double(hi) + "], got " + planners::format_double(v));
-  };
+  const auto range = detail::check_range;
   if (o.step_us < 100 || o.step_us > 1000000)
     throw UsageError("step_us", "expected 100 to 1000000 microseconds, got " + std::to_string(o.step_us));
   range("sense_rate_hz", o.sense_rate_hz, 1e-3, 1e6);

@@ -18,9 +18,7 @@ namespace {
 template <class E, std::size_t N>
 E named(const nlohmann::json& x, const std::string& where, const Choices<E, N>& choices) {
   if (!x.is_string()) throw InputError(where, "expected " + choices.list());
-  const auto found = choices.find(x.get<std::string>());
-  if (!found) throw InputError(where, "expected " + choices.list() + ", got '" + x.get<std::string>() + "'");
-  return *found;
+  return choices.template parse<InputError>(x.get<std::string>(), where);
 }
 
 class Object {

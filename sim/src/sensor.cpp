@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "check_range.hpp"
 #include "ray_tracer.hpp"
 #include "sarbench/core/error.hpp"
 #include "sarbench/planners/params.hpp"
@@ -231,11 +232,7 @@ std::int64_t depth_image_pixels(const SensorModel& s) {
 }
 
 void validate_sensor(const SensorModel& s) {
-  const auto range = [](const char* field, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi))  // NaN fails too
-      throw UsageError(field, "expected a value in [" + planners::format_double(lo) + ", " +
-                                  planners::format_double(hi) + "], got " + planners::format_double(v));
-  };
+  const auto range = detail::check_range;
   // A depth camera's image plane spans tan(fov / 2): it must stay below 90 degrees each side.
   range("sensor.hfov_deg", s.hfov_deg, 1e-3, s.occlusion ? 170 : 360);
   range("sensor.vfov_deg", s.vfov_deg, 1e-3, s.occlusion ? 170 : 180);
@@ -251,9 +248,9 @@ void validate_sensor(const SensorModel& s) {
                      "applies to sensors without occlusion only (the depth camera sees its frustum)");
   if (!s.occlusion && s.range_noise_m > 0)
     throw UsageError("sensor.range_noise_m", "applies to the depth camera (occlusion) only");
-  if (depth_image_pixels(s) > kMaxDepthPixels)
-    throw UsageError("sensor.ray_step_deg", "a depth image of " + std::to_string(depth_image_pixels(s)) +
-                                                " pixels at " + planners::format_double(s.ray_step_deg) +
+  if (const std::int64_t pixels = depth_image_pixels(s); pixels > kMaxDepthPixels)
+    throw UsageError("sensor.ray_step_deg", "a depth image of " + std::to_string(pixels) + " pixels at " +
+                                                planners::format_double(s.ray_step_deg) +
                                                 " degrees is over the limit of " +
                                                 std::to_string(kMaxDepthPixels) + ": use a larger ray step");
 }

@@ -3,6 +3,7 @@
 #include <LBFGS.h>
 #include <LBFGSpp/LineSearchMoreThuente.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -169,8 +170,9 @@ void declare_params(ParamSet& ps, EgoOptions& o, const PlannerRegistry& registry
   for (const std::string& n : registry.segment_searches()) searches += (searches.empty() ? "" : "|") + n;
   ps.declare_checked("segment_search", &o.segment_search,
                      "grid front end resolving colliding segments: an optimal grid search (" + searches + ")",
-                     [&registry](const std::string& name) {
-                       return registry.has(name) && registry.spec(name).grid && registry.spec(name).optimal;
+                     [&registry](const std::string& name) {  // the registry's rule, in one place
+                       const std::vector<std::string> ok = registry.segment_searches();
+                       return std::find(ok.begin(), ok.end(), name) != ok.end();
                      });
 }
 

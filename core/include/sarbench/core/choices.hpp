@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cstddef>
-#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,16 +42,12 @@ struct Choices {
       out += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + entries[i].name;
     return out;
   }
-  /// The value named s; throws UsageError at `where` ("expected a, b or c, got 'x'") otherwise.
+  /// The value named s; otherwise throws Error(where, "expected a, b or c, got 'x'") (UsageError for an
+  /// option, InputError for a field of a file).
+  template <class Error = UsageError>
   E parse(std::string_view s, const std::string& where) const {
     if (const auto v = find(s)) return *v;
-    throw UsageError(where, "expected " + list() + ", got '" + std::string(s) + "'");
-  }
-  /// name -> value, as CLI11's CheckedTransformer takes it.
-  std::map<std::string, E> map() const {
-    std::map<std::string, E> m;
-    for (const Entry& e : entries) m.emplace(e.name, e.value);
-    return m;
+    throw Error(where, "expected " + list() + ", got '" + std::string(s) + "'");
   }
 };
 

@@ -34,6 +34,7 @@ class PlannerRegistry {
     Factory factory;
     PlannerSpec spec;
   };
+  const Entry& entry(const std::string& name) const;  ///< throws UsageError for an unknown name
   std::vector<Entry> entries_;
 };
 
