@@ -98,10 +98,10 @@ int run_plan(PlanArgs a) {
     write_json(a.output, report);
     if (!a.output.empty() && r.success)
       spdlog::info("{} + ego: {}, {:.2f} m, {:.2f} s at up to {:.2f} m/s, planned in {:.1f} ms; wrote {}",
-                   config.polynomial() ? "polynomial" : a.planner, r.status, r.metrics.length_m,
+                   config.polynomial() ? "polynomial" : a.planner, r.status(), r.metrics.length_m,
                    r.metrics.duration_s, r.metrics.max_speed, 1e3 * r.total_s, a.output);
     if (!r.success)
-      throw Failure{kExitFailed, "ego", r.status + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
+      throw Failure{kExitFailed, "ego", r.status() + (r.ego.message.empty() ? "" : ": " + r.ego.message)};
     return kExitOk;
   }
   const planners::PlanResult r = planner->solve(prob, term);

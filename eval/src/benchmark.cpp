@@ -198,7 +198,7 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
                                            run_problem(w, q, seed), *w.raw_occupied, run_termination(w, cfg));
     have_front = pr.front.has_value();
     if (have_front) front = *pr.front;
-    rec["status"] = pr.status;
+    rec["status"] = pr.status();
     rec["success"] = pr.success;
     rec["message"] = pr.ego.message;
     rec["optimizer"] = pipeline_json(pr, 0.0, w.options.save_trajectories);

@@ -24,7 +24,6 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   prob.start = problem.start;
   prob.goal = problem.goal;
   auto fail_front = [&](const std::string& message) {
-    out.status = "front_end_failed";
     out.ego.status = EgoStatus::kFrontEndFailed;
     out.ego.message = message;
     out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -59,7 +58,6 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
   out.ran_optimizer = true;
   out.ego = ego.optimize(prob, term);
   out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.status = planners::trajopt::to_string(out.ego.status);
   const auto tv = std::chrono::steady_clock::now();
   if (out.ego.trajectory.size() >= 4) {
     out.metrics = planners::trajopt::evaluate_trajectory(
@@ -67,11 +65,11 @@ PipelineResult run_pipeline(planners::Planner* front, planners::trajopt::EgoOpti
         prob.start, prob.goal);
     if (out.ego.ok()) {
       if (!out.metrics.collision_free_full)
-        out.status = "collides";
+        out.rejection = Rejection::kCollides;
       else if (!out.metrics.feasible)
-        out.status = "infeasible";
+        out.rejection = Rejection::kInfeasible;
       else if (!out.metrics.endpoints_exact)
-        out.status = "endpoint_offset";
+        out.rejection = Rejection::kEndpointOffset;
       out.success = out.metrics.collision_free_full && out.metrics.feasible && out.metrics.endpoints_exact;
     }
   }
@@ -122,7 +120,7 @@ nlohmann::json pipeline_json(const PipelineResult& r, double rate, bool with_tra
   const auto& st = r.ego.stats;
   const auto& m = r.metrics;
   nlohmann::json j = {
-      {"status", r.status},
+      {"status", r.status()},
       {"success", r.success},
       {"message", r.ego.message},
       {"init", r.polynomial_init ? "polynomial" : "frontend"},

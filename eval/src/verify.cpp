@@ -67,8 +67,10 @@ VerifyResult verify_report(const nlohmann::json& report, const std::string& wher
       c.config = r.value("config", "");
       c.recorded_status = r.value("status", "");
       c.recorded_success = r.value("success", false);
-      c.compared = c.recorded_status == "success" || c.recorded_status == "collides" ||
-                   c.recorded_status == "infeasible" || c.recorded_status == "endpoint_offset";
+      // The optimizer's successes, verified or rejected by the verifier.
+      c.compared =
+          c.recorded_status == planners::trajopt::to_string(planners::trajopt::EgoStatus::kSuccess) ||
+          kRejections.find(c.recorded_status).has_value();
       const auto cit = configs.find(c.config);
       if (cit == configs.end())
         throw InputError(rw, "its configuration '" + c.config + "' is not in the suite");

@@ -161,12 +161,20 @@ struct MissionState::Impl {
   /// One replan's problem and outcome.
   struct Leg {
     planners::trajopt::EgoProblem prob;
-    Vec3 end = Vec3::Zero();    ///< where the trajectory is to end
-    std::string status = "ok";  ///< ok, front_end_<status> or optimizer_<status>
+    Vec3 end = Vec3::Zero();                                       ///< where the trajectory is to end
+    std::optional<planners::PlanStatus> front_end_failed;          ///< the front end's status, if it failed
+    std::optional<planners::trajopt::EgoStatus> optimizer_failed;  ///< the optimizer's, if it failed
     std::int64_t expansions = 0;
     nlohmann::json path = nlohmann::json::array();  ///< the front end's path (trace)
     planners::trajopt::EgoResult result;
-    bool ok() const { return status == "ok"; }
+    bool ok() const { return !front_end_failed && !optimizer_failed; }
+    /// ok, front_end_<the planner's status> or optimizer_<the EGO status> (once: "optimizer_failed").
+    std::string status() const {
+      if (front_end_failed) return std::string("front_end_") + planners::to_string(*front_end_failed);
+      if (!optimizer_failed) return "ok";
+      const std::string why = planners::trajopt::to_string(*optimizer_failed);
+      return why.rfind("optimizer_", 0) == 0 ? why : "optimizer_" + why;
+    }
   };
   bool replan(const char* reason);
   void guide_by_front_end(const KinematicState& s0, const Vec3& target, Leg& leg);
@@ -414,7 +422,7 @@ void MissionState::Impl::guide_by_front_end(const KinematicState& s0, const Vec3
   const planners::PlanResult fr = front->solve(pp, planners::Termination::after_seconds(o.plan_time_limit_s));
   leg.expansions = fr.counters.expansions;
   if (!fr.solved()) {
-    leg.status = std::string("front_end_") + planners::to_string(fr.status);
+    leg.front_end_failed = fr.status;
     return;
   }
   std::vector<Vec3> wp = fr.waypoints;
@@ -443,10 +451,7 @@ void MissionState::Impl::optimize(const KinematicState& s0, Leg& leg) {
     prob.goal_vel = d.norm() > 1e-9 ? Vec3(d.normalized() * vmax * o.target_speed_fraction) : Vec3::Zero();
   }
   leg.result = ego.optimize(prob, planners::Termination::after_seconds(o.plan_time_limit_s));
-  if (!leg.result.ok()) {  // "optimizer_" + the EGO status, which may already say it ("optimizer_failed")
-    const std::string why = planners::trajopt::to_string(leg.result.status);
-    leg.status = why.rfind("optimizer_", 0) == 0 ? why : "optimizer_" + why;
-  }
+  if (!leg.result.ok()) leg.optimizer_failed = leg.result.status;
 }
 
 void MissionState::Impl::trace_replan(const char* reason, const KinematicState& s0, const Leg& leg,
@@ -458,7 +463,7 @@ void MissionState::Impl::trace_replan(const char* reason, const KinematicState& 
       cps.push_back(v3(er.trajectory.control_points().row(k).transpose()));
   events.push_back({{"t_s", seconds(t_us)},
                     {"reason", reason},
-                    {"status", leg.status},
+                    {"status", leg.status()},
                     {"message", leg.ok() ? "" : er.message},
                     {"latency_s", latency},
                     {"start", v3(s0.p)},
@@ -494,7 +499,7 @@ bool MissionState::Impl::replan(const char* reason) {
   work.front_end_ran = use_front;
   if (use_front) work.front_end = front->spec().name;
   work.expansions = leg.expansions;
-  work.optimizer_ran = leg.status.rfind("front_end_", 0) != 0;
+  work.optimizer_ran = !leg.front_end_failed;
   work.evaluations = leg.result.stats.evaluations;
   work.segment_expansions = leg.result.stats.segment_expansions;
   work.wall_s = wall;

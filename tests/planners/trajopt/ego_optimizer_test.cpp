@@ -38,7 +38,7 @@ TEST(EgoOptimizer, FreeSpaceStraightLineStaysStraightAndFeasible) {
     if (reference) use_reference_models(ego);
     const eval::PipelineResult r =
         eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7, 0, 1.5), 1.0);
-    ASSERT_TRUE(r.success) << r.status << " " << r.ego.message;
+    ASSERT_TRUE(r.success) << r.status() << " " << r.ego.message;
     const UniformBspline& b = r.ego.trajectory;
     for (double t = 0; t <= b.duration(); t += 0.01) {
       EXPECT_LT(std::abs(b.position(t).y()), 1e-6);
@@ -59,7 +59,7 @@ TEST(EgoOptimizer, WallAcrossTheLineIsResolvedByRebound) {
     ego.params().set("segment_search", search, "test");
     const eval::PipelineResult r =
         eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5), Vec3(7.5, 0, 1.5), 1.0);
-    ASSERT_TRUE(r.success) << search << ": " << r.status << " " << r.ego.message << " rebounds "
+    ASSERT_TRUE(r.success) << search << ": " << r.status() << " " << r.ego.message << " rebounds "
                            << r.ego.stats.rebounds << " restarts " << r.ego.stats.restarts << " searches "
                            << r.ego.stats.segment_searches << " evals " << r.ego.stats.evaluations << " cps "
                            << r.ego.stats.control_points << " Jc " << r.ego.stats.final_collision;
@@ -141,7 +141,7 @@ TEST(EgoOptimizer, PreconditionedRunsSolveTheSameProblemWithFewerEvaluations) {
       ego.params().set("precondition", mu, "test");
       r.push_back(eval::run_pipeline(nullptr, ego, map, grid.occupied_bits(), Vec3(0, 0, 1.5),
                                      Vec3(7.5, 0, 1.5), 1.0));
-      ASSERT_TRUE(r.back().success) << "precondition " << mu << ": " << r.back().status << " "
+      ASSERT_TRUE(r.back().success) << "precondition " << mu << ": " << r.back().status() << " "
                                     << r.back().ego.message;
       EXPECT_GT(r.back().ego.stats.iterations, 0);
     }

@@ -5,10 +5,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/core/choices.hpp"
 #include "sarbench/planners/planner.hpp"
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
 
 namespace sarbench::eval {
+
+/// Why the verifier rejects a trajectory the optimizer returned as a success.
+enum class Rejection {
+  kCollides,        ///< not collision-free over the full length (inflated map, fine sampling)
+  kInfeasible,      ///< beyond the velocity, acceleration or jerk limits with their tolerance
+  kEndpointOffset,  ///< starts or ends farther than ego.endpoint_tolerance from the start or goal used
+};
+inline constexpr Choices<Rejection, 3> kRejections{{{{Rejection::kCollides, "collides"},
+                                                     {Rejection::kInfeasible, "infeasible"},
+                                                     {Rejection::kEndpointOffset, "endpoint_offset"}}}};
 
 struct PipelineResult {
   bool polynomial_init = false;
@@ -18,9 +29,13 @@ struct PipelineResult {
   bool ran_optimizer = false;
   /// Collision-free over the full length (inflated map, fine sampling) and feasible within tolerance.
   bool success = false;
-  /// front_end_failed, an EgoStatus name, or after verification: collides, infeasible, or endpoint_offset
-  /// (the trajectory starts or ends farther than ego.endpoint_tolerance from the start or goal used).
-  std::string status;
+  /// Set when the verifier rejected the optimizer's success.
+  std::optional<Rejection> rejection;
+  /// The run's status: the rejection's name, or the optimizer's status (front_end_failed when the front end
+  /// failed: see ego.status).
+  std::string status() const {
+    return rejection ? kRejections.name(*rejection) : planners::trajopt::to_string(ego.status);
+  }
   /// Where the plan starts and ends: the problem's start and goal, or the voxels they were snapped to.
   maps::Vec3 start_used = maps::Vec3::Zero(), goal_used = maps::Vec3::Zero();
   bool start_snapped = false, goal_snapped = false;  ///< (polynomial initialisation; else see `front`)
