@@ -94,7 +94,7 @@ double obvp_cost(const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1,
 namespace {
 
 struct KNode {
-  Vec3 p, v;
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero();
   Vec3 u = Vec3::Zero();  // input from the parent
   double tau = 0.0;       // duration from the parent
   double g = kInf;
@@ -108,6 +108,358 @@ struct KEntry {
   int node;
   bool operator<(const KEntry& o) const { return f > o.f || (f == o.f && node > o.node); }  // min-heap
 };
+
+}  // namespace
+
+namespace {
+
+void transit(const Vec3& p, const Vec3& v, const Vec3& u, double t, Vec3& po, Vec3& vo) {
+  po = p + v * t + 0.5 * u * t * t;
+  vo = v + u * t;
+}
+
+// One-shot: per-axis cubic a t^3 + b t^2 + c t + d from a node to the goal over T (Fast-Planner's
+// computeShotTraj).
+struct Shot {
+  Vec3 a, b, c, d;
+  double T;
+  Vec3 position(double t) const { return ((a * t + b) * t + c) * t + d; }
+  Vec3 velocity(double t) const { return (3 * a * t + 2 * b) * t + c; }
+  Vec3 acceleration(double t) const { return 6 * a * t + 2 * b; }
+};
+
+struct Child {
+  Vec3 p, v, u;
+  double tau, g, f;
+  std::uint64_t key;
+};
+
+// One solve from start to goal: the search (run), then the trajectory of its terminal node (finish).
+class KinoSearch {
+ public:
+  KinoSearch(const KinodynamicOptions& o, const PlanningProblem& problem, const Vec3& start, const Vec3& goal,
+             std::vector<KNode>& nodes, std::unordered_map<std::uint64_t, int>& index, PlanResult& r)
+      : o_(o),
+        problem_(problem),
+        map_(*problem.map),
+        geo_(map_.geometry()),
+        start_(start),
+        goal_(goal),
+        res_(o.resolution_m > 0 ? o.resolution_m : geo_.resolution),
+        heu_factor_(o.lambda_heu * (1.0 + o.tie_breaker)),
+        nodes_(nodes),
+        index_(index),
+        r_(r) {}
+
+  // As in Fast-Planner's replanning: first search keeping the start acceleration for the first
+  // expansion; if that finds nothing, search again with the full input set from the start.
+  void run(const Termination& termination) {
+    for (int attempt = 0; attempt < 2 && terminal_ < 0 && r_.message.empty(); ++attempt)
+      search(attempt == 0, termination);
+    r_.counters.expansions = expansions_;
+    r_.counters.peak_memory_bytes = static_cast<std::int64_t>(
+        nodes_.size() * sizeof(KNode) + index_.size() * 32 + r_.counters.peak_open * sizeof(KEntry));
+  }
+
+  // The result: the path to the terminal node (and the one-shot segment), or why there is none.
+  void finish() {
+    if (terminal_ < 0) {
+      if (r_.message.empty()) {
+        r_.status = PlanStatus::kNoPath;
+        r_.message =
+            "no kinodynamically feasible path found (" + std::to_string(expansions_) + " expansions)";
+      }
+      return;
+    }
+    sample_trajectory();
+    for (const StateSample& s : r_.trajectory) r_.waypoints.push_back(s.p);
+    r_.length_m = polyline_length(r_.waypoints);
+    r_.cost = nodes_[terminal_].g + (reached_ ? (o_.w_time * shot_.T) : 0.0);
+    if (reached_) {
+      r_.status = PlanStatus::kSolved;
+    } else {
+      r_.status = PlanStatus::kApproximate;
+      r_.message = "reached the planning horizon of " + std::to_string(o_.horizon_m) +
+                   " m before the goal (partial path)";
+    }
+  }
+
+ private:
+  void search(bool init_search, const Termination& termination);
+  bool stop_for(const Termination& termination);
+  bool ends_search(int id);
+  std::vector<std::pair<Vec3, double>> inputs(int id, bool init_search) const;
+  std::vector<Child> children(int id, bool init_search) const;
+  bool push(const std::vector<Child>& children, int parent, std::priority_queue<KEntry>& open);
+  void sample_trajectory();
+
+  std::uint64_t key_of(const Vec3& p) const {
+    const Vec3 q = (p - geo_.origin) / res_;
+    const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.x())) + (1 << 20));
+    const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.y())) + (1 << 20));
+    const auto iz = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.z())) + (1 << 20));
+    return ix | (iy << 21) | (iz << 42);
+  }
+  bool point_free(const Vec3& p) const { return !map_.blocked_at(p); }
+  bool primitive_free(const Vec3& p, const Vec3& v, const Vec3& u, double tau) const;
+  double heuristic(const Vec3& p, const Vec3& v, double* t_goal) const {
+    return heu_factor_ * obvp_cost(p, v, goal_, problem_.goal_velocity, o_.w_time, o_.max_vel_mps, t_goal);
+  }
+  bool shot_within_limits(const Shot& s) const;
+  bool try_shot(const Vec3& p, const Vec3& v, double T);
+
+  const KinodynamicOptions& o_;
+  const PlanningProblem& problem_;
+  const maps::CollisionMap& map_;
+  const maps::GridGeometry& geo_;
+  const Vec3 start_, goal_;
+  const double res_, heu_factor_;
+  std::vector<KNode>& nodes_;
+  std::unordered_map<std::uint64_t, int>& index_;
+  PlanResult& r_;
+  Shot shot_{};
+  int terminal_ = -1;
+  bool reached_ = false;
+  std::int64_t expansions_ = 0;
+};
+
+// A primitive is free if its check_num samples are, and (dense_check) every chord between samples at
+// most half a voxel apart passes the exact voxel traversal.
+bool KinoSearch::primitive_free(const Vec3& p, const Vec3& v, const Vec3& u, double tau) const {
+  Vec3 q, w;
+  for (int k = 1; k <= o_.check_num; ++k) {
+    transit(p, v, u, tau * k / o_.check_num, q, w);
+    if (!point_free(q)) return false;
+  }
+  if (!o_.dense_check) return true;
+  const double speed_bound = std::max(v.norm(), (v + u * tau).norm()) + 1e-9;
+  const int n = std::max(1, static_cast<int>(std::ceil(speed_bound * tau / (0.5 * geo_.resolution))));
+  Vec3 prev = p;
+  for (int k = 1; k <= n; ++k) {
+    transit(p, v, u, tau * k / n, q, w);
+    if (!maps::segment_free(map_, prev, q)) return false;
+    prev = q;
+  }
+  return true;
+}
+
+// Exact limits: acceleration is linear in t (extremes at 0 and T); velocity is quadratic (extremes at 0, T
+// and the vertex of each axis).
+bool KinoSearch::shot_within_limits(const Shot& s) const {
+  const double T = s.T;
+  for (int k = 0; k < 3; ++k) {
+    const double a0 = 2 * s.b[k], a1 = 6 * s.a[k] * T + 2 * s.b[k];
+    if (std::max(std::abs(a0), std::abs(a1)) > o_.max_acc_mps2 + 1e-9) return false;
+    double vmax = std::max(std::abs(s.c[k]), std::abs((3 * s.a[k] * T + 2 * s.b[k]) * T + s.c[k]));
+    if (s.a[k] != 0) {
+      const double tv = -s.b[k] / (3 * s.a[k]);
+      if (tv > 0 && tv < T) vmax = std::max(vmax, std::abs((3 * s.a[k] * tv + 2 * s.b[k]) * tv + s.c[k]));
+    }
+    if (vmax > o_.max_vel_mps + 1e-9) return false;
+  }
+  return true;
+}
+
+// The one-shot segment from (p, v) to the goal over T, if it is free (and within the limits when they are
+// enforced); it becomes shot_.
+bool KinoSearch::try_shot(const Vec3& p, const Vec3& v, double T) {
+  if (!(T > 0)) return false;
+  const Vec3 dp = goal_ - p - v * T, dv = problem_.goal_velocity - v;
+  Shot s;
+  s.a = (1.0 / 6.0) * (-12.0 / (T * T * T) * dp + 6.0 / (T * T) * dv);
+  s.b = 0.5 * (6.0 / (T * T) * dp - 2.0 / T * dv);
+  s.c = v;
+  s.d = p;
+  s.T = T;
+  if (o_.enforce_shot_limits && !shot_within_limits(s)) return false;
+  const int n = std::max(
+      o_.shot_checks,
+      o_.dense_check ? static_cast<int>(std::ceil((goal_ - p).norm() / (0.25 * geo_.resolution))) : 0);
+  Vec3 prev = p;
+  for (int k = 1; k <= n; ++k) {
+    const Vec3 pos = s.position(T * k / n);
+    if (!point_free(pos)) return false;
+    if (o_.dense_check && !maps::segment_free(map_, prev, pos)) return false;
+    prev = pos;
+  }
+  shot_ = s;
+  return true;
+}
+
+// Budget and deadline (checked every 64 expansions): true, with the status set, when the search must stop.
+bool KinoSearch::stop_for(const Termination& termination) {
+  if (expansions_ >= termination.budget()) {
+    r_.status = PlanStatus::kBudgetExhausted;
+    r_.message = "expansion budget exhausted after " + std::to_string(expansions_) + " expansions";
+    return true;
+  }
+  if ((expansions_ & 63) == 0 && termination.check(expansions_) == StopReason::kDeadline) {
+    r_.status = PlanStatus::kTimeout;
+    r_.message = "deadline reached after " + std::to_string(expansions_) + " expansions";
+    return true;
+  }
+  return false;
+}
+
+// Whether the search ends at the expanded node `id`: a one-shot segment connects it to the goal (within
+// goal_tolerance of it), or it lies at the horizon.
+bool KinoSearch::ends_search(int id) {
+  const Vec3 cp = nodes_[id].p, cv = nodes_[id].v;
+  if (((cp - goal_).array().abs() <= o_.goal_tolerance_m).all()) {
+    double T;
+    obvp_cost(cp, cv, goal_, problem_.goal_velocity, o_.w_time, o_.max_vel_mps, &T);
+    // The reference tries the OBVP time only; with limits enforced, longer times often satisfy them.
+    for (const double scale : {1.0, 1.25, 1.5, 2.0, 3.0}) {
+      if (scale > 1.0 && !o_.enforce_shot_limits) break;
+      if (try_shot(cp, cv, T * scale)) {
+        terminal_ = id;
+        reached_ = true;
+        return true;
+      }
+    }
+  }
+  if (o_.horizon_m > 0 && (cp - start_).norm() >= o_.horizon_m) {
+    terminal_ = id;
+    return true;
+  }
+  return false;
+}
+
+// Inputs and durations: the first expansion keeps the start acceleration over init_durations durations.
+std::vector<std::pair<Vec3, double>> KinoSearch::inputs(int id, bool init_search) const {
+  std::vector<std::pair<Vec3, double>> out;
+  const int steps = o_.acc_steps;
+  if (id == 0 && init_search) {
+    for (int k = 1; k <= o_.init_durations; ++k)
+      out.emplace_back(problem_.start_acceleration, o_.init_max_tau_s * k / o_.init_durations);
+  } else {
+    for (int ix = -steps; ix <= steps; ++ix)
+      for (int iy = -steps; iy <= steps; ++iy)
+        for (int iz = -steps; iz <= steps; ++iz)
+          out.emplace_back(Vec3(ix, iy, iz) * (o_.max_acc_mps2 / steps), o_.max_tau_s);
+  }
+  return out;
+}
+
+// The free, feasible successors of node `id` in other voxels than its own and not closed: the one of
+// least f per voxel.
+std::vector<Child> KinoSearch::children(int id, bool init_search) const {
+  const KNode& cur = nodes_[id];
+  const std::uint64_t cur_key = key_of(cur.p);
+  std::unordered_map<std::uint64_t, std::pair<double, std::size_t>> best_child;  // voxel -> (f, slot)
+  std::vector<Child> out;
+  for (const auto& [u, tau] : inputs(id, init_search)) {
+    Vec3 p2, v2;
+    transit(cur.p, cur.v, u, tau, p2, v2);
+    if (!geo_.contains(p2)) continue;
+    const std::uint64_t k2 = key_of(p2);
+    if (k2 == cur_key) continue;
+    const auto it = index_.find(k2);
+    if (it != index_.end() && nodes_[it->second].closed) continue;
+    if (v2.cwiseAbs().maxCoeff() > o_.max_vel_mps + 1e-9) continue;
+    if (!primitive_free(cur.p, cur.v, u, tau)) continue;
+    const double g2 = cur.g + (u.squaredNorm() + o_.w_time) * tau;
+    const double f2 = g2 + heuristic(p2, v2, nullptr);
+    const auto b = best_child.find(k2);
+    if (b == best_child.end()) {
+      best_child[k2] = {f2, out.size()};
+      out.push_back({p2, v2, u, tau, g2, f2, k2});
+    } else if (f2 < b->second.first) {
+      b->second.first = f2;
+      out[b->second.second] = {p2, v2, u, tau, g2, f2, k2};
+    }
+  }
+  return out;
+}
+
+// Opens or improves the children's nodes; false (status set) when the node pool is exhausted.
+bool KinoSearch::push(const std::vector<Child>& children, int parent, std::priority_queue<KEntry>& open) {
+  for (const Child& c : children) {
+    const auto it = index_.find(c.key);
+    int id;
+    if (it == index_.end()) {
+      if (static_cast<int>(nodes_.size()) >= o_.max_nodes) {
+        r_.status = PlanStatus::kBudgetExhausted;
+        r_.message = "node pool of " + std::to_string(o_.max_nodes) + " nodes exhausted (max_nodes)";
+        return false;
+      }
+      id = static_cast<int>(nodes_.size());
+      nodes_.push_back(KNode{});
+      index_[c.key] = id;
+    } else {
+      id = it->second;
+      if (c.g >= nodes_[id].g) continue;
+    }
+    KNode& n = nodes_[id];
+    n.p = c.p;
+    n.v = c.v;
+    n.u = c.u;
+    n.tau = c.tau;
+    n.g = c.g;
+    n.parent = parent;
+    open.push({c.f, c.g, id});
+    ++r_.counters.generated;
+  }
+  return true;
+}
+
+void KinoSearch::search(bool init_search, const Termination& termination) {
+  nodes_.clear();
+  index_.clear();
+  std::priority_queue<KEntry> open;
+  nodes_.push_back(KNode{start_, problem_.start_velocity});
+  nodes_[0].g = 0.0;
+  index_[key_of(start_)] = 0;
+  double t_goal = 0;
+  open.push({heuristic(start_, problem_.start_velocity, &t_goal), 0.0, 0});
+  ++r_.counters.generated;
+  while (!open.empty()) {
+    if (stop_for(termination)) return;
+    const KEntry e = open.top();
+    open.pop();
+    KNode& cur = nodes_[e.node];
+    if (cur.closed || e.g > cur.g) continue;  // stale entry (lazy re-push)
+    cur.closed = true;
+    ++expansions_;
+    if (ends_search(e.node)) return;
+    const bool pushed = push(children(e.node, init_search), e.node, open);
+    r_.counters.peak_open =
+        std::max<std::int64_t>(r_.counters.peak_open, static_cast<std::int64_t>(open.size()));
+    if (!pushed) return;
+  }
+}
+
+// Trajectory: the primitives from the start to the terminal node, then the one-shot segment.
+void KinoSearch::sample_trajectory() {
+  std::vector<int> chain;
+  for (int id = terminal_; id >= 0; id = nodes_[id].parent) chain.push_back(id);
+  std::reverse(chain.begin(), chain.end());
+  const double dt = o_.sample_dt_s;
+  double t_total = 0;
+  auto add = [&](double t, const Vec3& p, const Vec3& v, const Vec3& a) {
+    r_.trajectory.push_back({t, p, v, a});
+  };
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    const KNode& par = nodes_[chain[k - 1]];
+    const KNode& n = nodes_[chain[k]];
+    for (double t = 0; t < n.tau - 1e-12; t += dt) {
+      Vec3 p, v;
+      transit(par.p, par.v, n.u, t, p, v);
+      add(t_total + t, p, v, n.u);
+    }
+    t_total += n.tau;
+  }
+  if (reached_) {
+    for (double t = 0; t < shot_.T - 1e-12; t += dt)
+      add(t_total + t, shot_.position(t), shot_.velocity(t), shot_.acceleration(t));
+    t_total += shot_.T;
+    add(t_total, goal_, problem_.goal_velocity, shot_.acceleration(shot_.T));
+  } else {
+    const KNode& last = nodes_[terminal_];
+    add(t_total, last.p, last.v, last.u);
+  }
+  r_.trajectory_duration_s = t_total;
+}
 
 }  // namespace
 
@@ -150,282 +502,17 @@ KinodynamicAStarPlanner::~KinodynamicAStarPlanner() = default;
 
 PlanResult KinodynamicAStarPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
-  const KinodynamicOptions& o = options_;
-  const maps::CollisionMap& map = *problem.map;
-  const maps::GridGeometry& geo = map.geometry();
   PlanResult r;
-  auto finish = [&]() {
-    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
-  if (!resolve_endpoints(problem, r)) return finish();
-  // The kinodynamic search starts and ends at the given points (snapped ones at voxel centres).
-  const Vec3 start = r.start_snapped ? r.start_used : problem.start;
-  const Vec3 goal = r.goal_snapped ? r.goal_used : problem.goal;
-  r.start_used = start;
-  r.goal_used = goal;
-  const double res = o.resolution_m > 0 ? o.resolution_m : geo.resolution;
-  auto key_of = [&](const Vec3& p) {
-    const Vec3 q = (p - geo.origin) / res;
-    const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.x())) + (1 << 20));
-    const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.y())) + (1 << 20));
-    const auto iz = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(q.z())) + (1 << 20));
-    return ix | (iy << 21) | (iz << 42);
-  };
-  auto point_free = [&](const Vec3& p) { return !map.blocked_at(p); };
-  auto transit = [](const Vec3& p, const Vec3& v, const Vec3& u, double t, Vec3& po, Vec3& vo) {
-    po = p + v * t + 0.5 * u * t * t;
-    vo = v + u * t;
-  };
-  // A primitive is free if its check_num samples are, and (dense_check) every chord between samples at
-  // most half a voxel apart passes the exact voxel traversal.
-  auto primitive_free = [&](const Vec3& p, const Vec3& v, const Vec3& u, double tau) {
-    Vec3 q, w;
-    for (int k = 1; k <= o.check_num; ++k) {
-      transit(p, v, u, tau * k / o.check_num, q, w);
-      if (!point_free(q)) return false;
-    }
-    if (!o.dense_check) return true;
-    const double speed_bound = std::max(v.norm(), (v + u * tau).norm()) + 1e-9;
-    const int n = std::max(1, static_cast<int>(std::ceil(speed_bound * tau / (0.5 * geo.resolution))));
-    Vec3 prev = p;
-    for (int k = 1; k <= n; ++k) {
-      transit(p, v, u, tau * k / n, q, w);
-      if (!maps::segment_free(map, prev, q)) return false;
-      prev = q;
-    }
-    return true;
-  };
-  const double heu_factor = o.lambda_heu * (1.0 + o.tie_breaker);
-  auto heuristic = [&](const Vec3& p, const Vec3& v, double* t_goal) {
-    return heu_factor * obvp_cost(p, v, goal, problem.goal_velocity, o.w_time, o.max_vel_mps, t_goal);
-  };
-  // One-shot: per-axis cubic from (p, v) to (goal, goal_v) over T (Fast-Planner's computeShotTraj).
-  struct Shot {
-    Vec3 a, b, c, d;
-    double T;
-  } shot{};
-  auto try_shot = [&](const Vec3& p, const Vec3& v, double T) {
-    if (!(T > 0)) return false;
-    const Vec3 dp = goal - p - v * T, dv = problem.goal_velocity - v;
-    Shot s;
-    s.a = (1.0 / 6.0) * (-12.0 / (T * T * T) * dp + 6.0 / (T * T) * dv);
-    s.b = 0.5 * (6.0 / (T * T) * dp - 2.0 / T * dv);
-    s.c = v;
-    s.d = p;
-    s.T = T;
-    if (o.enforce_shot_limits) {
-      // Exact limits: acceleration is linear in t (extremes at 0 and T); velocity is quadratic (extremes
-      // at 0, T and the vertex of each axis).
-      for (int k = 0; k < 3; ++k) {
-        const double a0 = 2 * s.b[k], a1 = 6 * s.a[k] * T + 2 * s.b[k];
-        if (std::max(std::abs(a0), std::abs(a1)) > o.max_acc_mps2 + 1e-9) return false;
-        double vmax = std::max(std::abs(s.c[k]), std::abs((3 * s.a[k] * T + 2 * s.b[k]) * T + s.c[k]));
-        if (s.a[k] != 0) {
-          const double tv = -s.b[k] / (3 * s.a[k]);
-          if (tv > 0 && tv < T) vmax = std::max(vmax, std::abs((3 * s.a[k] * tv + 2 * s.b[k]) * tv + s.c[k]));
-        }
-        if (vmax > o.max_vel_mps + 1e-9) return false;
-      }
-    }
-    const int n = std::max(
-        o.shot_checks,
-        o.dense_check ? static_cast<int>(std::ceil((goal - p).norm() / (0.25 * geo.resolution))) : 0);
-    Vec3 prev = p;
-    for (int k = 1; k <= n; ++k) {
-      const double t = T * k / n;
-      const Vec3 pos = ((s.a * t + s.b) * t + s.c) * t + s.d;
-      if (!point_free(pos)) return false;
-      if (o.dense_check && !maps::segment_free(map, prev, pos)) return false;
-      prev = pos;
-    }
-    shot = s;
-    return true;
-  };
-
-  std::vector<KNode>& nodes = impl_->nodes;
-  auto& index = impl_->index;
-  int terminal = -1;
-  bool reached = false;
-  std::int64_t expansions = 0;
-  // As in Fast-Planner's replanning: first search keeping the start acceleration for the first
-  // expansion; if that finds nothing, search again with the full input set from the start.
-  for (int attempt = 0; attempt < 2 && terminal < 0 && r.message.empty(); ++attempt) {
-    const bool init_search = attempt == 0;
-    nodes.clear();
-    index.clear();
-    std::priority_queue<KEntry> open;
-    nodes.push_back(KNode{start, problem.start_velocity});
-    nodes[0].g = 0.0;
-    index[key_of(start)] = 0;
-    double t_goal = 0;
-    open.push({heuristic(start, problem.start_velocity, &t_goal), 0.0, 0});
-    ++r.counters.generated;
-    const int steps = o.acc_steps;
-    const double tol = o.goal_tolerance_m;
-
-    while (!open.empty()) {
-      if (expansions >= termination.budget()) {
-        r.status = PlanStatus::kBudgetExhausted;
-        r.message = "expansion budget exhausted after " + std::to_string(expansions) + " expansions";
-        break;
-      }
-      if ((expansions & 63) == 0 && termination.check(expansions) == StopReason::kDeadline) {
-        r.status = PlanStatus::kTimeout;
-        r.message = "deadline reached after " + std::to_string(expansions) + " expansions";
-        break;
-      }
-      const KEntry e = open.top();
-      open.pop();
-      KNode& cur = nodes[e.node];
-      if (cur.closed || e.g > cur.g) continue;  // stale entry (lazy re-push)
-      cur.closed = true;
-      ++expansions;
-      const Vec3 cp = cur.p, cv = cur.v;
-      const double cg = cur.g;
-      const int cid = e.node;
-      if (((cp - goal).array().abs() <= tol).all()) {
-        double T;
-        obvp_cost(cp, cv, goal, problem.goal_velocity, o.w_time, o.max_vel_mps, &T);
-        // The reference tries the OBVP time only; with limits enforced, longer times often satisfy them.
-        bool ok = false;
-        for (const double scale : {1.0, 1.25, 1.5, 2.0, 3.0}) {
-          if (scale > 1.0 && !o.enforce_shot_limits) break;
-          if ((ok = try_shot(cp, cv, T * scale))) break;
-        }
-        if (ok) {
-          terminal = cid;
-          reached = true;
-          break;
-        }
-      }
-      if (o.horizon_m > 0 && (cp - start).norm() >= o.horizon_m) {
-        terminal = cid;
-        break;
-      }
-      // Inputs and durations: the first expansion keeps the start acceleration over init_durations durations.
-      std::vector<std::pair<Vec3, double>> inputs;
-      if (cid == 0 && init_search) {
-        for (int k = 1; k <= o.init_durations; ++k)
-          inputs.emplace_back(problem.start_acceleration, o.init_max_tau_s * k / o.init_durations);
-      } else {
-        for (int ix = -steps; ix <= steps; ++ix)
-          for (int iy = -steps; iy <= steps; ++iy)
-            for (int iz = -steps; iz <= steps; ++iz)
-              inputs.emplace_back(Vec3(ix, iy, iz) * (o.max_acc_mps2 / steps), o.max_tau_s);
-      }
-      const std::uint64_t cur_key = key_of(cp);
-      std::unordered_map<std::uint64_t, std::pair<double, std::size_t>> best_child;  // voxel -> (f, slot)
-      struct Child {
-        Vec3 p, v, u;
-        double tau, g, f;
-        std::uint64_t key;
-      };
-      std::vector<Child> children;
-      for (const auto& [u, tau] : inputs) {
-        Vec3 p2, v2;
-        transit(cp, cv, u, tau, p2, v2);
-        if (!geo.contains(p2)) continue;
-        const std::uint64_t k2 = key_of(p2);
-        if (k2 == cur_key) continue;
-        const auto it = index.find(k2);
-        if (it != index.end() && nodes[it->second].closed) continue;
-        if (v2.cwiseAbs().maxCoeff() > o.max_vel_mps + 1e-9) continue;
-        if (!primitive_free(cp, cv, u, tau)) continue;
-        const double g2 = cg + (u.squaredNorm() + o.w_time) * tau;
-        const double f2 = g2 + heuristic(p2, v2, nullptr);
-        const auto b = best_child.find(k2);
-        if (b == best_child.end()) {
-          best_child[k2] = {f2, children.size()};
-          children.push_back({p2, v2, u, tau, g2, f2, k2});
-        } else if (f2 < b->second.first) {
-          b->second.first = f2;
-          children[b->second.second] = {p2, v2, u, tau, g2, f2, k2};
-        }
-      }
-      for (const Child& c : children) {
-        const auto it = index.find(c.key);
-        int id;
-        if (it == index.end()) {
-          if (static_cast<int>(nodes.size()) >= o.max_nodes) {
-            r.status = PlanStatus::kBudgetExhausted;
-            r.message = "node pool of " + std::to_string(o.max_nodes) + " nodes exhausted (max_nodes)";
-            break;
-          }
-          id = static_cast<int>(nodes.size());
-          nodes.push_back(KNode{});
-          index[c.key] = id;
-        } else {
-          id = it->second;
-          if (c.g >= nodes[id].g) continue;
-        }
-        KNode& n = nodes[id];
-        n.p = c.p;
-        n.v = c.v;
-        n.u = c.u;
-        n.tau = c.tau;
-        n.g = c.g;
-        n.parent = cid;
-        open.push({c.f, c.g, id});
-        ++r.counters.generated;
-      }
-      r.counters.peak_open =
-          std::max<std::int64_t>(r.counters.peak_open, static_cast<std::int64_t>(open.size()));
-      if (r.status == PlanStatus::kBudgetExhausted) break;
-    }
+  if (resolve_endpoints(problem, r)) {
+    // The kinodynamic search starts and ends at the given points (snapped ones at voxel centres).
+    r.start_used = r.start_snapped ? r.start_used : problem.start;
+    r.goal_used = r.goal_snapped ? r.goal_used : problem.goal;
+    KinoSearch search(options_, problem, r.start_used, r.goal_used, impl_->nodes, impl_->index, r);
+    search.run(termination);
+    search.finish();
   }
-  r.counters.expansions = expansions;
-  r.counters.peak_memory_bytes = static_cast<std::int64_t>(nodes.size() * sizeof(KNode) + index.size() * 32 +
-                                                           r.counters.peak_open * sizeof(KEntry));
-  if (terminal < 0) {
-    if (r.message.empty()) {
-      r.status = PlanStatus::kNoPath;
-      r.message = "no kinodynamically feasible path found (" + std::to_string(expansions) + " expansions)";
-    }
-    return finish();
-  }
-  // Trajectory: the primitives from the start to the terminal node, then the one-shot segment.
-  std::vector<int> chain;
-  for (int id = terminal; id >= 0; id = nodes[id].parent) chain.push_back(id);
-  std::reverse(chain.begin(), chain.end());
-  const double dt = o.sample_dt_s;
-  double t_total = 0;
-  auto add = [&](double t, const Vec3& p, const Vec3& v, const Vec3& a) {
-    r.trajectory.push_back({t, p, v, a});
-  };
-  for (std::size_t k = 1; k < chain.size(); ++k) {
-    const KNode& par = nodes[chain[k - 1]];
-    const KNode& n = nodes[chain[k]];
-    for (double t = 0; t < n.tau - 1e-12; t += dt) {
-      Vec3 p, v;
-      transit(par.p, par.v, n.u, t, p, v);
-      add(t_total + t, p, v, n.u);
-    }
-    t_total += n.tau;
-  }
-  if (reached) {
-    for (double t = 0; t < shot.T - 1e-12; t += dt) {
-      add(t_total + t, ((shot.a * t + shot.b) * t + shot.c) * t + shot.d,
-          (3 * shot.a * t + 2 * shot.b) * t + shot.c, 6 * shot.a * t + 2 * shot.b);
-    }
-    t_total += shot.T;
-    add(t_total, goal, problem.goal_velocity, 6 * shot.a * shot.T + 2 * shot.b);
-  } else {
-    const KNode& last = nodes[terminal];
-    add(t_total, last.p, last.v, last.u);
-  }
-  for (const StateSample& s : r.trajectory) r.waypoints.push_back(s.p);
-  r.trajectory_duration_s = t_total;
-  r.length_m = polyline_length(r.waypoints);
-  r.cost = nodes[terminal].g + (reached ? (o.w_time * shot.T) : 0.0);
-  if (reached) {
-    r.status = PlanStatus::kSolved;
-  } else {
-    r.status = PlanStatus::kApproximate;
-    r.message = "reached the planning horizon of " + std::to_string(o.horizon_m) +
-                " m before the goal (partial path)";
-  }
-  return finish();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 }  // namespace sarbench::planners
