@@ -16,6 +16,7 @@
 #include "sarbench/datasets/draw.hpp"
 #include "sarbench/datasets/labels.hpp"
 #include "sarbench/datasets/metrics.hpp"
+#include "sarbench/datasets/report.hpp"
 #include "sarbench/datasets/tools.hpp"
 #include "sarbench/datasets/voc.hpp"
 #include "sarbench/eval/provenance.hpp"
@@ -43,20 +44,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string name_of(const datasets::CocoGroundTruth& gt, std::int64_t c) {
-  const auto n = gt.category_names.find(c);
-  return n == gt.category_names.end() ? std::to_string(c) : n->second;
-}
-
-json box_json(const datasets::Box& b) {
-  return json::array({b.x, b.y, b.w, b.h});
-}
-
-json counts_json(const datasets::Counts& c) {
-  return {{"tp", c.tp},           {"fp", c.fp},  {"fn", c.fn}, {"precision", c.precision()},
-          {"recall", c.recall()}, {"f1", c.f1()}};
-}
-
 // `name:min:max` in square pixels, e.g. tiny:0:256 (a 16 x 16 box).
 std::pair<std::string, std::array<double, 2>> parse_area_range(const std::string& s) {
   const auto a = s.find(':'), b = s.rfind(':');
@@ -73,73 +60,7 @@ std::pair<std::string, std::array<double, 2>> parse_area_range(const std::string
   }
 }
 
-json threshold_json(const datasets::CocoGroundTruth& gt, const datasets::ThresholdResult& t, int error_images,
-                    std::ostream& os) {
-  json per = json::array();
-  for (const auto& [c, n] : t.per_class) {
-    json j = counts_json(n);
-    j["category_id"] = c;
-    j["name"] = name_of(gt, c);
-    per.push_back(j);
-  }
-  // The images with the most errors first (ties by image id), as many as asked.
-  std::vector<const datasets::ImageErrors*> worst;
-  for (const auto& e : t.images) worst.push_back(&e);
-  std::stable_sort(worst.begin(), worst.end(), [](const auto* a, const auto* b) {
-    return a->missed.size() + static_cast<std::size_t>(a->false_positives_total) >
-           b->missed.size() + static_cast<std::size_t>(b->false_positives_total);
-  });
-  if (error_images >= 0 && worst.size() > static_cast<std::size_t>(error_images))
-    worst.resize(static_cast<std::size_t>(error_images));
-  json listing = json::array();
-  for (const auto* e : worst) {
-    json missed = json::array(), fps = json::array();
-    for (const auto& g : e->missed)
-      missed.push_back({{"annotation_id", g.id},
-                        {"category", name_of(gt, g.category_id)},
-                        {"bbox", box_json(g.bbox)},
-                        {"area", g.area}});
-    for (const auto& f : e->false_positives) {
-      json j = {{"category", name_of(gt, f.detection.category_id)},
-                {"score", f.detection.score},
-                {"bbox", box_json(f.detection.bbox)},
-                {"kind", f.kind},
-                {"best_iou", f.best_iou}};
-      if (f.best_category_id >= 0 && f.best_iou > 0) j["best_iou_category"] = name_of(gt, f.best_category_id);
-      fps.push_back(j);
-    }
-    listing.push_back({{"image_id", e->image_id},
-                       {"file_name", gt.image_files.count(e->image_id) ? gt.image_files.at(e->image_id) : ""},
-                       {"missed", missed},
-                       {"false_positives", fps},
-                       {"false_positives_total", e->false_positives_total}});
-  }
-  os << " At confidence >= " << t.confidence << ", IoU >= " << t.iou << ": precision " << std::fixed
-     << std::setprecision(4) << t.all.precision() << ", recall " << t.all.recall() << ", F1 " << t.all.f1()
-     << " (TP " << t.all.tp << ", FP " << t.all.fp << ", FN " << t.all.fn << "); " << t.images.size()
-     << " images with errors\n";
-  for (std::size_t i = 0; i < std::min<std::size_t>(3, worst.size()); ++i) {
-    const auto* e = worst[i];
-    os << "   "
-       << (gt.image_files.count(e->image_id) ? gt.image_files.at(e->image_id) : std::to_string(e->image_id))
-       << ": " << e->missed.size() << " missed, " << e->false_positives_total << " false positives\n";
-  }
-  return {
-      {"confidence", t.confidence},
-      {"iou", t.iou},
-      {"all", counts_json(t.all)},
-      {"per_class", per},
-      {"images_with_errors", t.images.size()},
-      {"error_listing",
-       {{"order", "most errors (missed + false positives) first"},
-        {"images", listing},
-        {"false_positive_kinds",
-         "duplicate: a same-class ground truth was already matched; wrong_class: IoU >= the threshold with "
-         "another class; poor_localisation: best IoU in [0.1, threshold); background: below 0.1"}}}};
-}
-
-json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
-                const std::vector<datasets::Detection>& dets, std::ostream& os) {
+datasets::CocoEvalOptions coco_options(const DetectEvalArgs& a) {
   datasets::CocoEvalOptions o;
   o.max_dets = a.max_dets;
   o.fix_zero_annotation_id = a.fix_zero_id;
@@ -156,7 +77,14 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
       o.area_ranges.push_back(range);
     }
   }
-  const datasets::CocoEvalResult r = datasets::evaluate_coco(gt, dets, o);
+  return o;
+}
+
+datasets::ReportBlock coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
+                                 const std::vector<datasets::Detection>& dets) {
+  datasets::CocoEvalResult r;
+  datasets::ReportBlock block =
+      datasets::coco_block(gt, dets, coco_options(a), a.bootstrap, a.bootstrap_seed, &r);
   const auto difficult = std::count_if(gt.annotations.begin(), gt.annotations.end(),
                                        [](const datasets::GtAnnotation& g) { return g.difficult; });
   if (difficult > 0 && !a.ignore_difficult)
@@ -169,169 +97,7 @@ json coco_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
         "{}: an annotation has id 0; like pycocotools, its matches count as false positives "
         "(--fix-zero-annotation-id changes that)",
         a.gt);
-  json stats = json::object();
-  for (int i = 0; i < 12; ++i)
-    stats[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] = r.stats[static_cast<std::size_t>(i)];
-  std::optional<datasets::CocoBootstrap> boot;
-  if (a.bootstrap > 0) boot = datasets::bootstrap_coco(gt, dets, o, a.bootstrap, a.bootstrap_seed);
-  json per_class = json::array();
-  for (std::size_t k = 0; k < gt.category_ids.size(); ++k) {
-    per_class.push_back({{"category_id", gt.category_ids[k]},
-                         {"name", name_of(gt, gt.category_ids[k])},
-                         {"AP", r.per_category_ap[k]}});
-    if (boot) per_class.back()["AP_ci95"] = boot->per_category_ap_ci95[k];
-  }
-  // AP and AR per area range (the custom ones included), maxDets = the last value.
-  json per_area = json::array();
-  for (int ar = 0; ar < r.A; ++ar) {
-    double ap = 0, arr = 0;
-    long nap = 0, nar = 0;
-    for (int t = 0; t < r.T; ++t)
-      for (int k = 0; k < r.K; ++k) {
-        for (int ri = 0; ri < r.R; ++ri)
-          if (const double v = r.precision_at(t, ri, k, ar, r.M - 1); v > -1) {
-            ap += v;
-            ++nap;
-          }
-        if (const double v = r.recall_at(t, k, ar, r.M - 1); v > -1) {
-          arr += v;
-          ++nar;
-        }
-      }
-    const auto& rng = o.area_ranges[static_cast<std::size_t>(ar)];
-    per_area.push_back({{"area", o.area_labels[static_cast<std::size_t>(ar)]},
-                        {"range_px2", {rng[0], rng[1]}},
-                        {"AP", nap ? ap / static_cast<double>(nap) : -1.0},
-                        {"AR", nar ? arr / static_cast<double>(nar) : -1.0}});
-  }
-  // Precision-recall curves (pycocotools' interpolated precision at its 101 recall thresholds, maxDets =
-  // the last value) per class and area range, at IoU 0.50 and 0.75: what `sarbench plot detection` draws.
-  json pr = json::array();
-  for (const double iou : {0.5, 0.75}) {
-    int t = -1;
-    for (int i = 0; i < r.T; ++i)
-      if (std::abs(r.iou_thresholds[static_cast<std::size_t>(i)] - iou) < 1e-9) t = i;
-    if (t < 0) continue;
-    for (int k = 0; k < r.K; ++k)
-      for (int ar = 0; ar < r.A; ++ar) {
-        json prec = json::array();
-        for (int ri = 0; ri < r.R; ++ri) {
-          const double p = r.precision_at(t, ri, k, ar, r.M - 1);
-          prec.push_back(p < 0 ? json(nullptr) : json(p));
-        }
-        const std::int64_t cat = gt.category_ids[static_cast<std::size_t>(k)];
-        pr.push_back({{"category_id", cat},
-                      {"name", name_of(gt, cat)},
-                      {"iou", iou},
-                      {"area", o.area_labels[static_cast<std::size_t>(ar)]},
-                      {"precision", prec}});
-      }
-  }
-  json block = {{"recall_thresholds", r.recall_thresholds},
-                {"pr_curves", pr},
-                {"options",
-                 {{"max_dets", a.max_dets},
-                  {"iou_thresholds", r.iou_thresholds},
-                  {"fix_zero_annotation_id", a.fix_zero_id},
-                  {"fix_stat0_max_dets", a.fix_stat0},
-                  {"ignore_difficult", a.ignore_difficult}}},
-                {"stats", stats},
-                {"per_area", per_area},
-                {"per_class", per_class}};
-  if (boot) {
-    json ci = json::object();
-    for (int i = 0; i < 12; ++i)
-      ci[datasets::coco_stat_names()[static_cast<std::size_t>(i)]] =
-          boot->stats_ci95[static_cast<std::size_t>(i)];
-    block["bootstrap"] = {
-        {"resamples", boot->resamples}, {"seed", boot->seed}, {"unit", "image"}, {"stats_ci95", ci}};
-  }
-  // pycocotools' summarize() lines, with the maxDets and IoU range each stat used.
-  const std::string all_ious =
-      fmt::format("{:0.2f}:{:0.2f}", r.iou_thresholds.front(), r.iou_thresholds.back());
-  const char* stat_ious[12] = {"", "0.50", "0.75", "", "", "", "", "", "", "", "", ""};
-  const char* stat_areas[12] = {"all", "all", "all", "small", "medium", "large",
-                                "all", "all", "all", "small", "medium", "large"};
-  std::string labels[12];
-  for (int i = 0; i < 12; ++i) {
-    const std::string iou = *stat_ious[i] ? stat_ious[i] : all_ious;
-    labels[i] = fmt::format("{:<18} {} @[ IoU={:<9} | area={:>6s} | maxDets={:>3d} ]",
-                            i < 6 ? "Average Precision" : "Average Recall", i < 6 ? "(AP)" : "(AR)", iou,
-                            stat_areas[i], r.stat_max_dets[static_cast<std::size_t>(i)]);
-  }
-  for (int i = 0; i < 12; ++i) {
-    os << " " << labels[i] << " = " << std::fixed << std::setprecision(3)
-       << r.stats[static_cast<std::size_t>(i)];
-    if (boot) {
-      const auto& c = boot->stats_ci95[static_cast<std::size_t>(i)];
-      os << "  [" << c[0] << ", " << c[1] << "]";
-    }
-    os << "\n";
-  }
-  for (std::size_t ar = 4; ar < o.area_labels.size(); ++ar)
-    os << " AP / AR @[ IoU=0.50:0.95 | area=" << o.area_labels[ar]
-       << " ] = " << per_area[ar]["AP"].get<double>() << " / " << per_area[ar]["AR"].get<double>() << "\n";
   return block;
-}
-
-json voc_block(const DetectEvalArgs& a, const datasets::CocoGroundTruth& gt,
-               const std::vector<datasets::Detection>& dets, std::ostream& os) {
-  const bool eleven = a.metric == "voc07";
-  const datasets::VocResult r = datasets::evaluate_voc(datasets::to_labeled_boxes(gt),
-                                                       datasets::to_labeled_boxes(gt, dets), a.iou, eleven);
-  json per_class = json::array();
-  for (const auto& c : r.classes) {
-    per_class.push_back(
-        {{"label", c.label}, {"positives", c.positives}, {"detections", c.detections}, {"AP", c.ap}});
-    os << " " << c.label << ": AP = " << std::fixed << std::setprecision(4) << c.ap << " (" << c.positives
-       << " positives, " << c.detections << " detections)\n";
-  }
-  os << " mAP (" << (eleven ? "VOC2007 11-point" : "VOC all-point") << ", IoU >= " << a.iou
-     << ", +1 pixel) = " << std::fixed << std::setprecision(4) << r.map << "\n";
-  return {{"iou_threshold", a.iou}, {"mAP", r.map}, {"per_class", per_class}};
-}
-
-json ultralytics_block(const datasets::CocoGroundTruth& gt, const std::vector<datasets::Detection>& dets,
-                       std::ostream& os) {
-  const datasets::UltralyticsResult r = datasets::evaluate_ultralytics(gt, dets);
-  json per_class = json::array();
-  os << " Ultralytics-style metrics (its validator's matching and 101-point AP; not COCO's numbers)\n";
-  os << std::fixed << std::setprecision(3)
-     << "  class            labels   preds       P       R   mAP50  mAP50-95\n";
-  std::int64_t labels = 0;
-  for (const auto& c : r.classes) labels += c.labels;
-  os << "  " << std::left << std::setw(15) << "all" << std::right << std::setw(8) << labels << std::setw(8)
-     << dets.size() << std::setw(8) << r.precision << std::setw(8) << r.recall << std::setw(8) << r.map50
-     << std::setw(10) << r.map50_95 << "\n";
-  for (const auto& c : r.classes) {
-    per_class.push_back({{"category_id", c.category_id},
-                         {"name", c.name},
-                         {"labels", c.labels},
-                         {"predictions", c.predictions},
-                         {"precision", c.precision},
-                         {"recall", c.recall},
-                         {"f1", c.f1},
-                         {"tp", c.tp},
-                         {"fp", c.fp},
-                         {"mAP50", c.ap50},
-                         {"mAP50-95", c.ap50_95}});
-    if (r.classes.size() <= 20)
-      os << "  " << std::left << std::setw(15) << c.name.substr(0, 15) << std::right << std::setw(8)
-         << c.labels << std::setw(8) << c.predictions << std::setw(8) << c.precision << std::setw(8)
-         << c.recall << std::setw(8) << c.ap50 << std::setw(10) << c.ap50_95 << "\n";
-  }
-  os << "  P, R and F1 (" << r.f1 << ") at confidence " << std::setprecision(3) << r.best_confidence
-     << ", the maximum of the smoothed mean F1\n";
-  return {{"labelled",
-           "Ultralytics-style (ultralytics.utils.metrics ap_per_class with its validator's matching)"},
-          {"iou_thresholds", r.iou_thresholds},
-          {"mAP50", r.map50},
-          {"mAP50-95", r.map50_95},
-          {"precision", r.precision},
-          {"recall", r.recall},
-          {"f1", r.f1},
-          {"best_f1_confidence", r.best_confidence},
-          {"per_class", per_class}};
 }
 
 void run_detect_eval(const DetectEvalArgs& a) {
@@ -373,21 +139,17 @@ void run_detect_eval(const DetectEvalArgs& a) {
   if (rep.unknown_category)
     spdlog::warn("{}: {} predictions of classes not in the ground truth are not evaluated", a.pred,
                  rep.unknown_category);
-  std::ostringstream os;
   const auto t1 = std::chrono::steady_clock::now();
-  json block;
-  if (a.metric == "coco")
-    block = coco_block(a, gt, dets, os);
-  else if (voc)
-    block = voc_block(a, gt, dets, os);
-  else
-    block = ultralytics_block(gt, dets, os);
+  const datasets::ReportBlock block = a.metric == "coco" ? coco_block(a, gt, dets)
+                                      : voc ? datasets::voc_block(gt, dets, a.iou, a.metric == "voc07")
+                                            : datasets::ultralytics_block(gt, dets);
   const double eval_s = seconds_since(t1);
   const auto t2 = std::chrono::steady_clock::now();
-  const datasets::ThresholdResult thr =
-      datasets::evaluate_at_threshold(gt, dets, a.conf, a.iou, a.errors_per_image);
-  json at = threshold_json(gt, thr, a.error_images, os);
+  const datasets::ReportBlock at = datasets::threshold_block(
+      gt, datasets::evaluate_at_threshold(gt, dets, a.conf, a.iou, a.errors_per_image), a.error_images);
   const double thr_s = seconds_since(t2);
+  std::ostringstream os;
+  os << block.text << at.text;
   const std::int64_t without_objects = datasets::dataset_stats(gt).images_without_objects;
   json report = {
       {"schema_version", 2},
@@ -417,8 +179,8 @@ void run_detect_eval(const DetectEvalArgs& a) {
       {a.metric == "coco" ? "coco"
        : voc              ? "voc"
                           : "ultralytics",
-       block},
-      {"at_threshold", at},
+       block.json},
+      {"at_threshold", at.json},
       {"timing", {{"load_seconds", load_s}, {"evaluate_seconds", eval_s}, {"threshold_seconds", thr_s}}}};
   if (!a.draw.empty()) {
     datasets::DrawOptions d;

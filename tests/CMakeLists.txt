@@ -74,6 +74,7 @@ sarbench_test(sim_tests
 sarbench_test(datasets_tests
   SOURCES datasets/coco_test.cpp datasets/voc_test.cpp datasets/yolo_test.cpp datasets/labels_test.cpp
           datasets/metrics_test.cpp datasets/tools_test.cpp datasets/detector_test.cpp
+          datasets/report_test.cpp
   LIBS sarbench::datasets opencv_imgcodecs nlohmann_json::nlohmann_json TBB::tbb)
 
 add_subdirectory(cli)
