@@ -29,25 +29,17 @@ const std::array<const char*, 12>& coco_stat_names() {
   return n;
 }
 
-CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
-                             const CocoEvalOptions& o) {
-  CocoEvalResult res;
-  res.iou_thresholds = o.iou_thresholds.empty() ? linspace(0.5, 0.95, 10) : o.iou_thresholds;
-  res.recall_thresholds = linspace(0.0, 1.0, 101);
-  const std::vector<double>& thr = res.iou_thresholds;
-  const int T = static_cast<int>(thr.size()), R = 101, K = static_cast<int>(gt.category_ids.size()),
-            A = static_cast<int>(o.area_ranges.size()), M = static_cast<int>(o.max_dets.size());
-  const int I = static_cast<int>(gt.image_ids.size());
-  res.T = T;
-  res.R = R;
-  res.K = K;
-  res.A = A;
-  res.M = M;
-  const int max_det_last = o.max_dets.back();
-  res.precision.assign(static_cast<std::size_t>(T) * R * K * A * M, -1.0);
-  res.recall.assign(static_cast<std::size_t>(T) * K * A * M, -1.0);
-  // Cells (category k, image i), k-major, in compressed rows: the ground truths in file order and the
-  // detections in file order (= id order), later sorted by score.
+namespace {
+
+// The ground truths and detections of each cell (category k, image i), k-major, in compressed rows: in file
+// order (for detections = id order); cells of unknown images or categories are left out.
+struct CellRows {
+  std::vector<std::size_t> g_off, d_off;
+  std::vector<std::uint32_t> g_idx, d_idx;
+};
+
+CellRows cell_rows(const CocoGroundTruth& gt, const std::vector<Detection>& dets) {
+  const int I = static_cast<int>(gt.image_ids.size()), K = static_cast<int>(gt.category_ids.size());
   std::unordered_map<std::int64_t, int> img_index, cat_index;
   for (int i = 0; i < I; ++i) img_index.emplace(gt.image_ids[static_cast<std::size_t>(i)], i);
   for (int k = 0; k < K; ++k) cat_index.emplace(gt.category_ids[static_cast<std::size_t>(k)], k);
@@ -72,193 +64,222 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
     for (std::size_t n = 0; n < items.size(); ++n)
       if (cell[n] >= 0) index[fill[static_cast<std::size_t>(cell[n])]++] = static_cast<std::uint32_t>(n);
   };
-  for (const GtAnnotation& g : gt.annotations)
-    if (g.id == 0) res.zero_annotation_id_seen = true;
-  std::vector<std::size_t> g_off, d_off;
-  std::vector<std::uint32_t> g_idx, d_idx;
-  compress(gt.annotations, g_off, g_idx);
-  compress(dets, d_off, d_idx);
-  const double eps = std::numeric_limits<double>::epsilon();  // np.spacing(1)
+  CellRows rows;
+  compress(gt.annotations, rows.g_off, rows.g_idx);
+  compress(dets, rows.d_off, rows.d_idx);
+  return rows;
+}
 
-  // One category: evaluateImg for every (area, image), then accumulate for every (area, maxDets).
-  const auto evaluate_category = [&](int k) {
-    // The category's detections as accumulate concatenates them: images in id order, each image's
-    // detections in stable score order truncated to maxDets[-1]; `rank` is the position in its image.
-    std::vector<double> score;
-    std::vector<int> rank;
-    // Per detection and (area, threshold): bit 0 matched (a non-zero match id), bit 1 ignored. `raw` holds
-    // them image by image as [A][T][D]; `flags` as [A][T][n] for the category's n detections.
-    std::vector<std::uint8_t> raw, flags;
-    std::vector<std::int64_t> npig(static_cast<std::size_t>(A), 0);
-    bool any = false;
-    struct Span {
-      std::size_t begin, count, raw;
-    };
-    std::vector<Span> spans;
-    std::vector<std::uint32_t> d_sorted;
-    std::vector<char> ig, gtm;
-    std::vector<std::size_t> g_order;
-    std::vector<double> ious;
-    std::vector<std::uint8_t> img_flags;
-    for (int i = 0; i < I; ++i) {
-      const std::size_t c = static_cast<std::size_t>(k) * I + i;
-      const std::size_t g0 = g_off[c], G = g_off[c + 1] - g0, d0 = d_off[c], D_all = d_off[c + 1] - d0;
-      if (G == 0 && D_all == 0) continue;
-      any = true;
-      d_sorted.assign(d_idx.begin() + static_cast<std::ptrdiff_t>(d0),
-                      d_idx.begin() + static_cast<std::ptrdiff_t>(d0 + D_all));
-      std::stable_sort(d_sorted.begin(), d_sorted.end(),
-                       [&](std::uint32_t x, std::uint32_t y) { return dets[x].score > dets[y].score; });
-      if (static_cast<int>(d_sorted.size()) > max_det_last)
-        d_sorted.resize(static_cast<std::size_t>(max_det_last));
-      const std::size_t D = d_sorted.size();
-      ious.resize(D * G);
-      for (std::size_t dd = 0; dd < D; ++dd)
-        for (std::size_t gg = 0; gg < G; ++gg) {
-          const GtAnnotation& g = gt.annotations[g_idx[g0 + gg]];
-          ious[dd * G + gg] = coco_iou(dets[d_sorted[dd]].bbox, g.bbox, g.iscrowd);
-        }
-      img_flags.assign(static_cast<std::size_t>(A) * T * D, 0);
-      for (int a = 0; a < A; ++a) {
-        const auto& rng = o.area_ranges[static_cast<std::size_t>(a)];
-        ig.resize(G);
-        for (std::size_t n = 0; n < G; ++n) {
-          const GtAnnotation& g = gt.annotations[g_idx[g0 + n]];
-          ig[n] = g.iscrowd || (o.ignore_difficult && g.difficult) || g.area < rng[0] || g.area > rng[1];
-          npig[static_cast<std::size_t>(a)] += ig[n] == 0;
-        }
-        g_order.resize(G);
-        std::iota(g_order.begin(), g_order.end(), 0);
-        std::stable_sort(g_order.begin(), g_order.end(),
-                         [&](std::size_t x, std::size_t y) { return ig[x] < ig[y]; });
-        gtm.assign(static_cast<std::size_t>(T) * G, 0);
-        std::uint8_t* f = img_flags.data() + static_cast<std::size_t>(a) * T * D;
-        if (D > 0 && G > 0)
-          for (int t = 0; t < T; ++t)
-            for (std::size_t dd = 0; dd < D; ++dd) {
-              double best = std::min(thr[static_cast<std::size_t>(t)], 1 - 1e-10);
-              std::ptrdiff_t m = -1;
-              for (std::size_t gg = 0; gg < G; ++gg) {
-                const std::size_t go = g_order[gg];
-                const GtAnnotation& g = gt.annotations[g_idx[g0 + go]];
-                if (gtm[static_cast<std::size_t>(t) * G + gg] && !g.iscrowd) continue;
-                if (m > -1 && ig[g_order[static_cast<std::size_t>(m)]] == 0 && ig[go] == 1) break;
-                const double v = ious[dd * G + go];
-                if (v < best) continue;
-                best = v;
-                m = static_cast<std::ptrdiff_t>(gg);
-              }
-              if (m == -1) continue;
-              const std::size_t mo = g_order[static_cast<std::size_t>(m)];
-              // Quirk: the match is stored as the annotation id, and 0 means "unmatched".
-              const bool matched = gt.annotations[g_idx[g0 + mo]].id != 0 || o.fix_zero_annotation_id;
-              f[static_cast<std::size_t>(t) * D + dd] =
-                  static_cast<std::uint8_t>((matched ? 1 : 0) | (ig[mo] ? 2 : 0));
-              gtm[static_cast<std::size_t>(t) * G + static_cast<std::size_t>(m)] = 1;
-            }
+// One category's detections as accumulate concatenates them: images in id order, each image's detections
+// in stable score order truncated to maxDets[-1]; `rank` is the position in its image. Per detection and
+// (area, threshold): bit 0 matched (a non-zero match id), bit 1 ignored; `raw` holds them image by image
+// as [A][T][D].
+struct CategoryMatches {
+  struct Span {
+    std::size_t begin, count, raw;
+  };
+  std::vector<double> score;
+  std::vector<int> rank;
+  std::vector<std::uint8_t> raw;
+  std::vector<Span> spans;
+  std::vector<std::int64_t> npig;  ///< per area range: the ground truths not ignored
+  bool any = false;
+};
+
+// pycocotools' evaluateImg for the images of one category, with its buffers kept from image to image.
+class ImageMatcher {
+ public:
+  ImageMatcher(const CocoGroundTruth& gt, const std::vector<Detection>& dets, const CocoEvalOptions& o,
+               const std::vector<double>& thr, const CellRows& rows)
+      : gt_(gt), dets_(dets), o_(o), thr_(thr), rows_(rows) {}
+
+  // Cell c's detections matched to its ground truths at every area range and threshold, into `out`.
+  void match(std::size_t c, CategoryMatches& out) {
+    g0_ = rows_.g_off[c];
+    G_ = rows_.g_off[c + 1] - g0_;
+    const std::size_t d0 = rows_.d_off[c], D_all = rows_.d_off[c + 1] - d0;
+    if (G_ == 0 && D_all == 0) return;
+    out.any = true;
+    d_sorted_.assign(rows_.d_idx.begin() + static_cast<std::ptrdiff_t>(d0),
+                     rows_.d_idx.begin() + static_cast<std::ptrdiff_t>(d0 + D_all));
+    std::stable_sort(d_sorted_.begin(), d_sorted_.end(),
+                     [&](std::uint32_t x, std::uint32_t y) { return dets_[x].score > dets_[y].score; });
+    if (static_cast<int>(d_sorted_.size()) > o_.max_dets.back())
+      d_sorted_.resize(static_cast<std::size_t>(o_.max_dets.back()));
+    D_ = d_sorted_.size();
+    ious_.resize(D_ * G_);
+    for (std::size_t dd = 0; dd < D_; ++dd)
+      for (std::size_t gg = 0; gg < G_; ++gg) {
+        const GtAnnotation& g = annotation(gg);
+        ious_[dd * G_ + gg] = coco_iou(dets_[d_sorted_[dd]].bbox, g.bbox, g.iscrowd);
+      }
+    const int A = static_cast<int>(o_.area_ranges.size()), T = static_cast<int>(thr_.size());
+    img_flags_.assign(static_cast<std::size_t>(A) * T * D_, 0);
+    for (int a = 0; a < A; ++a) match_area(a, out.npig[static_cast<std::size_t>(a)]);
+    out.spans.push_back({out.score.size(), D_, out.raw.size()});
+    out.raw.insert(out.raw.end(), img_flags_.begin(), img_flags_.end());
+    for (std::size_t dd = 0; dd < D_; ++dd) {
+      out.score.push_back(dets_[d_sorted_[dd]].score);
+      out.rank.push_back(static_cast<int>(dd));
+    }
+  }
+
+ private:
+  const GtAnnotation& annotation(std::size_t gg) const { return gt_.annotations[rows_.g_idx[g0_ + gg]]; }
+
+  // One area range: ground truths outside it (and crowds, difficult ones when asked) are ignored and sorted
+  // last; each detection, best score first, takes the unmatched ground truth of highest IoU >= the
+  // threshold, preferring ones not ignored; unmatched detections outside the range are ignored.
+  void match_area(int a, std::int64_t& npig) {
+    const auto& rng = o_.area_ranges[static_cast<std::size_t>(a)];
+    const std::size_t G = G_, D = D_, T = thr_.size();
+    ig_.resize(G);
+    for (std::size_t n = 0; n < G; ++n) {
+      const GtAnnotation& g = annotation(n);
+      ig_[n] = g.iscrowd || (o_.ignore_difficult && g.difficult) || g.area < rng[0] || g.area > rng[1];
+      npig += ig_[n] == 0;
+    }
+    g_order_.resize(G);
+    std::iota(g_order_.begin(), g_order_.end(), 0);
+    std::stable_sort(g_order_.begin(), g_order_.end(),
+                     [&](std::size_t x, std::size_t y) { return ig_[x] < ig_[y]; });
+    gtm_.assign(T * G, 0);
+    std::uint8_t* f = img_flags_.data() + static_cast<std::size_t>(a) * T * D;
+    // Raw pointers in the hot loop: the byte stores would otherwise make the compiler reload every vector.
+    const GtAnnotation* ann = gt_.annotations.data();
+    const std::uint32_t* gi = rows_.g_idx.data() + g0_;
+    const std::size_t* order = g_order_.data();
+    const char* ig = ig_.data();
+    char* gtm = gtm_.data();
+    const double* ious = ious_.data();
+    if (D > 0 && G > 0)
+      for (std::size_t t = 0; t < T; ++t)
         for (std::size_t dd = 0; dd < D; ++dd) {
-          const Detection& d = dets[d_sorted[dd]];
-          if (d.area >= rng[0] && d.area <= rng[1]) continue;
-          for (int t = 0; t < T; ++t) {
-            std::uint8_t& x = f[static_cast<std::size_t>(t) * D + dd];
-            if (!(x & 1)) x |= 2;  // unmatched and outside the area range: ignored
+          double best = std::min(thr_[t], 1 - 1e-10);
+          std::ptrdiff_t m = -1;
+          for (std::size_t gg = 0; gg < G; ++gg) {
+            const std::size_t go = order[gg];
+            if (gtm[t * G + gg] && !ann[gi[go]].iscrowd) continue;
+            if (m > -1 && ig[order[static_cast<std::size_t>(m)]] == 0 && ig[go] == 1) break;
+            const double v = ious[dd * G + go];
+            if (v < best) continue;
+            best = v;
+            m = static_cast<std::ptrdiff_t>(gg);
           }
+          if (m == -1) continue;
+          const std::size_t mo = order[static_cast<std::size_t>(m)];
+          // Quirk: the match is stored as the annotation id, and 0 means "unmatched".
+          const bool matched = ann[gi[mo]].id != 0 || o_.fix_zero_annotation_id;
+          f[t * D + dd] = static_cast<std::uint8_t>((matched ? 1 : 0) | (ig[mo] ? 2 : 0));
+          gtm[t * G + static_cast<std::size_t>(m)] = 1;
         }
-      }
-      spans.push_back({score.size(), D, raw.size()});
-      raw.insert(raw.end(), img_flags.begin(), img_flags.end());
-      for (std::size_t dd = 0; dd < D; ++dd) {
-        score.push_back(dets[d_sorted[dd]].score);
-        rank.push_back(static_cast<int>(dd));
+    for (std::size_t dd = 0; dd < D; ++dd) {
+      const Detection& d = dets_[d_sorted_[dd]];
+      if (d.area >= rng[0] && d.area <= rng[1]) continue;
+      for (std::size_t t = 0; t < T; ++t) {
+        std::uint8_t& x = f[t * D + dd];
+        if (!(x & 1)) x |= 2;  // unmatched and outside the area range: ignored
       }
     }
-    if (!any) return;
-    const std::size_t n = score.size();
-    flags.assign(static_cast<std::size_t>(A) * T * n, 0);
-    for (std::size_t s = 0; s < spans.size(); ++s) {
-      const std::size_t D = spans[s].count;
-      for (int at = 0; at < A * T; ++at)
-        std::copy_n(raw.data() + spans[s].raw + static_cast<std::size_t>(at) * D, D,
-                    flags.data() + static_cast<std::size_t>(at) * n + spans[s].begin);
-    }
-    // accumulate: one stable sort by score; smaller maxDets take the subsequence of lower ranks, which
-    // a stable sort of their own concatenation orders the same way.
-    std::vector<std::uint32_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t x, std::uint32_t y) { return score[x] > score[y]; });
-    std::vector<double> rc, pr;
-    for (int a = 0; a < A; ++a) {
-      if (npig[static_cast<std::size_t>(a)] == 0) continue;
-      for (int m = 0; m < M; ++m) {
-        const int max_det = o.max_dets[static_cast<std::size_t>(m)];
-        for (int t = 0; t < T; ++t) {
-          const std::uint8_t* f = flags.data() + (static_cast<std::size_t>(a) * T + t) * n;
-          rc.clear();
-          pr.clear();
-          double tp = 0, fp = 0;
-          for (const std::uint32_t j : order) {
-            if (rank[j] >= max_det) continue;
-            const bool ignored = f[j] & 2, matched = f[j] & 1;
-            tp += matched && !ignored;
-            fp += !matched && !ignored;
-            rc.push_back(tp / static_cast<double>(npig[static_cast<std::size_t>(a)]));
-            pr.push_back(tp / (fp + tp + eps));
-          }
-          const std::size_t nd = rc.size();
-          res.recall[((static_cast<std::size_t>(t) * K + k) * A + a) * M + m] = nd ? rc[nd - 1] : 0.0;
-          for (std::size_t q = nd; q-- > 1;)
-            if (pr[q] > pr[q - 1]) pr[q - 1] = pr[q];
-          for (int r = 0; r < R; ++r) {
-            // searchsorted 'left'; thresholds beyond the last recall stay 0 (pycocotools' IndexError)
-            const auto it =
-                std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[static_cast<std::size_t>(r)]);
-            res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] =
-                it == rc.end() ? 0.0 : pr[static_cast<std::size_t>(it - rc.begin())];
-          }
+  }
+
+  const CocoGroundTruth& gt_;
+  const std::vector<Detection>& dets_;
+  const CocoEvalOptions& o_;
+  const std::vector<double>& thr_;
+  const CellRows& rows_;
+  std::size_t g0_ = 0, G_ = 0, D_ = 0;
+  std::vector<std::uint32_t> d_sorted_;
+  std::vector<char> ig_, gtm_;
+  std::vector<std::size_t> g_order_;
+  std::vector<double> ious_;
+  std::vector<std::uint8_t> img_flags_;
+};
+
+// pycocotools' accumulate for category k: one stable sort by score; smaller maxDets take the subsequence
+// of lower ranks, which a stable sort of their own concatenation orders the same way. Fills res's precision
+// and recall of k.
+void accumulate_category(const CategoryMatches& cm, int k, const CocoEvalOptions& o, CocoEvalResult& res) {
+  const int T = res.T, R = res.R, K = res.K, A = res.A, M = res.M;
+  const double eps = std::numeric_limits<double>::epsilon();  // np.spacing(1)
+  const std::size_t n = cm.score.size();
+  std::vector<std::uint8_t> flags(static_cast<std::size_t>(A) * T * n, 0);  // [A][T][n]
+  for (const CategoryMatches::Span& span : cm.spans)
+    for (int at = 0; at < A * T; ++at)
+      std::copy_n(cm.raw.data() + span.raw + static_cast<std::size_t>(at) * span.count, span.count,
+                  flags.data() + static_cast<std::size_t>(at) * n + span.begin);
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return cm.score[x] > cm.score[y]; });
+  std::vector<double> rc, pr;
+  for (int a = 0; a < A; ++a) {
+    const std::int64_t npig = cm.npig[static_cast<std::size_t>(a)];
+    if (npig == 0) continue;
+    for (int m = 0; m < M; ++m) {
+      const int max_det = o.max_dets[static_cast<std::size_t>(m)];
+      for (int t = 0; t < T; ++t) {
+        const std::uint8_t* f = flags.data() + (static_cast<std::size_t>(a) * T + t) * n;
+        rc.clear();
+        pr.clear();
+        double tp = 0, fp = 0;
+        for (const std::uint32_t j : order) {
+          if (cm.rank[j] >= max_det) continue;
+          const bool ignored = f[j] & 2, matched = f[j] & 1;
+          tp += matched && !ignored;
+          fp += !matched && !ignored;
+          rc.push_back(tp / static_cast<double>(npig));
+          pr.push_back(tp / (fp + tp + eps));
         }
-      }
-    }
-  };
-  tbb::parallel_for(0, K, evaluate_category);
-  // summarize
-  auto find_area = [&](const std::string& l) {
-    for (int a = 0; a < A; ++a)
-      if (o.area_labels[a] == l) return a;
-    return -1;
-  };
-  auto find_m = [&](int md) {
-    for (int m = 0; m < M; ++m)
-      if (o.max_dets[m] == md) return m;
-    return -1;
-  };
-  auto summarize = [&](bool ap, double iou_thr, const std::string& area, int max_dets) {
-    const int a = find_area(area), m = find_m(max_dets);
-    if (a < 0 || m < 0) return -1.0;
-    double sum = 0;
-    std::int64_t n = 0;
-    for (int t = 0; t < T; ++t) {
-      if (iou_thr >= 0 && thr[t] != iou_thr) continue;
-      for (int k = 0; k < K; ++k) {
-        if (ap) {
-          for (int r = 0; r < R; ++r) {
-            const double v = res.precision_at(t, r, k, a, m);
-            if (v > -1) {
-              sum += v;
-              ++n;
-            }
-          }
-        } else {
-          const double v = res.recall_at(t, k, a, m);
-          if (v > -1) {
-            sum += v;
-            ++n;
-          }
+        const std::size_t nd = rc.size();
+        res.recall[((static_cast<std::size_t>(t) * K + k) * A + a) * M + m] = nd ? rc[nd - 1] : 0.0;
+        for (std::size_t q = nd; q-- > 1;)
+          if (pr[q] > pr[q - 1]) pr[q - 1] = pr[q];
+        for (int r = 0; r < R; ++r) {
+          // searchsorted 'left'; thresholds beyond the last recall stay 0 (pycocotools' IndexError)
+          const auto it =
+              std::lower_bound(rc.begin(), rc.end(), res.recall_thresholds[static_cast<std::size_t>(r)]);
+          res.precision[(((static_cast<std::size_t>(t) * R + r) * K + k) * A + a) * M + m] =
+              it == rc.end() ? 0.0 : pr[static_cast<std::size_t>(it - rc.begin())];
         }
       }
     }
-    return n ? sum / static_cast<double>(n) : -1.0;
+  }
+}
+
+// The mean of the defined (> -1) precisions (ap) or recalls at IoU `iou_thr` (-1: all), area range `area`
+// and maxDets `max_dets`; -1 when none is defined or the area or maxDets is not evaluated.
+double summarize(const CocoEvalResult& res, const CocoEvalOptions& o, bool ap, double iou_thr,
+                 const std::string& area, int max_dets) {
+  const auto a_it = std::find(o.area_labels.begin(), o.area_labels.end(), area);
+  const auto m_it = std::find(o.max_dets.begin(), o.max_dets.end(), max_dets);
+  if (a_it == o.area_labels.end() || m_it == o.max_dets.end()) return -1.0;
+  const int a = static_cast<int>(a_it - o.area_labels.begin()),
+            m = static_cast<int>(m_it - o.max_dets.begin());
+  double sum = 0;
+  std::int64_t n = 0;
+  const auto add = [&](double v) {
+    if (v > -1) {
+      sum += v;
+      ++n;
+    }
   };
+  for (int t = 0; t < res.T; ++t) {
+    if (iou_thr >= 0 && res.iou_thresholds[static_cast<std::size_t>(t)] != iou_thr) continue;
+    for (int k = 0; k < res.K; ++k) {
+      if (ap) {
+        for (int r = 0; r < res.R; ++r) add(res.precision_at(t, r, k, a, m));
+      } else {
+        add(res.recall_at(t, k, a, m));
+      }
+    }
+  }
+  return n ? sum / static_cast<double>(n) : -1.0;
+}
+
+// pycocotools' twelve: AP at IoU .50:.95, .50, .75, then by area; AR at three maxDets, then by area; and
+// each category's AP@[.50:.95] (area all, last maxDets).
+void summarize_all(const CocoEvalOptions& o, CocoEvalResult& res) {
   const int md2 = o.max_dets.size() > 2 ? o.max_dets[2] : o.max_dets.back();
   res.stat_max_dets = {o.fix_stat0_max_dets ? o.max_dets.back() : 100,
                        md2,
@@ -272,19 +293,19 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
                        md2,
                        md2,
                        md2};
-  // pycocotools' twelve: AP at IoU .50:.95, .50, .75, then by area; AR at three maxDets, then by area.
   const double stat_iou[12] = {-1, 0.5, 0.75, -1, -1, -1, -1, -1, -1, -1, -1, -1};
   const char* stat_area[12] = {"all", "all", "all", "small", "medium", "large",
                                "all", "all", "all", "small", "medium", "large"};
   for (std::size_t i = 0; i < 12; ++i)
-    res.stats[i] = summarize(i < 6, stat_iou[i], stat_area[i], res.stat_max_dets[i]);
-  // Per-category AP@[.50:.95], area all, last maxDets.
-  const int aa = find_area("all"), mm = M - 1;
-  for (int k = 0; k < K; ++k) {
+    res.stats[i] = summarize(res, o, i < 6, stat_iou[i], stat_area[i], res.stat_max_dets[i]);
+  const auto all = std::find(o.area_labels.begin(), o.area_labels.end(), "all");
+  const int aa = all == o.area_labels.end() ? -1 : static_cast<int>(all - o.area_labels.begin()),
+            mm = res.M - 1;
+  for (int k = 0; k < res.K; ++k) {
     double sum = 0;
     std::int64_t n = 0;
-    for (int t = 0; t < T; ++t)
-      for (int r = 0; r < R; ++r) {
+    for (int t = 0; t < res.T; ++t)
+      for (int r = 0; r < res.R; ++r) {
         const double v = aa >= 0 ? res.precision_at(t, r, k, aa, mm) : -1;
         if (v > -1) {
           sum += v;
@@ -293,6 +314,35 @@ CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detect
       }
     res.per_category_ap.push_back(n ? sum / static_cast<double>(n) : -1.0);
   }
+}
+
+}  // namespace
+
+CocoEvalResult evaluate_coco(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                             const CocoEvalOptions& o) {
+  CocoEvalResult res;
+  res.iou_thresholds = o.iou_thresholds.empty() ? linspace(0.5, 0.95, 10) : o.iou_thresholds;
+  res.recall_thresholds = linspace(0.0, 1.0, 101);
+  res.T = static_cast<int>(res.iou_thresholds.size());
+  res.R = 101;
+  res.K = static_cast<int>(gt.category_ids.size());
+  res.A = static_cast<int>(o.area_ranges.size());
+  res.M = static_cast<int>(o.max_dets.size());
+  res.precision.assign(static_cast<std::size_t>(res.T) * res.R * res.K * res.A * res.M, -1.0);
+  res.recall.assign(static_cast<std::size_t>(res.T) * res.K * res.A * res.M, -1.0);
+  for (const GtAnnotation& g : gt.annotations)
+    if (g.id == 0) res.zero_annotation_id_seen = true;
+  const CellRows rows = cell_rows(gt, dets);
+  const std::size_t I = gt.image_ids.size();
+  // One category: evaluateImg for every (area, image), then accumulate for every (area, maxDets).
+  tbb::parallel_for(0, res.K, [&](int k) {
+    ImageMatcher matcher(gt, dets, o, res.iou_thresholds, rows);
+    CategoryMatches cm;
+    cm.npig.assign(static_cast<std::size_t>(res.A), 0);
+    for (std::size_t i = 0; i < I; ++i) matcher.match(static_cast<std::size_t>(k) * I + i, cm);
+    if (cm.any) accumulate_category(cm, k, o, res);
+  });
+  summarize_all(o, res);
   return res;
 }
 
