@@ -15,6 +15,7 @@
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/report.hpp"
 #include "sarbench/eval/stats.hpp"
+#include "sarbench/sim/mission.hpp"
 
 namespace sarbench::eval {
 
@@ -74,6 +75,19 @@ std::string reproduced(const PaperRow* paper, double time_s, double speed_mps) {
          fmt("%+.0f", 100 * dv) + " %)";
 }
 
+// The missions' settings, from the suite's mission block in any schema's form (InputError if it is not one).
+std::string mission_line(const nlohmann::json& block) {
+  const sim::MissionOptions m = sim::mission_options_from_json(block, "suite.mission");
+  std::ostringstream os;
+  os << "Missions (docs/missions.md): sensor " << to_string(m.sensor.preset) << " (" << m.sensor.ray_step_deg
+     << " degree rays), map update " << to_string(m.map_update) << ", tracking " << to_string(m.tracking)
+     << ", guide " << to_string(m.guide) << ", compute latency " << to_string(m.latency.mode);
+  if (m.latency.mode == sim::LatencyMode::kWork && m.latency.profile.is_object())
+    os << " with the work profile \"" << m.latency.profile.value("name", "?") << "\"";
+  os << ".";
+  return os.str();
+}
+
 std::string world_title(const std::string& w) {
   return w == "*" ? "all worlds pooled" : "world `" + w + "`";
 }
@@ -116,16 +130,7 @@ std::string table2_markdown(const nlohmann::json& report) {
      << "intervals in brackets; success rate with its Wilson 95 % interval.\n\n";
   bool has_missions = false;
   for (const auto& c : suite["planners"]) has_missions = has_missions || c.value("mode", "plan") == "mission";
-  if (has_missions && suite.contains("mission")) {
-    const auto& m = suite["mission"];
-    os << "Missions (docs/missions.md): sensor " << m.value("sensor", "?") << " ("
-       << m.value("ray_step_deg", 0.0) << " degree rays), map update " << m.value("map_update", "first_hit")
-       << ", tracking " << m.value("tracking", "ideal") << ", guide " << m.value("guide", "?")
-       << ", compute latency " << m.value("latency", "?");
-    if (m.value("latency", "") == "work" && m.contains("profile"))
-      os << " with the work profile \"" << m["profile"].value("name", "?") << "\"";
-    os << ".\n\n";
-  }
+  if (has_missions && suite.contains("mission")) os << mission_line(suite["mission"]) << "\n\n";
   os << "## What the columns measure\n\n"
      << "| column | here | in the paper |\n|---|---|---|\n"
      << "| front-end search | wall time of the front end's search from start to goal (ms) | the claim \"up "

@@ -12,6 +12,7 @@
 #include "sarbench/core/error.hpp"
 #include "sarbench/eval/export.hpp"
 #include "sarbench/eval/gate.hpp"
+#include "sarbench/sim/mission.hpp"
 #include "tests/eval/report_inputs.hpp"
 #include "tests/test_support.hpp"
 
@@ -308,6 +309,30 @@ TEST(Export, GoogleBenchmarkJsonAndTable2) {
   EXPECT_NE(csv.find("maze,dijkstra-budget,dijkstra,,3,"), std::string::npos) << csv;
   const std::string cmp = compare_markdown(r, r, "a", "b");
   EXPECT_NE(cmp.find("| maze | astar |"), std::string::npos) << cmp;
+}
+
+// Table II names the missions' settings from the suite's mission block, in this schema's nested form and in
+// the flat form of schema 3 reports (results/table2.json); it used to read only the flat one and failed with
+// a JSON type error on nested blocks.
+TEST(Export, Table2NamesTheMissionSettingsOfEverySchema) {
+  nlohmann::json r = make_report(golden_suite());
+  r["suite"]["planners"][0]["mode"] = "mission";
+  sim::MissionOptions m;
+  m.sensor = sim::sensor_preset(sim::SensorPreset::kEgo);
+  m.sensor.ray_step_deg = 3;
+  m.map_update = sim::MapUpdate::kOctomap;
+  r["suite"]["mission"] = sim::to_json(m);
+  EXPECT_NE(table2_markdown(r).find("sensor ego (3 degree rays), map update octomap, tracking ideal"),
+            std::string::npos)
+      << table2_markdown(r);
+  r["suite"]["mission"] = {{"sensor", "fastplanner"}, {"ray_step_deg", 1.5}, {"latency", "zero"}};
+  EXPECT_NE(
+      table2_markdown(r).find("sensor fastplanner (1.5 degree rays), map update first_hit, tracking ideal, "
+                              "guide line, compute latency zero."),
+      std::string::npos)
+      << table2_markdown(r);
+  r["suite"]["mission"] = {{"sensor", 7}};
+  EXPECT_THROW(table2_markdown(r), InputError);
 }
 
 }  // namespace
