@@ -117,20 +117,15 @@ const PaperRow* paper_table2_row(const std::string& planner) {
   return nullptr;
 }
 
-std::string table2_markdown(const nlohmann::json& report) {
-  std::ostringstream os;
-  const auto& suite = report["suite"];
-  os << "# Table II of the seed paper, reproduced (suite `" << suite["name"].get<std::string>() << "`)\n\n";
-  os << provenance_line(report["provenance"]) << "\n\n";
-  os << "Runs: " << report["matrix"]["runs_present"].get<std::size_t>() << " of "
-     << report["matrix"]["runs_total"].get<std::size_t>() << " (" << suite["trials"].get<int>()
-     << " trial(s) per query, time limit " << suite["time_limit_s"].get<double>() << " s per run, seed "
-     << suite["seed"].get<std::uint64_t>()
-     << "). Medians over the successful runs with seeded bootstrap 95 % "
-     << "intervals in brackets; success rate with its Wilson 95 % interval.\n\n";
-  bool has_missions = false;
-  for (const auto& c : suite["planners"]) has_missions = has_missions || c.value("mode", "plan") == "mission";
-  if (has_missions && suite.contains("mission")) os << mission_line(suite["mission"]) << "\n\n";
+namespace {
+
+// Whether summary entry s is of a mission configuration.
+bool of_mission(const std::map<std::string, bool>& is_mission, const nlohmann::json& s) {
+  const auto it = is_mission.find(s["config"].get<std::string>());
+  return it != is_mission.end() && it->second;
+}
+
+void columns_legend(std::ostream& os) {
   os << "## What the columns measure\n\n"
      << "| column | here | in the paper |\n|---|---|---|\n"
      << "| front-end search | wall time of the front end's search from start to goal (ms) | the claim \"up "
@@ -147,74 +142,68 @@ std::string table2_markdown(const nlohmann::json& report) {
      << "| kinematic | planning + length / v_max (s): the paper's 1.5 s for bidirectional A* equals L / "
         "v_max | - |\n"
      << "| paper | the paper's Table II: time (s) / speed (m/s) | |\n\n";
-  std::set<std::string> worlds_seen;
-  std::vector<std::string> order;
+}
+
+// The plan configurations' row per summary entry of world w.
+void plan_table(std::ostream& os, const nlohmann::json& report, const std::string& w,
+                const std::map<std::string, bool>& is_mission) {
+  os << "| configuration | success | front-end search (ms) | planning (ms) | duration (s) | speed (m/s) | "
+        "mission (s) "
+        "| kinematic (s) | paper time / speed |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : report["summary"]) {
-    const std::string w = s["world"].get<std::string>();
-    if (worlds_seen.insert(w).second) order.push_back(w);
+    if (s["world"] != w || of_mission(is_mission, s)) continue;
+    const auto ci = s["success_ci95"];
+    const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
+    os << "| " << s["config"].get<std::string>() << (s["optimizer"].is_null() ? "" : " + EGO") << " | "
+       << fmt("%.3f", num(s["success_rate"])) << " [" << fmt("%.3f", num(ci[0])) << ", "
+       << fmt("%.3f", num(ci[1])) << "] (" << s["successes"].get<std::int64_t>() << "/"
+       << s["runs"].get<std::int64_t>() << ") | " << with_ci(stat(s, "front_end_time_s"), 1e3, "%.3g")
+       << " | " << with_ci(stat(s, "plan_time_s"), 1e3, "%.3g") << " | "
+       << with_ci(stat(s, "duration_s"), 1, "%.3g") << " | " << with_ci(stat(s, "mean_speed_mps"), 1, "%.3g")
+       << " | " << with_ci(stat(s, "mission_time_s"), 1, "%.3g") << " | "
+       << with_ci(stat(s, "kinematic_mission_time_s"), 1, "%.3g") << " | "
+       << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
+                 : std::string("-"))
+       << " |\n";
   }
-  std::map<std::string, bool> is_mission;
-  for (const auto& c : suite["planners"])
-    is_mission[c["label"].get<std::string>()] = c.value("mode", "plan") == "mission";
-  for (const std::string& w : order) {
-    os << "## " << world_title(w) << "\n\n";
-    os << "| configuration | success | front-end search (ms) | planning (ms) | duration (s) | speed (m/s) | "
-          "mission (s) "
-          "| kinematic (s) | paper time / speed |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& s : report["summary"]) {
-      if (s["world"] != w || is_mission[s["config"].get<std::string>()]) continue;
-      const auto ci = s["success_ci95"];
-      const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
-      os << "| " << s["config"].get<std::string>() << (s["optimizer"].is_null() ? "" : " + EGO") << " | "
-         << fmt("%.3f", num(s["success_rate"])) << " [" << fmt("%.3f", num(ci[0])) << ", "
-         << fmt("%.3f", num(ci[1])) << "] (" << s["successes"].get<std::int64_t>() << "/"
-         << s["runs"].get<std::int64_t>() << ") | " << with_ci(stat(s, "front_end_time_s"), 1e3, "%.3g")
-         << " | " << with_ci(stat(s, "plan_time_s"), 1e3, "%.3g") << " | "
-         << with_ci(stat(s, "duration_s"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "mean_speed_mps"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "mission_time_s"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "kinematic_mission_time_s"), 1, "%.3g") << " | "
-         << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
-                   : std::string("-"))
-         << " |\n";
-    }
-    os << "\n";
-    bool any_mission = false;
-    for (const auto& s : report["summary"])
-      any_mission = any_mission || (s["world"] == w && is_mission[s["config"].get<std::string>()]);
-    if (!any_mission) continue;
-    os << "Closed-loop missions on `" << w
-       << "` (simulated: the vehicle starts knowing nothing, senses, replans; "
-       << "mission = simulated time from the start, hovering while the first plan is computed included; "
-          "speed = "
-       << "distance flown / mission time; planning = modelled compute time over all replans):\n\n"
-       << "| configuration | reached | mission (s) | speed (m/s) | hover before moving (s) | planning (s) | "
-          "replans | paper time / speed | paper row reproduced (time and speed within 15 %) |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& s : report["summary"]) {
-      if (s["world"] != w || !is_mission[s["config"].get<std::string>()]) continue;
-      const auto ci = s["success_ci95"];
-      const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
-      os << "| " << s["config"].get<std::string>() << " | " << fmt("%.3f", num(s["success_rate"])) << " ["
-         << fmt("%.3f", num(ci[0])) << ", " << fmt("%.3f", num(ci[1])) << "] ("
-         << s["successes"].get<std::int64_t>() << "/" << s["runs"].get<std::int64_t>() << ") | "
-         << with_ci(stat(s, "mission_duration_s"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "average_speed_mps"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "hover_before_motion_s"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "modelled_planning_s"), 1, "%.3g") << " | "
-         << with_ci(stat(s, "replans"), 1, "%.3g") << " | "
-         << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
-                   : std::string("-"))
-         << " | "
-         << (std::abs(stat(s, "straight_distance_m").median - 3.0) <= 0.5
-                 ? reproduced(paper, stat(s, "mission_duration_s").median,
-                              stat(s, "average_speed_mps").median)
-                 : std::string(paper ? "- (not a ~3 m mission)" : "-"))
-         << " |\n";
-    }
-    os << "\n";
+}
+
+// The mission configurations' row per summary entry of world w.
+void mission_table(std::ostream& os, const nlohmann::json& report, const std::string& w,
+                   const std::map<std::string, bool>& is_mission) {
+  os << "Closed-loop missions on `" << w
+     << "` (simulated: the vehicle starts knowing nothing, senses, replans; "
+     << "mission = simulated time from the start, hovering while the first plan is computed included; "
+        "speed = "
+     << "distance flown / mission time; planning = modelled compute time over all replans):\n\n"
+     << "| configuration | reached | mission (s) | speed (m/s) | hover before moving (s) | planning (s) | "
+        "replans | paper time / speed | paper row reproduced (time and speed within 15 %) |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : report["summary"]) {
+    if (s["world"] != w || !of_mission(is_mission, s)) continue;
+    const auto ci = s["success_ci95"];
+    const PaperRow* paper = paper_table2_row(s["planner"].get<std::string>());
+    os << "| " << s["config"].get<std::string>() << " | " << fmt("%.3f", num(s["success_rate"])) << " ["
+       << fmt("%.3f", num(ci[0])) << ", " << fmt("%.3f", num(ci[1])) << "] ("
+       << s["successes"].get<std::int64_t>() << "/" << s["runs"].get<std::int64_t>() << ") | "
+       << with_ci(stat(s, "mission_duration_s"), 1, "%.3g") << " | "
+       << with_ci(stat(s, "average_speed_mps"), 1, "%.3g") << " | "
+       << with_ci(stat(s, "hover_before_motion_s"), 1, "%.3g") << " | "
+       << with_ci(stat(s, "modelled_planning_s"), 1, "%.3g") << " | "
+       << with_ci(stat(s, "replans"), 1, "%.3g") << " | "
+       << (paper ? fmt("%.3g", paper->time_s) + " s / " + fmt("%.3g", paper->speed_mps) + " m/s"
+                 : std::string("-"))
+       << " | "
+       << (std::abs(stat(s, "straight_distance_m").median - 3.0) <= 0.5
+               ? reproduced(paper, stat(s, "mission_duration_s").median, stat(s, "average_speed_mps").median)
+               : std::string(paper ? "- (not a ~3 m mission)" : "-"))
+       << " |\n";
   }
-  // The paper's central claim, as measured.
+}
+
+// The paper's central claim, as measured: the per-query bidir_astar / astar ratios.
+void bidir_ratio_table(std::ostream& os, const nlohmann::json& report) {
+  const auto& suite = report["suite"];
   std::map<std::string, std::string> planner_of;
   for (const auto& c : suite["planners"])
     planner_of[c["label"].get<std::string>()] = c["planner"].get<std::string>();
@@ -239,6 +228,46 @@ std::string table2_markdown(const nlohmann::json& report) {
        << fmt("%.3f", num(r["geometric_mean"])) << " | " << fmt("%.3f", num(r["p5"])) << " | "
        << fmt("%.3f", num(r["p95"])) << " |\n";
   }
+}
+
+}  // namespace
+
+std::string table2_markdown(const nlohmann::json& report) {
+  std::ostringstream os;
+  const auto& suite = report["suite"];
+  os << "# Table II of the seed paper, reproduced (suite `" << suite["name"].get<std::string>() << "`)\n\n";
+  os << provenance_line(report["provenance"]) << "\n\n";
+  os << "Runs: " << report["matrix"]["runs_present"].get<std::size_t>() << " of "
+     << report["matrix"]["runs_total"].get<std::size_t>() << " (" << suite["trials"].get<int>()
+     << " trial(s) per query, time limit " << suite["time_limit_s"].get<double>() << " s per run, seed "
+     << suite["seed"].get<std::uint64_t>()
+     << "). Medians over the successful runs with seeded bootstrap 95 % "
+     << "intervals in brackets; success rate with its Wilson 95 % interval.\n\n";
+  bool has_missions = false;
+  for (const auto& c : suite["planners"]) has_missions = has_missions || c.value("mode", "plan") == "mission";
+  if (has_missions && suite.contains("mission")) os << mission_line(suite["mission"]) << "\n\n";
+  columns_legend(os);
+  std::set<std::string> worlds_seen;
+  std::vector<std::string> order;
+  for (const auto& s : report["summary"]) {
+    const std::string w = s["world"].get<std::string>();
+    if (worlds_seen.insert(w).second) order.push_back(w);
+  }
+  std::map<std::string, bool> is_mission;
+  for (const auto& c : suite["planners"])
+    is_mission[c["label"].get<std::string>()] = c.value("mode", "plan") == "mission";
+  for (const std::string& w : order) {
+    os << "## " << world_title(w) << "\n\n";
+    plan_table(os, report, w, is_mission);
+    os << "\n";
+    bool any_mission = false;
+    for (const auto& s : report["summary"])
+      any_mission = any_mission || (s["world"] == w && of_mission(is_mission, s));
+    if (!any_mission) continue;
+    mission_table(os, report, w, is_mission);
+    os << "\n";
+  }
+  bidir_ratio_table(os, report);
   return os.str();
 }
 
@@ -276,181 +305,241 @@ std::string table2_csv(const nlohmann::json& report) {
   return os.str();
 }
 
-void export_plannerarena(const nlohmann::json& report, const std::string& path) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::filesystem::remove(tmp);
-  sqlite3* db = nullptr;
-  sqlite_check(sqlite3_open(tmp.c_str(), &db), db, path);
-  struct Closer {
-    sqlite3* db;
-    std::string tmp;
-    bool keep = false;
-    ~Closer() {
-      sqlite3_close(db);
-      if (!keep) std::filesystem::remove(tmp);
+namespace {
+
+// A database being written to a temporary file that becomes `path` once committed (removed otherwise).
+class ArenaDb {
+ public:
+  explicit ArenaDb(const std::string& path) : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
+    std::filesystem::remove(tmp_);
+    if (const int rc = sqlite3_open(tmp_.c_str(), &db_); rc != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+      sqlite3_close(db_);
+      std::filesystem::remove(tmp_);
+      throw InputError(path_, "SQLite: " + why);
     }
-  } closer{db, tmp};
-  const auto exec = [&](const std::string& sql) {
-    sqlite_check(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), db, path);
+  }
+  ~ArenaDb() {
+    if (db_) sqlite3_close(db_);
+    if (!committed_) std::filesystem::remove(tmp_);
+  }
+  ArenaDb(const ArenaDb&) = delete;
+  ArenaDb& operator=(const ArenaDb&) = delete;
+
+  void check(int rc) const { sqlite_check(rc, db_, path_); }
+  void exec(const std::string& sql) const {
+    check(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr));
+  }
+  sqlite3_int64 last_id() const { return sqlite3_last_insert_rowid(db_); }
+
+  // A prepared statement: bind by 1-based position, step() runs it and clears the bindings.
+  class Statement {
+   public:
+    Statement(const ArenaDb& db, const std::string& sql) : db_(db) {
+      db_.check(sqlite3_prepare_v2(db_.db_, sql.c_str(), -1, &st_, nullptr));
+    }
+    ~Statement() { sqlite3_finalize(st_); }
+    Statement(const Statement&) = delete;
+    Statement& operator=(const Statement&) = delete;
+    void text(int k, const std::string& v) { sqlite3_bind_text(st_, k, v.c_str(), -1, SQLITE_TRANSIENT); }
+    void real(int k, double v) { sqlite3_bind_double(st_, k, v); }
+    void integer(int k, sqlite3_int64 v) { sqlite3_bind_int64(st_, k, v); }
+    void null(int k) { sqlite3_bind_null(st_, k); }
+    void step() {
+      db_.check(sqlite3_step(st_));
+      sqlite3_reset(st_);
+      sqlite3_clear_bindings(st_);
+    }
+
+   private:
+    const ArenaDb& db_;
+    sqlite3_stmt* st_ = nullptr;
   };
-  exec("PRAGMA foreign_keys = ON");
-  exec("BEGIN TRANSACTION");
-  // The tables exactly as ompl_benchmark_statistics.py (OMPL 1.5) creates them.
-  exec(
+
+  // Commits, closes and renames the file to `path`.
+  void commit() {
+    exec("COMMIT");
+    sqlite_check(sqlite3_close(db_), nullptr, path_);
+    db_ = nullptr;
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) throw InputError(path_, "cannot write: " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, tmp_;
+  sqlite3* db_ = nullptr;
+  bool committed_ = false;
+};
+
+// Run attributes, as ompl_benchmark_statistics.py adds them from a log's property list (spaces become
+// underscores).
+const std::vector<std::pair<std::string, std::string>>& arena_run_columns() {
+  static const std::vector<std::pair<std::string, std::string>> columns = {
+      {"time", "REAL"},
+      {"solved", "BOOLEAN"},
+      {"status", "ENUM"},
+      {"approximate_solution", "BOOLEAN"},
+      {"correct_solution", "BOOLEAN"},
+      {"solution_length", "REAL"},
+      {"graph_states", "INTEGER"},
+      {"memory", "REAL"},
+      {"query", "INTEGER"},
+      {"trial", "INTEGER"},
+      {"seed", "TEXT"},
+      {"cost", "REAL"},
+      {"expansions", "INTEGER"},
+      {"front_end_time", "REAL"},
+      {"plan_time", "REAL"},
+      {"trajectory_duration", "REAL"},
+      {"mean_speed", "REAL"},
+      {"optimizer_iterations", "INTEGER"}};
+  return columns;
+}
+
+// The tables exactly as ompl_benchmark_statistics.py (OMPL 1.5) creates them, and the run columns.
+void create_arena_tables(const ArenaDb& db) {
+  db.exec(
       "CREATE TABLE IF NOT EXISTS experiments (id INTEGER PRIMARY KEY ON CONFLICT REPLACE AUTOINCREMENT, "
       "name VARCHAR(512), "
       "totaltime REAL, timelimit REAL, memorylimit REAL, runcount INTEGER, version VARCHAR(128), hostname "
       "VARCHAR(1024), "
       "cpuinfo TEXT, date DATETIME, seed INTEGER, setup TEXT)");
-  exec(
+  db.exec(
       "CREATE TABLE IF NOT EXISTS plannerConfigs (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512) "
       "NOT NULL, settings TEXT)");
-  exec(
+  db.exec(
       "CREATE TABLE IF NOT EXISTS enums (name VARCHAR(512), value INTEGER, description TEXT, PRIMARY KEY "
       "(name, value))");
-  exec(
+  db.exec(
       "CREATE TABLE IF NOT EXISTS runs (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, "
       "plannerid INTEGER, "
       "FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE, "
       "FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE)");
-  exec(
+  db.exec(
       "CREATE TABLE IF NOT EXISTS progress (runid INTEGER, time REAL, PRIMARY KEY (runid, time), "
       "FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE)");
-  // Run attributes, as the script adds them from a log's property list (spaces become underscores).
-  const std::vector<std::pair<std::string, std::string>> columns = {{"time", "REAL"},
-                                                                    {"solved", "BOOLEAN"},
-                                                                    {"status", "ENUM"},
-                                                                    {"approximate_solution", "BOOLEAN"},
-                                                                    {"correct_solution", "BOOLEAN"},
-                                                                    {"solution_length", "REAL"},
-                                                                    {"graph_states", "INTEGER"},
-                                                                    {"memory", "REAL"},
-                                                                    {"query", "INTEGER"},
-                                                                    {"trial", "INTEGER"},
-                                                                    {"seed", "TEXT"},
-                                                                    {"cost", "REAL"},
-                                                                    {"expansions", "INTEGER"},
-                                                                    {"front_end_time", "REAL"},
-                                                                    {"plan_time", "REAL"},
-                                                                    {"trajectory_duration", "REAL"},
-                                                                    {"mean_speed", "REAL"},
-                                                                    {"optimizer_iterations", "INTEGER"}};
-  for (const auto& [name, type] : columns) exec("ALTER TABLE runs ADD \"" + name + "\" " + type);
+  for (const auto& [name, type] : arena_run_columns())
+    db.exec("ALTER TABLE runs ADD \"" + name + "\" " + type);
+}
 
-  // Status enum: OMPL's values where they exist, then sarbench's other statuses in sorted order.
+// The status enum: OMPL's values where they exist, then sarbench's other statuses in sorted order.
+std::map<std::string, int> write_status_enum(const ArenaDb& db, const nlohmann::json& report) {
   std::set<std::string> statuses;
   for (const auto& r : report["runs"]) statuses.insert(r["status"].get<std::string>());
   std::map<std::string, int> status_value = ompl_status_values();
   int next = 100;
   for (const std::string& s : statuses)
     if (!status_value.count(s)) status_value[s] = next++;
-  sqlite3_stmt* st = nullptr;
-  const auto prepare = [&](const char* sql) {
-    sqlite_check(sqlite3_prepare_v2(db, sql, -1, &st, nullptr), db, path);
-  };
-  const auto step = [&] {
-    sqlite_check(sqlite3_step(st), db, path);
-    sqlite3_reset(st);
-    sqlite3_clear_bindings(st);
-  };
-  prepare("INSERT INTO enums (name, value, description) VALUES ('status', ?, ?)");
+  ArenaDb::Statement st(db, "INSERT INTO enums (name, value, description) VALUES ('status', ?, ?)");
   std::set<int> values_written;
   for (const auto& [name, value] : status_value) {
     if (!values_written.insert(value).second) continue;  // solved and success share OMPL's exact solution
-    sqlite3_bind_int(st, 1, value);
-    sqlite3_bind_text(st, 2, name.c_str(), -1, SQLITE_TRANSIENT);
-    step();
+    st.integer(1, value);
+    st.text(2, name);
+    st.step();
   }
-  sqlite3_finalize(st);
+  return status_value;
+}
 
+// One plannerConfigs row per configuration (its settings as JSON); the ids by label.
+std::map<std::string, sqlite3_int64> write_planner_configs(const ArenaDb& db, const nlohmann::json& suite) {
+  std::map<std::string, sqlite3_int64> planner_id;
+  ArenaDb::Statement st(db, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
+  for (const auto& c : suite["planners"]) {
+    const std::string name = c["label"].get<std::string>();
+    st.text(1, name);
+    st.text(2, c.dump());
+    st.step();
+    planner_id[name] = db.last_id();
+  }
+  return planner_id;
+}
+
+// One experiments row per world (suite/world, its total time and run count, the provenance); the ids by
+// world.
+std::map<std::string, sqlite3_int64> write_experiments(const ArenaDb& db, const nlohmann::json& report) {
   const auto& prov = report["provenance"];
   const auto& suite = report["suite"];
-  std::map<std::string, sqlite3_int64> planner_id;
-  prepare("INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
-  for (const auto& c : suite["planners"]) {
-    const std::string name = c["label"].get<std::string>(), settings = c.dump();
-    sqlite3_bind_text(st, 1, name.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 2, settings.c_str(), -1, SQLITE_TRANSIENT);
-    step();
-    planner_id[name] = sqlite3_last_insert_rowid(db);
-  }
-  sqlite3_finalize(st);
   std::map<std::string, sqlite3_int64> experiment_id;
-  prepare(
-      "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
-      "cpuinfo, date, "
-      "seed, setup) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  ArenaDb::Statement st(
+      db,
+      "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, "
+      "hostname, cpuinfo, date, seed, setup) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   for (const auto& w : suite["worlds"]) {
     const std::string world = w["name"].get<std::string>();
     double total = 0;
     std::int64_t count = 0;
     for (const auto& r : report["runs"])
       if (r["world"] == world) total += r["metrics"].value("time_s", 0.0), ++count;
-    const std::string name = suite["name"].get<std::string>() + "/" + world;
-    const std::string version =
-        "sarbench " + prov.value("sarbench_version", "?") + " (" + prov.value("git_commit", "?") + ")";
-    const std::string host = prov.value("host", ""), cpu = prov.value("cpu_model", ""),
-                      date = prov.value("date", "");
-    const std::string setup = w.dump();
     const auto nconf = static_cast<std::int64_t>(suite["planners"].size());
-    sqlite3_bind_text(st, 1, name.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 2, total);
-    sqlite3_bind_double(st, 3, suite["time_limit_s"].get<double>());
-    sqlite3_bind_double(st, 4, w["memory_budget_mib"].get<double>());
-    sqlite3_bind_int64(st, 5, nconf ? count / nconf : 0);
-    sqlite3_bind_text(st, 6, version.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 7, host.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 8, cpu.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 9, date.c_str(), -1, SQLITE_TRANSIENT);
+    st.text(1, suite["name"].get<std::string>() + "/" + world);
+    st.real(2, total);
+    st.real(3, suite["time_limit_s"].get<double>());
+    st.real(4, w["memory_budget_mib"].get<double>());
+    st.integer(5, nconf ? count / nconf : 0);
+    st.text(6,
+            "sarbench " + prov.value("sarbench_version", "?") + " (" + prov.value("git_commit", "?") + ")");
+    st.text(7, prov.value("host", ""));
+    st.text(8, prov.value("cpu_model", ""));
+    st.text(9, prov.value("date", ""));
     // OMPL's schema types the suite seed INTEGER (signed 64 bits): a larger one is left NULL rather than
     // stored with its top bit cleared. Every run's own seed is exact (text).
     if (const std::uint64_t seed = suite["seed"].get<std::uint64_t>();
         seed <= static_cast<std::uint64_t>(std::numeric_limits<sqlite3_int64>::max()))
-      sqlite3_bind_int64(st, 10, static_cast<sqlite3_int64>(seed));
+      st.integer(10, static_cast<sqlite3_int64>(seed));
     else
-      sqlite3_bind_null(st, 10);
-    sqlite3_bind_text(st, 11, setup.c_str(), -1, SQLITE_TRANSIENT);
-    step();
-    experiment_id[world] = sqlite3_last_insert_rowid(db);
+      st.null(10);
+    st.text(11, w.dump());
+    st.step();
+    experiment_id[world] = db.last_id();
   }
-  sqlite3_finalize(st);
+  return experiment_id;
+}
+
+// One runs row per run, in arena_run_columns() order; a metric a run lacks stays NULL.
+void write_runs(const ArenaDb& db, const nlohmann::json& report,
+                const std::map<std::string, int>& status_value,
+                const std::map<std::string, sqlite3_int64>& planner_id,
+                const std::map<std::string, sqlite3_int64>& experiment_id) {
   std::string sql = "INSERT INTO runs (experimentid, plannerid";
   std::string marks = "?, ?";
-  for (const auto& c : columns) sql += ", \"" + c.first + "\"", marks += ", ?";
+  for (const auto& c : arena_run_columns()) sql += ", \"" + c.first + "\"", marks += ", ?";
   sql += ") VALUES (" + marks + ")";
-  prepare(sql.c_str());
+  ArenaDb::Statement st(db, sql);
+  const auto id_of = [](const std::map<std::string, sqlite3_int64>& ids, const nlohmann::json& key) {
+    const auto it = ids.find(key.get<std::string>());
+    return it == ids.end() ? sqlite3_int64{0} : it->second;
+  };
   for (const auto& r : report["runs"]) {
     const auto& m = r["metrics"];
     const bool ok = r["success"].get<bool>();
     int k = 1;
     const auto real = [&](const char* key) {
-      if (m.contains(key)) sqlite3_bind_double(st, k, m[key].get<double>());
+      if (m.contains(key)) st.real(k, m[key].get<double>());
       ++k;
     };
     const auto integer = [&](const char* key) {
-      if (m.contains(key)) sqlite3_bind_int64(st, k, m[key].get<sqlite3_int64>());
+      if (m.contains(key)) st.integer(k, m[key].get<sqlite3_int64>());
       ++k;
     };
-    sqlite3_bind_int64(st, k++, experiment_id[r["world"].get<std::string>()]);
-    sqlite3_bind_int64(st, k++, planner_id[r["config"].get<std::string>()]);
+    const std::string status = r["status"].get<std::string>();
+    st.integer(k++, id_of(experiment_id, r["world"]));
+    st.integer(k++, id_of(planner_id, r["config"]));
     real("time_s");
-    sqlite3_bind_int(st, k++, ok ? 1 : 0);
-    sqlite3_bind_int(st, k++, status_value[r["status"].get<std::string>()]);
-    sqlite3_bind_int(st, k++, r["status"] == "approximate" ? 1 : 0);
-    sqlite3_bind_int(st, k++, ok ? 1 : 0);  // verified: collision-free (and feasible with the optimizer)
-    if (m.contains("trajectory_length_m"))
-      real("trajectory_length_m");
-    else
-      real("length_m");
+    st.integer(k++, ok ? 1 : 0);
+    st.integer(k++, status_value.at(status));
+    st.integer(k++, status == "approximate" ? 1 : 0);
+    st.integer(k++, ok ? 1 : 0);  // verified: collision-free (and feasible with the optimizer)
+    real(m.contains("trajectory_length_m") ? "trajectory_length_m" : "length_m");
     integer("generated");
-    if (m.contains("peak_memory_bytes"))
-      sqlite3_bind_double(st, k, m["peak_memory_bytes"].get<double>() / (1024.0 * 1024.0));
+    if (m.contains("peak_memory_bytes")) st.real(k, m["peak_memory_bytes"].get<double>() / (1024.0 * 1024.0));
     ++k;
-    sqlite3_bind_int64(st, k++, r["query"].get<sqlite3_int64>());
-    sqlite3_bind_int64(st, k++, r["trial"].get<sqlite3_int64>());
+    st.integer(k++, r["query"].get<sqlite3_int64>());
+    st.integer(k++, r["trial"].get<sqlite3_int64>());
     // Seeds are 64-bit unsigned: stored as text (as OMPL's logs hold them), exact for every value.
-    const std::string seed_text = std::to_string(r["seed"].get<std::uint64_t>());
-    sqlite3_bind_text(st, k++, seed_text.c_str(), -1, SQLITE_TRANSIENT);
+    st.text(k++, std::to_string(r["seed"].get<std::uint64_t>()));
     real("cost");
     integer("expansions");
     real("front_end_time_s");
@@ -458,16 +547,22 @@ void export_plannerarena(const nlohmann::json& report, const std::string& path) 
     real("duration_s");
     real("mean_speed_mps");
     integer("iterations");
-    step();
+    st.step();
   }
-  sqlite3_finalize(st);
-  exec("COMMIT");
-  sqlite_check(sqlite3_close(db), nullptr, path);
-  closer.db = nullptr;
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, "cannot write: " + ec.message());
-  closer.keep = true;
+}
+
+}  // namespace
+
+void export_plannerarena(const nlohmann::json& report, const std::string& path) {
+  ArenaDb db(path);
+  db.exec("PRAGMA foreign_keys = ON");
+  db.exec("BEGIN TRANSACTION");
+  create_arena_tables(db);
+  const std::map<std::string, int> status_value = write_status_enum(db, report);
+  const auto planner_id = write_planner_configs(db, report["suite"]);
+  const auto experiment_id = write_experiments(db, report);
+  write_runs(db, report, status_value, planner_id, experiment_id);
+  db.commit();
 }
 
 nlohmann::json export_gbench(const nlohmann::json& report) {
