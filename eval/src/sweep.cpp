@@ -134,166 +134,210 @@ Journal read_journal(const std::string& path) {
   return j;
 }
 
-SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SweepResult out;
-  const std::vector<std::size_t> offsets = world_offsets(suite, &out.runs_total);
-  const std::string fingerprint = suite_fingerprint(suite);
-  const auto in_shard = [&](std::size_t index) {
-    return index % static_cast<std::size_t>(o.shard.count) == static_cast<std::size_t>(o.shard.index) &&
-           (o.only_runs.empty() || std::binary_search(o.only_runs.begin(), o.only_runs.end(), index));
-  };
-  for (std::size_t i = 0; i < out.runs_total; ++i) out.runs_in_shard += in_shard(i);
+namespace {
 
-  // The journal: resume from it, or start it.
-  std::map<std::size_t, nlohmann::json> done;
-  std::unique_ptr<JournalWriter> journal;
-  const auto journal_line = [&](const nlohmann::json& line) {
-    if (journal) journal->write_line(line);
-  };
-  if (!o.journal_path.empty()) {
-    const bool exists = ::access(o.journal_path.c_str(), F_OK) == 0;
-    if (o.resume && exists) {
-      Journal j = read_journal(o.journal_path);
+// One sweep over a suite's shard: the journal, the progress, the worlds in load order, their runs.
+class Sweep {
+ public:
+  Sweep(const Suite& suite, const SweepOptions& o)
+      : suite_(suite), o_(o), nt_(static_cast<std::size_t>(suite.trials)) {
+    offsets_ = world_offsets(suite, &out_.runs_total);
+    for (std::size_t i = 0; i < out_.runs_total; ++i) out_.runs_in_shard += in_shard(i);
+    // Per world, whether each of its configurations flies missions (run `local` uses (local / nt) % nc).
+    mission_of_.resize(suite.worlds.size());
+    for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
+      for (const int c : suite.configs_of(wi))
+        mission_of_[wi].push_back(suite.configs[static_cast<std::size_t>(c)].mission());
+  }
+
+  SweepResult run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!o_.journal_path.empty()) open_journal();
+    progress_.total = out_.runs_in_shard;
+    progress_.resumed = out_.resumed;
+    progress_.done = done_.size();
+    progress_.missions_left = missions_left();
+    std::vector<std::string> load_keys;
+    for (const WorldSpec& w : suite_.worlds) load_keys.push_back(w.load_key());
+    std::unique_ptr<LoadedSuiteWorld> held;
+    std::size_t held_key = 0;  // the load_keys entry `held` was loaded for
+    for (const std::size_t wi : load_order(load_keys)) {
+      if (o_.stop && o_.stop->load()) break;
+      const std::vector<RunKey> keys = keys_of(wi);
+      if (keys.empty()) continue;
+      progress_.world = suite_.worlds[wi].name;
+      if (o_.progress) o_.progress(progress_);
+      if (!held || load_keys[held_key] != load_keys[wi]) {
+        held.reset();
+        held = std::make_unique<LoadedSuiteWorld>(load_suite_world(suite_.worlds[wi]));
+        held_key = wi;
+        ++out_.worlds_loaded;
+      }
+      run_entry(wi, *held, keys);
+    }
+    out_.interrupted = done_.size() < out_.runs_in_shard;
+    for (auto& [idx, rec] : done_) out_.runs.push_back(std::move(rec));
+    out_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(out_);
+  }
+
+ private:
+  bool in_shard(std::size_t index) const {
+    return index % static_cast<std::size_t>(o_.shard.count) == static_cast<std::size_t>(o_.shard.index) &&
+           (o_.only_runs.empty() || std::binary_search(o_.only_runs.begin(), o_.only_runs.end(), index));
+  }
+  std::size_t count_of(std::size_t wi) const {
+    return (wi + 1 < offsets_.size() ? offsets_[wi + 1] : out_.runs_total) - offsets_[wi];
+  }
+  bool is_mission(std::size_t wi, std::size_t local) const {
+    return mission_of_[wi][(local / nt_) % mission_of_[wi].size()];
+  }
+  void journal_line(const nlohmann::json& line) {
+    if (journal_) journal_->write_line(line);
+  }
+
+  // Resume from the journal (it must belong to this suite and shard), or start it.
+  void open_journal() {
+    const std::string fingerprint = suite_fingerprint(suite_);
+    const bool exists = ::access(o_.journal_path.c_str(), F_OK) == 0;
+    if (o_.resume && exists) {
+      Journal j = read_journal(o_.journal_path);
       if (j.header.value("suite_fingerprint", "") != fingerprint)
-        throw InputError(o.journal_path, "the journal belongs to another suite (fingerprint " +
-                                             j.header.value("suite_fingerprint", "?") + ", this suite " +
-                                             fingerprint + ")");
-      const nlohmann::json shard = {o.shard.index, o.shard.count};
+        throw InputError(o_.journal_path, "the journal belongs to another suite (fingerprint " +
+                                              j.header.value("suite_fingerprint", "?") + ", this suite " +
+                                              fingerprint + ")");
+      const nlohmann::json shard = {o_.shard.index, o_.shard.count};
       if (j.header["shard"] != shard)
-        throw InputError(o.journal_path, "the journal belongs to shard " + j.header["shard"].dump() +
-                                             ", not " + shard.dump());
-      out.worlds = j.worlds;
+        throw InputError(o_.journal_path, "the journal belongs to shard " + j.header["shard"].dump() +
+                                              ", not " + shard.dump());
+      out_.worlds = j.worlds;
       for (auto& r : j.runs) {
         const std::size_t idx = r["run"].get<std::size_t>();
-        if (idx < out.runs_total && in_shard(idx)) done.emplace(idx, std::move(r));
+        if (idx < out_.runs_total && in_shard(idx)) done_.emplace(idx, std::move(r));
       }
-      out.resumed = done.size();
-      journal = std::make_unique<JournalWriter>(o.journal_path, j.valid_bytes, false);
-    } else {
-      if (exists && !o.resume)
-        throw UsageError("--journal", o.journal_path + " exists: continue it with --resume, or remove it");
-      journal = std::make_unique<JournalWriter>(o.journal_path, 0, true);
-      journal_line({{"type", "header"},
-                    {"journal_version", kJournalVersion},
-                    {"suite_fingerprint", fingerprint},
-                    {"shard", {o.shard.index, o.shard.count}},
-                    {"runs_total", out.runs_total},
-                    {"suite", suite_json(suite)}});
+      out_.resumed = done_.size();
+      journal_ = std::make_unique<JournalWriter>(o_.journal_path, j.valid_bytes, false);
+      return;
     }
+    if (exists && !o_.resume)
+      throw UsageError("--journal", o_.journal_path + " exists: continue it with --resume, or remove it");
+    journal_ = std::make_unique<JournalWriter>(o_.journal_path, 0, true);
+    journal_line({{"type", "header"},
+                  {"journal_version", kJournalVersion},
+                  {"suite_fingerprint", fingerprint},
+                  {"shard", {o_.shard.index, o_.shard.count}},
+                  {"runs_total", out_.runs_total},
+                  {"suite", suite_json(suite_)}});
   }
 
-  SweepProgress progress;
-  progress.total = out.runs_in_shard;
-  progress.resumed = out.resumed;
-  progress.done = done.size();
-  const std::size_t nt = static_cast<std::size_t>(suite.trials);
-  // Per world, whether each of its configurations flies missions (run `local` uses (local / nt) % nc).
-  std::vector<std::vector<bool>> mission_of(suite.worlds.size());
-  for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
-    for (const int c : suite.configs_of(wi))
-      mission_of[wi].push_back(suite.configs[static_cast<std::size_t>(c)].mission());
-  const auto is_mission = [&](std::size_t wi, std::size_t local) {
-    return mission_of[wi][(local / nt) % mission_of[wi].size()];
-  };
-  for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
-    const std::size_t count = (wi + 1 < offsets.size() ? offsets[wi + 1] : out.runs_total) - offsets[wi];
-    if (mission_of[wi].empty()) continue;
-    for (std::size_t local = 0; local < count; ++local) {
-      const std::size_t index = offsets[wi] + local;
-      if (in_shard(index) && !done.count(index) && is_mission(wi, local)) ++progress.missions_left;
+  // The shard's missions still to fly.
+  std::size_t missions_left() const {
+    std::size_t n = 0;
+    for (std::size_t wi = 0; wi < suite_.worlds.size(); ++wi) {
+      if (mission_of_[wi].empty()) continue;
+      for (std::size_t local = 0; local < count_of(wi); ++local) {
+        const std::size_t index = offsets_[wi] + local;
+        if (in_shard(index) && !done_.count(index) && is_mission(wi, local)) ++n;
+      }
     }
+    return n;
   }
+
   // Entries that load the same world the same way (WorldSpec::load_key) run one after another, in the
   // order of their key's first entry, and share one load; one loaded world is held at a time. The order
   // changes only the journal's line order: records and reports are by run index.
-  std::vector<std::string> load_keys;
-  for (const WorldSpec& w : suite.worlds) load_keys.push_back(w.load_key());
-  std::vector<std::size_t> order(suite.worlds.size());
-  {
+  std::vector<std::size_t> load_order(const std::vector<std::string>& load_keys) const {
     std::map<std::string, std::size_t> first;
-    std::vector<std::size_t> group(suite.worlds.size());
-    for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi)
+    std::vector<std::size_t> group(load_keys.size()), order(load_keys.size());
+    for (std::size_t wi = 0; wi < load_keys.size(); ++wi)
       group[wi] = first.emplace(load_keys[wi], wi).first->second;
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+    return order;
   }
-  std::unique_ptr<LoadedSuiteWorld> held;
-  std::size_t held_key = 0;  // the load_keys entry `held` was loaded for
-  for (const std::size_t wi : order) {
-    if (o.stop && o.stop->load()) break;
-    const WorldSpec& spec = suite.worlds[wi];
-    const std::vector<int> world_configs = suite.configs_of(wi);
+
+  // World entry wi's runs of this shard not done yet, from the offsets.
+  std::vector<RunKey> keys_of(std::size_t wi) const {
+    const std::vector<int> world_configs = suite_.configs_of(wi);
     const std::size_t nc = world_configs.size();
-    // This world's runs, from the offsets (the query file is read once more only to make the queries).
-    const std::size_t count = (wi + 1 < offsets.size() ? offsets[wi + 1] : out.runs_total) - offsets[wi];
     std::vector<RunKey> keys;
-    for (std::size_t local = 0; local < count; ++local) {
-      const std::size_t index = offsets[wi] + local;
-      if (!in_shard(index) || done.count(index)) continue;
+    for (std::size_t local = 0; local < count_of(wi); ++local) {
+      const std::size_t index = offsets_[wi] + local;
+      if (!in_shard(index) || done_.count(index)) continue;
       RunKey k;
       k.index = index;
-      k.query = static_cast<int>(local / (nc * nt));
-      k.config = world_configs[(local / nt) % nc];
-      k.trial = static_cast<int>(local % nt);
+      k.query = static_cast<int>(local / (nc * nt_));
+      k.config = world_configs[(local / nt_) % nc];
+      k.trial = static_cast<int>(local % nt_);
       keys.push_back(k);
     }
-    if (keys.empty()) continue;
-    progress.world = spec.name;
-    if (o.progress) o.progress(progress);
-    if (!held || load_keys[held_key] != load_keys[wi]) {
-      held.reset();
-      held = std::make_unique<LoadedSuiteWorld>(load_suite_world(spec));
-      held_key = wi;
-      ++out.worlds_loaded;
-    }
-    const LoadedSuiteWorld& world = *held;
-    if (!out.worlds.contains(spec.name)) {
+    return keys;
+  }
+
+  // Runs `keys` on world entry wi (loaded as `world`; the query file is read once more only to make the
+  // queries), journalling each record as it finishes.
+  void run_entry(std::size_t wi, const LoadedSuiteWorld& world, const std::vector<RunKey>& keys) {
+    const WorldSpec& spec = suite_.worlds[wi];
+    const std::vector<int> world_configs = suite_.configs_of(wi);
+    const std::size_t nc = world_configs.size(), count = count_of(wi);
+    if (!out_.worlds.contains(spec.name)) {
       nlohmann::json info = world.info;
       info["name"] = spec.name;
       journal_line({{"type", "world"}, {"name", spec.name}, {"info", info}});
-      out.worlds[spec.name] = std::move(info);
+      out_.worlds[spec.name] = std::move(info);
     }
-    const std::vector<Query> queries = make_queries(spec, *world.map, suite.seed);
-    if (queries.size() * nc * nt != count)
+    const std::vector<Query> queries = make_queries(spec, *world.map, suite_.seed);
+    if (queries.size() * nc * nt_ != count)
       throw InputError(spec.name, "made " + std::to_string(queries.size()) + " queries, expected " +
-                                      std::to_string(count / (nc * nt)));
+                                      std::to_string(count / (nc * nt_)));
     WorldRuns wr;
     wr.world = spec.name;
     wr.map = world.map.get();
     wr.raw_occupied = &world.world.grid.occupied_bits();
     wr.queries = &queries;
-    wr.configs = &suite.configs;
-    wr.options = suite.run;
-    wr.suite_seed = suite.seed;
+    wr.configs = &suite_.configs;
+    wr.options = suite_.run;
+    wr.suite_seed = suite_.seed;
     maps::VoxelGrid truth;
     if (std::any_of(world_configs.begin(), world_configs.end(),
-                    [&](int c) { return suite.configs[static_cast<std::size_t>(c)].mission(); })) {
+                    [&](int c) { return suite_.configs[static_cast<std::size_t>(c)].mission(); })) {
       truth = world.world.grid;
       if (!truth.all_known()) truth.mark_all_known();
       wr.truth = &truth;
     }
-    wr.mission = &suite.mission;
+    wr.mission = &suite_.mission;
     wr.inflate_m = spec.inflate_m;
     run_world(
-        wr, keys, o.jobs,
-        [&](nlohmann::json&& rec) {
-          journal_line({{"type", "run"}, {"record", rec}});
-          const std::size_t idx = rec["run"].get<std::size_t>();
-          progress.finished_mission = is_mission(wi, idx - offsets[wi]);
-          if (progress.finished_mission && progress.missions_left > 0) --progress.missions_left;
-          done.emplace(idx, std::move(rec));
-          ++progress.done;
-          if (o.progress) o.progress(progress);
-          progress.finished_mission = false;
-        },
-        o.stop);
+        wr, keys, o_.jobs, [&](nlohmann::json&& rec) { finished(wi, std::move(rec)); }, o_.stop);
   }
-  out.interrupted = done.size() < out.runs_in_shard;
-  for (auto& [idx, rec] : done) out.runs.push_back(std::move(rec));
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
+
+  void finished(std::size_t wi, nlohmann::json&& rec) {
+    journal_line({{"type", "run"}, {"record", rec}});
+    const std::size_t idx = rec["run"].get<std::size_t>();
+    progress_.finished_mission = is_mission(wi, idx - offsets_[wi]);
+    if (progress_.finished_mission && progress_.missions_left > 0) --progress_.missions_left;
+    done_.emplace(idx, std::move(rec));
+    ++progress_.done;
+    if (o_.progress) o_.progress(progress_);
+    progress_.finished_mission = false;
+  }
+
+  const Suite& suite_;
+  const SweepOptions& o_;
+  const std::size_t nt_;
+  SweepResult out_;
+  std::vector<std::size_t> offsets_;
+  std::vector<std::vector<bool>> mission_of_;
+  std::map<std::size_t, nlohmann::json> done_;
+  std::unique_ptr<JournalWriter> journal_;
+  SweepProgress progress_;
+};
+
+}  // namespace
+
+SweepResult run_sweep(const Suite& suite, const SweepOptions& o) {
+  return Sweep(suite, o).run();
 }
 
 }  // namespace sarbench::eval
