@@ -322,10 +322,10 @@ maps::UnknownPolicy WorldSpec::unknown_policy() const {
   return *p;
 }
 
-Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir,
-                  const planners::PlannerRegistry& registry) {
-  Fields f(j, where);
-  Suite s;
+namespace {
+
+// The suite's name, seed, trials and the settings of every run.
+void parse_run_settings(Fields& f, Suite& s) {
   s.name = f.str("name", "custom");
   s.description = f.str("description", "");
   const std::int64_t seed = f.integer("seed", 1);
@@ -341,6 +341,56 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
   s.run.optimal_tolerance = f.num("optimal_tolerance", 1e-9);
   s.run.save_paths = f.boolean("save_paths", false);
   s.run.save_trajectories = f.boolean("save_trajectories", false);
+}
+
+// worlds[i] at `wp`: its source, loading options, planners and queries (else the suite's).
+WorldSpec parse_world(const nlohmann::json& j, const std::string& wp, const std::string& base_dir,
+                      const std::optional<QuerySpec>& default_queries, std::set<std::string>& names) {
+  Fields wf(j, wp);
+  WorldSpec w;
+  w.source = expand_env(wf.str("source", ""), wf.path("source"));
+  if (w.source.empty()) throw InputError(wf.path("source"), "expected a world file or generator spec");
+  if (!maps::is_generator_spec(w.source)) w.source = resolve_path(w.source, base_dir);
+  w.name = wf.str("name", std::filesystem::path(w.source).filename().string());
+  if (!names.insert(w.name).second)
+    throw InputError(wf.path("name"), "duplicate world name '" + w.name + "'");
+  if (wf.has("resolution_m")) {
+    w.resolution_m = wf.num("resolution_m", 0.0);
+    if (*w.resolution_m <= 0) throw InputError(wf.path("resolution_m"), "expected a positive voxel size");
+  } else {
+    wf.num("resolution_m", 0.0);
+  }
+  w.margin_m = wf.num("margin_m", 0.5);
+  w.inflate_m = wf.num("inflate_m", 0.0);
+  if (w.inflate_m < 0) throw InputError(wf.path("inflate_m"), "expected a non-negative radius");
+  w.kernel = wf.str("kernel", "cube");
+  w.unknown = wf.str("unknown", "free");
+  w.memory_budget_mib = wf.num("memory_budget_mib", 4096);
+  if (!maps::inflation_kernel_from_string(w.kernel))
+    throw InputError(wf.path("kernel"), "expected cube or sphere");
+  if (!maps::unknown_policy_from_string(w.unknown))
+    throw InputError(wf.path("unknown"), "expected free or occupied");
+  if (wf.has("planners")) {
+    const auto& pl = wf.raw("planners");
+    if (!pl.is_array()) throw InputError(wf.path("planners"), "expected an array of planner labels");
+    for (const auto& l : pl) {
+      if (!l.is_string()) throw InputError(wf.path("planners"), "expected an array of planner labels");
+      w.planners.push_back(l.get<std::string>());
+    }
+  } else {
+    wf.str("planners", "");
+  }
+  if (wf.has("queries"))
+    w.queries = parse_queries(wf.raw("queries"), wf.path("queries"), base_dir);
+  else if (default_queries)
+    w.queries = *default_queries, wf.str("queries", "");
+  else
+    throw InputError(wf.path("queries"), "expected the world's queries (or suite-level queries)");
+  wf.done();
+  return w;
+}
+
+std::vector<WorldSpec> parse_worlds(Fields& f, const std::string& base_dir) {
   std::optional<QuerySpec> default_queries;
   if (f.has("queries"))
     default_queries = parse_queries(f.raw("queries"), f.path("queries"), base_dir);
@@ -348,102 +398,94 @@ Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::
     f.str("queries", "");
   if (!f.has("worlds") || !f.raw("worlds").is_array() || f.raw("worlds").empty())
     throw InputError(f.path("worlds"), "expected a non-empty array of worlds");
+  std::vector<WorldSpec> out;
   std::set<std::string> names;
   const auto& worlds = f.raw("worlds");
   for (std::size_t i = 0; i < worlds.size(); ++i) {
-    const std::string wp = f.path("worlds") + "[" + std::to_string(i) + "]";
-    Fields wf(worlds[i], wp);
-    WorldSpec w;
-    w.source = expand_env(wf.str("source", ""), wf.path("source"));
-    if (w.source.empty()) throw InputError(wf.path("source"), "expected a world file or generator spec");
-    if (!maps::is_generator_spec(w.source)) w.source = resolve_path(w.source, base_dir);
-    w.name = wf.str("name", std::filesystem::path(w.source).filename().string());
-    if (!names.insert(w.name).second)
-      throw InputError(wf.path("name"), "duplicate world name '" + w.name + "'");
-    if (wf.has("resolution_m")) {
-      w.resolution_m = wf.num("resolution_m", 0.0);
-      if (*w.resolution_m <= 0) throw InputError(wf.path("resolution_m"), "expected a positive voxel size");
-    } else {
-      wf.num("resolution_m", 0.0);
-    }
-    w.margin_m = wf.num("margin_m", 0.5);
-    w.inflate_m = wf.num("inflate_m", 0.0);
-    if (w.inflate_m < 0) throw InputError(wf.path("inflate_m"), "expected a non-negative radius");
-    w.kernel = wf.str("kernel", "cube");
-    w.unknown = wf.str("unknown", "free");
-    w.memory_budget_mib = wf.num("memory_budget_mib", 4096);
-    if (!maps::inflation_kernel_from_string(w.kernel))
-      throw InputError(wf.path("kernel"), "expected cube or sphere");
-    if (!maps::unknown_policy_from_string(w.unknown))
-      throw InputError(wf.path("unknown"), "expected free or occupied");
-    if (wf.has("planners")) {
-      const auto& pl = wf.raw("planners");
-      if (!pl.is_array()) throw InputError(wf.path("planners"), "expected an array of planner labels");
-      for (const auto& l : pl) {
-        if (!l.is_string()) throw InputError(wf.path("planners"), "expected an array of planner labels");
-        w.planners.push_back(l.get<std::string>());
-      }
-    } else {
-      wf.str("planners", "");
-    }
-    if (wf.has("queries"))
-      w.queries = parse_queries(wf.raw("queries"), wf.path("queries"), base_dir);
-    else if (default_queries)
-      w.queries = *default_queries, wf.str("queries", "");
-    else
-      throw InputError(wf.path("queries"), "expected the world's queries (or suite-level queries)");
-    wf.done();
-    s.worlds.push_back(w);
+    out.push_back(parse_world(worlds[i], f.path("worlds") + "[" + std::to_string(i) + "]", base_dir,
+                              default_queries, names));
   }
+  return out;
+}
+
+// The planner configurations, with unique labels; every world's planners must name one.
+std::vector<PlannerConfig> parse_configs(Fields& f, const std::vector<WorldSpec>& worlds,
+                                         const planners::PlannerRegistry& registry) {
   if (!f.has("planners") || !f.raw("planners").is_array() || f.raw("planners").empty())
     throw InputError(f.path("planners"), "expected a non-empty array of planner configurations");
+  std::vector<PlannerConfig> out;
   std::set<std::string> labels;
   const auto& configs = f.raw("planners");
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const std::string cp = f.path("planners") + "[" + std::to_string(i) + "]";
     PlannerConfig c = parse_config(configs[i], cp, registry);
     if (!labels.insert(c.label).second) throw InputError(cp + ".label", "duplicate label '" + c.label + "'");
-    s.configs.push_back(c);
+    out.push_back(c);
   }
-  for (std::size_t i = 0; i < s.worlds.size(); ++i)
-    for (const std::string& l : s.worlds[i].planners)
+  for (std::size_t i = 0; i < worlds.size(); ++i)
+    for (const std::string& l : worlds[i].planners)
       if (!labels.count(l))
         throw InputError(f.path("worlds") + "[" + std::to_string(i) + "].planners",
                          "names no planner label: '" + l + "'");
-  if (f.has("mission")) {
-    const nlohmann::json& mj = f.raw("mission");
-    // Set per run, not per suite: the run's seed, the world's inflation; bench keeps no traces.
-    if (mj.is_object())
-      for (const char* k : {"seed", "inflate_m", "trace"})
-        if (mj.contains(k))
-          throw InputError(f.path("mission") + "." + k,
-                           "set per run (the run's seed, the world's inflate_m; bench records no traces)");
-    const auto load_profile = [&](const std::string& file, const std::string& field) {
-      const std::string path = resolve_path(expand_env(file, field), base_dir);
-      nlohmann::json profile = read_json_file(path);
-      sim::check_work_profile(profile, path);
-      return profile;
-    };
-    s.mission = sim::mission_options_from_json(mj, f.path("mission"), {}, load_profile);
-  } else {
+  return out;
+}
+
+// The mission block: every mission option but the per-run ones; a work profile file relative to base_dir.
+sim::MissionOptions parse_mission_block(Fields& f, const std::string& base_dir) {
+  if (!f.has("mission")) {
     f.str("mission", "");
+    return {};
   }
-  if (f.has("ratios")) {
-    const auto& rs = f.raw("ratios");
-    if (!rs.is_array()) throw InputError(f.path("ratios"), "expected an array");
-    for (std::size_t i = 0; i < rs.size(); ++i) {
-      Fields rf(rs[i], f.path("ratios") + "[" + std::to_string(i) + "]");
-      RatioSpec r{rf.str("numerator", ""), rf.str("denominator", ""), rf.str("metric", "time_s")};
-      for (const std::string* l : {&r.numerator, &r.denominator})
-        if (!labels.count(*l))
-          throw InputError(rf.path(l == &r.numerator ? "numerator" : "denominator"),
-                           "names no planner label: '" + *l + "'");
-      rf.done();
-      s.ratios.push_back(r);
-    }
-  } else {
+  const nlohmann::json& mj = f.raw("mission");
+  // Set per run, not per suite: the run's seed, the world's inflation; bench keeps no traces.
+  if (mj.is_object())
+    for (const char* k : {"seed", "inflate_m", "trace"})
+      if (mj.contains(k))
+        throw InputError(f.path("mission") + "." + k,
+                         "set per run (the run's seed, the world's inflate_m; bench records no traces)");
+  const auto load_profile = [&](const std::string& file, const std::string& field) {
+    const std::string path = resolve_path(expand_env(file, field), base_dir);
+    nlohmann::json profile = read_json_file(path);
+    sim::check_work_profile(profile, path);
+    return profile;
+  };
+  return sim::mission_options_from_json(mj, f.path("mission"), {}, load_profile);
+}
+
+std::vector<RatioSpec> parse_ratios(Fields& f, const std::vector<PlannerConfig>& configs) {
+  if (!f.has("ratios")) {
     f.str("ratios", "");
+    return {};
   }
+  std::set<std::string> labels;
+  for (const PlannerConfig& c : configs) labels.insert(c.label);
+  const auto& rs = f.raw("ratios");
+  if (!rs.is_array()) throw InputError(f.path("ratios"), "expected an array");
+  std::vector<RatioSpec> out;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    Fields rf(rs[i], f.path("ratios") + "[" + std::to_string(i) + "]");
+    RatioSpec r{rf.str("numerator", ""), rf.str("denominator", ""), rf.str("metric", "time_s")};
+    for (const std::string* l : {&r.numerator, &r.denominator})
+      if (!labels.count(*l))
+        throw InputError(rf.path(l == &r.numerator ? "numerator" : "denominator"),
+                         "names no planner label: '" + *l + "'");
+    rf.done();
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+Suite parse_suite(const nlohmann::json& j, const std::string& where, const std::string& base_dir,
+                  const planners::PlannerRegistry& registry) {
+  Fields f(j, where);
+  Suite s;
+  parse_run_settings(f, s);
+  s.worlds = parse_worlds(f, base_dir);
+  s.configs = parse_configs(f, s.worlds, registry);
+  s.mission = parse_mission_block(f, base_dir);
+  s.ratios = parse_ratios(f, s.configs);
   f.done();
   return s;
 }
