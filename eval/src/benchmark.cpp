@@ -168,6 +168,80 @@ nlohmann::json plan_result_json(const PlanResult& r, bool with_path) {
   return j;
 }
 
+namespace {
+
+// A mission from the query's start to its goal: the record's status, success, message and metrics.
+void fly_mission(const WorldRuns& w, const PlannerConfig& cfg, const Query& q, std::uint64_t seed,
+                 Planner& planner, planners::trajopt::EgoOptimizer& ego, nlohmann::json& rec) {
+  sim::MissionOptions mo = *w.mission;
+  mo.seed = seed;
+  mo.inflate_m = w.inflate_m;
+  const sim::MissionResult mr =
+      sim::run_mission(*w.truth, q.start, q.goal, cfg.polynomial() ? nullptr : &planner, ego, mo);
+  rec["status"] = to_string(mr.status);
+  rec["success"] = mr.status == sim::MissionStatus::kReached;
+  rec["message"] = mr.message;
+  nlohmann::json metrics = mr.metrics;
+  metrics["time_s"] = mr.metrics["simulation_wall_seconds"];
+  rec["metrics"] = metrics;
+}
+
+// The optimizer's counters and, for a trajectory, its verified figures and the paper's mission times.
+void optimizer_metrics(const PipelineResult& pr, double vmax, nlohmann::json& metrics) {
+  const auto& st = pr.ego.stats;
+  metrics["optimizer_time_s"] = st.total_s;
+  metrics["verification_time_s"] = pr.verification_s;
+  metrics["iterations"] = st.iterations;
+  metrics["evaluations"] = st.evaluations;
+  metrics["rebounds"] = st.rebounds;
+  metrics["restarts"] = st.restarts;
+  metrics["segment_expansions"] = st.segment_expansions;
+  if (pr.ego.trajectory.size() < 4) return;
+  const auto& m = pr.metrics;
+  metrics["duration_s"] = m.duration_s;
+  metrics["trajectory_length_m"] = m.length_m;
+  metrics["mean_speed_mps"] = m.mean_speed_mps;
+  metrics["max_speed_mps"] = m.max_speed;
+  metrics["max_acc_mps2"] = m.max_acc;
+  metrics["integrated_squared_jerk"] = m.integrated_squared_jerk;
+  metrics["min_clearance_m"] = m.min_clearance_m;
+  // Mission figures of the paper's Table II (mission-reference.md): the vehicle waits for the first plan,
+  // then flies the trajectory; the kinematic time counts the flight as L / v_max.
+  metrics["mission_time_s"] = pr.total_s + m.duration_s;
+  metrics["kinematic_mission_time_s"] = pr.total_s + m.length_m / vmax;
+}
+
+// The front end's result, counters and cost, and its gap to the query's reference cost.
+void front_end_record(const WorldRuns& w, const Query& q, PlanResult front, nlohmann::json& rec,
+                      nlohmann::json& metrics) {
+  if (!w.options.save_paths) {
+    front.voxels.clear();
+    front.trajectory.clear();
+    front.waypoints.clear();
+  }
+  rec["result"] = plan_result_json(front, w.options.save_paths);
+  metrics["expansions"] = front.counters.expansions;
+  metrics["generated"] = front.counters.generated;
+  metrics["reexpansions"] = front.counters.reexpansions;
+  metrics["peak_open"] = front.counters.peak_open;
+  metrics["peak_memory_bytes"] = front.counters.peak_memory_bytes;
+  if (front.solved()) {
+    metrics["cost"] = front.cost;
+    metrics["length_m"] = front.length_m;
+    if (front.trajectory_duration_s > 0) metrics["front_end_duration_s"] = front.trajectory_duration_s;
+  }
+  if (q.reference_cost) {
+    rec["reference_cost"] = *q.reference_cost;
+    if (front.solved()) {
+      metrics["relative_gap"] = (front.cost - *q.reference_cost) / std::max(*q.reference_cost, 1e-300);
+      rec["matches_reference"] =
+          matches_reference(front.cost, *q.reference_cost, q.reference_rounding, w.options.optimal_tolerance);
+    }
+  }
+}
+
+}  // namespace
+
 nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
                        planners::trajopt::EgoOptimizer* ego) {
   const PlannerConfig& cfg = (*w.configs)[static_cast<std::size_t>(key.config)];
@@ -176,94 +250,33 @@ nlohmann::json run_one(const WorldRuns& w, const RunKey& key, Planner& planner,
   nlohmann::json rec = {{"run", key.index},    {"world", w.world},      {"query", key.query},
                         {"config", cfg.label}, {"planner", cfg.name},   {"trial", key.trial},
                         {"seed", seed},        {"start", vec(q.start)}, {"goal", vec(q.goal)}};
-  nlohmann::json metrics = nlohmann::json::object();
-  PlanResult front;
-  bool have_front = true;
   if (cfg.mission()) {
-    sim::MissionOptions mo = *w.mission;
-    mo.seed = seed;
-    mo.inflate_m = w.inflate_m;
-    const sim::MissionResult mr =
-        sim::run_mission(*w.truth, q.start, q.goal, cfg.polynomial() ? nullptr : &planner, *ego, mo);
-    rec["status"] = to_string(mr.status);
-    rec["success"] = mr.status == sim::MissionStatus::kReached;
-    rec["message"] = mr.message;
-    metrics = mr.metrics;
-    metrics["time_s"] = mr.metrics["simulation_wall_seconds"];
-    rec["metrics"] = metrics;
+    fly_mission(w, cfg, q, seed, planner, *ego, rec);
     return rec;
   }
+  nlohmann::json metrics = nlohmann::json::object();
+  std::optional<PlanResult> front;
   if (ego) {
     const PipelineResult pr = run_pipeline(cfg.polynomial() ? nullptr : &planner, *ego,
                                            run_problem(w, q, seed), *w.raw_occupied, run_termination(w, cfg));
-    have_front = pr.front.has_value();
-    if (have_front) front = *pr.front;
+    front = pr.front;
     rec["status"] = pr.status();
     rec["success"] = pr.success;
     rec["message"] = pr.ego.message;
     rec["optimizer"] = pipeline_json(pr, 0.0, w.options.save_trajectories);
     metrics["time_s"] = pr.total_s;
     metrics["plan_time_s"] = pr.total_s;
-    if (have_front) metrics["front_end_time_s"] = pr.front_s;
-    if (pr.ran_optimizer) {
-      const auto& st = pr.ego.stats;
-      metrics["optimizer_time_s"] = st.total_s;
-      metrics["verification_time_s"] = pr.verification_s;
-      metrics["iterations"] = st.iterations;
-      metrics["evaluations"] = st.evaluations;
-      metrics["rebounds"] = st.rebounds;
-      metrics["restarts"] = st.restarts;
-      metrics["segment_expansions"] = st.segment_expansions;
-      if (pr.ego.trajectory.size() >= 4) {
-        const auto& m = pr.metrics;
-        const double vmax = ego->options().max_vel;
-        metrics["duration_s"] = m.duration_s;
-        metrics["trajectory_length_m"] = m.length_m;
-        metrics["mean_speed_mps"] = m.mean_speed_mps;
-        metrics["max_speed_mps"] = m.max_speed;
-        metrics["max_acc_mps2"] = m.max_acc;
-        metrics["integrated_squared_jerk"] = m.integrated_squared_jerk;
-        metrics["min_clearance_m"] = m.min_clearance_m;
-        // Mission figures of the paper's Table II (mission-reference.md): the vehicle waits for the first
-        // plan, then flies the trajectory; the kinematic time counts the flight as L / v_max.
-        metrics["mission_time_s"] = pr.total_s + m.duration_s;
-        metrics["kinematic_mission_time_s"] = pr.total_s + m.length_m / vmax;
-      }
-    }
+    if (front) metrics["front_end_time_s"] = pr.front_s;
+    if (pr.ran_optimizer) optimizer_metrics(pr, ego->options().max_vel, metrics);
   } else {
     front = planner.solve(run_problem(w, q, seed), run_termination(w, cfg));
-    rec["status"] = planners::to_string(front.status);
-    rec["success"] = front.solved();
-    rec["message"] = front.message;
-    metrics["time_s"] = front.wall_seconds;
-    metrics["front_end_time_s"] = front.wall_seconds;
+    rec["status"] = planners::to_string(front->status);
+    rec["success"] = front->solved();
+    rec["message"] = front->message;
+    metrics["time_s"] = front->wall_seconds;
+    metrics["front_end_time_s"] = front->wall_seconds;
   }
-  if (have_front) {
-    if (!w.options.save_paths) {
-      front.voxels.clear();
-      front.trajectory.clear();
-      front.waypoints.clear();
-    }
-    rec["result"] = plan_result_json(front, w.options.save_paths);
-    metrics["expansions"] = front.counters.expansions;
-    metrics["generated"] = front.counters.generated;
-    metrics["reexpansions"] = front.counters.reexpansions;
-    metrics["peak_open"] = front.counters.peak_open;
-    metrics["peak_memory_bytes"] = front.counters.peak_memory_bytes;
-    if (front.solved()) {
-      metrics["cost"] = front.cost;
-      metrics["length_m"] = front.length_m;
-      if (front.trajectory_duration_s > 0) metrics["front_end_duration_s"] = front.trajectory_duration_s;
-    }
-    if (q.reference_cost) {
-      rec["reference_cost"] = *q.reference_cost;
-      if (front.solved()) {
-        metrics["relative_gap"] = (front.cost - *q.reference_cost) / std::max(*q.reference_cost, 1e-300);
-        rec["matches_reference"] = matches_reference(front.cost, *q.reference_cost, q.reference_rounding,
-                                                     w.options.optimal_tolerance);
-      }
-    }
-  }
+  if (front) front_end_record(w, q, std::move(*front), rec, metrics);
   rec["metrics"] = metrics;
   return rec;
 }
