@@ -81,127 +81,134 @@ double box_iou(const Box& a, const Box& b) {
   return detail::coco_iou(a, b, false);
 }
 
-UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vector<Detection>& dets) {
-  UltralyticsResult res;
-  res.iou_thresholds = linspace(0.5, 0.95, 10);
-  const std::size_t T = res.iou_thresholds.size();
-  const ByImage by = group(gt, dets);
-  std::unordered_map<std::int64_t, std::int64_t> labels;  // per category, crowd and difficult left out
-  for (const auto& a : gt.annotations)
-    if (!a.iscrowd && !a.difficult) ++labels[a.category_id];
-  // Every prediction with its per-threshold correctness, in image then confidence order.
+namespace {
+
+// Every prediction with its correctness at each IoU threshold (bit t), in image then confidence order.
+struct Predictions {
   std::vector<double> conf;
   std::vector<std::int64_t> cls;
-  std::vector<std::uint16_t> correct;  // bit t
-  struct Pair {
-    std::size_t g, d;
-    double iou;
-  };
+  std::vector<std::uint16_t> correct;
+};
+
+// The validator's class-masked IoU matrix [ground truth][detection] (no +1, eps 1e-7).
+std::vector<double> class_masked_iou(const std::vector<const GtAnnotation*>& g,
+                                     const std::vector<const Detection*>& ds) {
+  std::vector<double> iou(g.size() * ds.size());
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = 0; j < ds.size(); ++j) {
+      const Box& a = g[i]->bbox;
+      const Box& b = ds[j]->bbox;
+      const double w = std::fmax(0.0, std::fmin(a.x + a.w, b.x + b.w) - std::fmax(a.x, b.x));
+      const double h = std::fmax(0.0, std::fmin(a.y + a.h, b.y + b.h) - std::fmax(a.y, b.y));
+      const double inter = w * h;
+      iou[i * ds.size() + j] =
+          g[i]->category_id == ds[j]->category_id ? inter / (a.w * a.h + b.w * b.h - inter + 1e-7) : 0.0;
+    }
+  return iou;
+}
+
+struct Pair {
+  std::size_t g, d;
+  double iou;
+};
+
+// The validator's match at threshold `thr`: the pairs with IoU >= thr sorted by IoU descending, unique per
+// detection, then (in detection order) unique per ground truth.
+void match_at(const std::vector<double>& iou, std::size_t G, std::size_t D, double thr,
+              std::vector<Pair>& pairs) {
+  pairs.clear();
+  for (std::size_t i = 0; i < G; ++i)  // np.nonzero: row-major (ground truth, detection)
+    for (std::size_t j = 0; j < D; ++j)
+      if (iou[i * D + j] >= thr) pairs.push_back({i, j, iou[i * D + j]});
+  if (pairs.size() <= 1) return;
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
+  // unique per detection (the first = highest IoU), then ordered by detection index ...
+  std::vector<Pair> by_det;
+  std::vector<char> seen(D, 0);
+  for (const Pair& p : pairs)
+    if (!seen[p.d]) {
+      seen[p.d] = 1;
+      by_det.push_back(p);
+    }
+  std::sort(by_det.begin(), by_det.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  // ... then unique per ground truth: the first in detection order.
+  std::vector<char> used(G, 0);
+  pairs.clear();
+  for (const Pair& p : by_det)
+    if (!used[p.g]) {
+      used[p.g] = 1;
+      pairs.push_back(p);
+    }
+}
+
+Predictions match_predictions(const CocoGroundTruth& gt, const std::vector<Detection>& dets,
+                              const std::vector<double>& thresholds) {
+  const ByImage by = group(gt, dets);
+  Predictions out;
   std::vector<Pair> pairs;
   for (const auto& [image, ds] : by.dets) {
     std::vector<const GtAnnotation*> g;
     if (const auto it = by.gt.find(image); it != by.gt.end())
       for (const GtAnnotation* a : it->second)
         if (!a->iscrowd && !a->difficult) g.push_back(a);
-    const std::size_t base = conf.size();
+    const std::size_t base = out.conf.size();
     for (const Detection* d : ds) {
-      conf.push_back(d->score);
-      cls.push_back(d->category_id);
-      correct.push_back(0);
+      out.conf.push_back(d->score);
+      out.cls.push_back(d->category_id);
+      out.correct.push_back(0);
     }
     if (g.empty()) continue;
-    std::vector<double> iou(g.size() * ds.size());
-    for (std::size_t i = 0; i < g.size(); ++i)
-      for (std::size_t j = 0; j < ds.size(); ++j) {
-        const Box& a = g[i]->bbox;
-        const Box& b = ds[j]->bbox;
-        const double w = std::fmax(0.0, std::fmin(a.x + a.w, b.x + b.w) - std::fmax(a.x, b.x));
-        const double h = std::fmax(0.0, std::fmin(a.y + a.h, b.y + b.h) - std::fmax(a.y, b.y));
-        const double inter = w * h;
-        iou[i * ds.size() + j] =
-            g[i]->category_id == ds[j]->category_id ? inter / (a.w * a.h + b.w * b.h - inter + 1e-7) : 0.0;
-      }
-    for (std::size_t t = 0; t < T; ++t) {
-      pairs.clear();
-      for (std::size_t i = 0; i < g.size(); ++i)  // np.nonzero: row-major (ground truth, detection)
-        for (std::size_t j = 0; j < ds.size(); ++j)
-          if (iou[i * ds.size() + j] >= res.iou_thresholds[t])
-            pairs.push_back({i, j, iou[i * ds.size() + j]});
-      if (pairs.size() > 1) {
-        std::stable_sort(pairs.begin(), pairs.end(),
-                         [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
-        // unique per detection (the first = highest IoU), then ordered by detection index ...
-        std::vector<Pair> by_det;
-        std::vector<char> seen(ds.size(), 0);
-        for (const Pair& p : pairs)
-          if (!seen[p.d]) {
-            seen[p.d] = 1;
-            by_det.push_back(p);
-          }
-        std::sort(by_det.begin(), by_det.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
-        // ... then unique per ground truth: the first in detection order.
-        std::vector<char> used(g.size(), 0);
-        pairs.clear();
-        for (const Pair& p : by_det)
-          if (!used[p.g]) {
-            used[p.g] = 1;
-            pairs.push_back(p);
-          }
-      }
-      for (const Pair& p : pairs) correct[base + p.d] |= static_cast<std::uint16_t>(1u << t);
+    const std::vector<double> iou = class_masked_iou(g, ds);
+    for (std::size_t t = 0; t < thresholds.size(); ++t) {
+      match_at(iou, g.size(), ds.size(), thresholds[t], pairs);
+      for (const Pair& p : pairs) out.correct[base + p.d] |= static_cast<std::uint16_t>(1u << t);
     }
   }
-  // ap_per_class: predictions by confidence, descending (stable).
-  std::vector<std::size_t> order(conf.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return conf[a] > conf[b]; });
-  const std::vector<double> x = linspace(0, 1, 1000);
-  std::vector<std::vector<double>> p_curve, r_curve;
-  for (const std::int64_t c : gt.category_ids) {
-    const auto nl = labels.find(c);
-    if (nl == labels.end() || nl->second == 0) continue;
-    UltralyticsClass uc;
-    uc.category_id = c;
-    uc.name = gt.category_names.count(c) ? gt.category_names.at(c) : std::to_string(c);
-    uc.labels = nl->second;
-    std::vector<double> cf;
-    std::vector<std::uint16_t> tp;
-    for (const std::size_t i : order)
-      if (cls[i] == c) {
-        cf.push_back(-conf[i]);
-        tp.push_back(correct[i]);
-      }
-    uc.predictions = static_cast<std::int64_t>(cf.size());
-    std::vector<double> pc(x.size(), 0.0), rc(x.size(), 0.0);
-    if (!cf.empty()) {
-      std::vector<double> ap(T);
-      for (std::size_t t = 0; t < T; ++t) {
-        std::vector<double> recall(cf.size()), precision(cf.size());
-        double tpc = 0, fpc = 0;
-        for (std::size_t n = 0; n < cf.size(); ++n) {
-          const bool ok = (tp[n] >> t) & 1u;
-          tpc += ok;
-          fpc += !ok;
-          recall[n] = tpc / (static_cast<double>(uc.labels) + 1e-16);
-          precision[n] = tpc / (tpc + fpc);
-        }
-        if (t == 0)
-          for (std::size_t k = 0; k < x.size(); ++k) {
-            rc[k] = interp(-x[k], cf, recall, 0.0, recall.back());
-            pc[k] = interp(-x[k], cf, precision, 1.0, precision.back());
-          }
-        ap[t] = compute_ap(recall, precision);
-      }
-      uc.ap50 = ap[0];
-      uc.ap50_95 = std::accumulate(ap.begin(), ap.end(), 0.0) / static_cast<double>(T);
+  return out;
+}
+
+// ap_per_class for class uc (its predictions in descending confidence `order`): AP at every threshold, and
+// the precision and recall curves at the first on the confidence grid x.
+void class_curves(const Predictions& pred, const std::vector<std::size_t>& order, std::size_t T,
+                  const std::vector<double>& x, UltralyticsClass& uc, std::vector<double>& pc,
+                  std::vector<double>& rc) {
+  std::vector<double> cf;
+  std::vector<std::uint16_t> tp;
+  for (const std::size_t i : order)
+    if (pred.cls[i] == uc.category_id) {
+      cf.push_back(-pred.conf[i]);
+      tp.push_back(pred.correct[i]);
     }
-    p_curve.push_back(pc);
-    r_curve.push_back(rc);
-    res.classes.push_back(uc);
+  uc.predictions = static_cast<std::int64_t>(cf.size());
+  pc.assign(x.size(), 0.0);
+  rc.assign(x.size(), 0.0);
+  if (cf.empty()) return;
+  std::vector<double> ap(T);
+  for (std::size_t t = 0; t < T; ++t) {
+    std::vector<double> recall(cf.size()), precision(cf.size());
+    double tpc = 0, fpc = 0;
+    for (std::size_t n = 0; n < cf.size(); ++n) {
+      const bool ok = (tp[n] >> t) & 1u;
+      tpc += ok;
+      fpc += !ok;
+      recall[n] = tpc / (static_cast<double>(uc.labels) + 1e-16);
+      precision[n] = tpc / (tpc + fpc);
+    }
+    if (t == 0)
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        rc[k] = interp(-x[k], cf, recall, 0.0, recall.back());
+        pc[k] = interp(-x[k], cf, precision, 1.0, precision.back());
+      }
+    ap[t] = compute_ap(recall, precision);
   }
+  uc.ap50 = ap[0];
+  uc.ap50_95 = std::accumulate(ap.begin(), ap.end(), 0.0) / static_cast<double>(T);
+}
+
+// P, R and F1 of every class at the confidence of the highest smoothed mean F1, and the class means.
+void at_best_f1(const std::vector<double>& x, const std::vector<std::vector<double>>& p_curve,
+                const std::vector<std::vector<double>>& r_curve, UltralyticsResult& res) {
   const std::size_t nc = res.classes.size();
-  if (nc == 0) return res;
   std::vector<double> f1_mean(x.size(), 0.0);
   for (std::size_t k = 0; k < x.size(); ++k) {
     for (std::size_t c = 0; c < nc; ++c)
@@ -224,6 +231,37 @@ UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vec
     res.map50 += uc.ap50 / static_cast<double>(nc);
     res.map50_95 += uc.ap50_95 / static_cast<double>(nc);
   }
+}
+
+}  // namespace
+
+UltralyticsResult evaluate_ultralytics(const CocoGroundTruth& gt, const std::vector<Detection>& dets) {
+  UltralyticsResult res;
+  res.iou_thresholds = linspace(0.5, 0.95, 10);
+  std::unordered_map<std::int64_t, std::int64_t> labels;  // per category, crowd and difficult left out
+  for (const auto& a : gt.annotations)
+    if (!a.iscrowd && !a.difficult) ++labels[a.category_id];
+  const Predictions pred = match_predictions(gt, dets, res.iou_thresholds);
+  // ap_per_class: predictions by confidence, descending (stable).
+  std::vector<std::size_t> order(pred.conf.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return pred.conf[a] > pred.conf[b]; });
+  const std::vector<double> x = linspace(0, 1, 1000);
+  std::vector<std::vector<double>> p_curve, r_curve;
+  for (const std::int64_t c : gt.category_ids) {
+    const auto nl = labels.find(c);
+    if (nl == labels.end() || nl->second == 0) continue;
+    UltralyticsClass uc;
+    uc.category_id = c;
+    uc.name = gt.category_names.count(c) ? gt.category_names.at(c) : std::to_string(c);
+    uc.labels = nl->second;
+    p_curve.emplace_back();
+    r_curve.emplace_back();
+    class_curves(pred, order, res.iou_thresholds.size(), x, uc, p_curve.back(), r_curve.back());
+    res.classes.push_back(uc);
+  }
+  if (!res.classes.empty()) at_best_f1(x, p_curve, r_curve, res);
   return res;
 }
 
