@@ -226,63 +226,58 @@ std::string image_stem(const CocoGroundTruth& gt, std::int64_t image_id) {
 
 namespace {
 
-LabelSet load_label_set_any(const LabelSource& src) {
-  LabelSet out;
-  out.format = resolve_label_format(src);
-  if (out.format == "coco") {
-    out.gt = load_coco_ground_truth(src.path);
-    return out;
-  }
-  const std::string images_dir = out.format == "yolo" ? default_images(src) : src.images;
-  out.images_dir = images_dir;
-  const std::map<std::string, std::string> images = images_in(images_dir);
-  const std::string names_file = out.format == "txt" && src.names.empty() ? "" : find_names_file(src);
-  if (out.format == "yolo" && names_file.empty())
-    throw InputError(src.path, "YOLO labels need class names: give --names (classes.txt or data.yaml)");
-  out.names = names_file.empty() ? std::vector<std::string>{} : names_from(names_file);
+// The boxes of a label folder in its format, the label files' stems, VOC's image infos and a size list's
+// sizes.
+struct FolderBoxes {
   std::vector<LabeledBox> boxes;
   std::vector<VocImageInfo> infos;
   std::vector<std::string> stems;
   std::map<std::string, std::pair<int, int>> listed_sizes;
-  if (out.format == "voc-xml") {
-    boxes = load_voc_xml(src.path, &infos);
-    for (const auto& i : infos) stems.push_back(i.stem);
-  } else if (out.format == "yolo") {
+};
+
+FolderBoxes read_folder_boxes(const LabelSource& src, const LabelSet& set,
+                              const std::map<std::string, std::string>& images) {
+  FolderBoxes f;
+  if (set.format == "voc-xml") {
+    f.boxes = load_voc_xml(src.path, &f.infos);
+    for (const auto& i : f.infos) f.stems.push_back(i.stem);
+  } else if (set.format == "yolo") {
     YoloReadOptions o;
     o.integer_pixels = src.integer_pixels;
     std::string sizes_file = src.sizes;
     if (sizes_file.empty() && fs::exists(fs::path(src.path) / "image_sizes.txt"))
       sizes_file = (fs::path(src.path) / "image_sizes.txt").string();
     if (!sizes_file.empty()) {
-      listed_sizes = load_size_list(sizes_file);
+      f.listed_sizes = load_size_list(sizes_file);
       o.size_of = [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
-        const auto it = listed_sizes.find(stem);
-        if (it == listed_sizes.end()) return std::nullopt;
+        const auto it = f.listed_sizes.find(stem);
+        if (it == f.listed_sizes.end()) return std::nullopt;
         return it->second;
       };
     }
-    boxes = load_yolo_boxes(src.path, images_dir, out.names, o);
-    stems = label_stems(src.path, ".txt");
+    f.boxes = load_yolo_boxes(src.path, set.images_dir, set.names, o);
+    f.stems = label_stems(src.path, ".txt");
   } else {
-    boxes = load_txt_boxes(src.path, false);
-    stems = label_stems(src.path, ".txt");
+    f.boxes = load_txt_boxes(src.path, false);
+    f.stems = label_stems(src.path, ".txt");
     if (src.txt_boxes != "xywh" || src.relative)
-      to_pixel_xywh(boxes, src, [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
+      to_pixel_xywh(f.boxes, src, [&](const std::string& stem) -> std::optional<std::pair<int, int>> {
         const auto im = images.find(stem);
         if (im == images.end()) return std::nullopt;
         return image_size(im->second);
       });
   }
-  const std::set<std::string> labelled(stems.begin(), stems.end());
-  std::set<std::string> all = labelled;
-  for (const auto& [stem, file] : images) {
-    if (all.insert(stem).second) ++out.images_without_labels;
-  }
-  if (!images_dir.empty())
-    for (const auto& s : labelled) out.labels_without_image += images.count(s) == 0;
+  return f;
+}
+
+// One image per stem of `all` (ids from 1 in stem order): its file name (the image's, else the XML's
+// extension on the stem, else the stem) and size (the XML's, the size list's, else the image file's).
+std::unordered_map<std::string, std::int64_t> add_images(CocoGroundTruth& gt,
+                                                         const std::set<std::string>& all,
+                                                         const std::map<std::string, std::string>& images,
+                                                         const FolderBoxes& f) {
   std::unordered_map<std::string, const VocImageInfo*> info_of;
-  for (const auto& i : infos) info_of.emplace(i.stem, &i);
-  CocoGroundTruth& gt = out.gt;
+  for (const auto& i : f.infos) info_of.emplace(i.stem, &i);
   std::unordered_map<std::string, std::int64_t> id_of;
   std::int64_t next = 1;
   for (const std::string& stem : all) {
@@ -299,31 +294,64 @@ LabelSet load_label_set_any(const LabelSource& src) {
       gt.image_files[id] = stem;
     if (info != info_of.end() && info->second->width > 0 && info->second->height > 0)
       gt.image_sizes[id] = {info->second->width, info->second->height};
-    else if (const auto ls = listed_sizes.find(stem); ls != listed_sizes.end())
+    else if (const auto ls = f.listed_sizes.find(stem); ls != f.listed_sizes.end())
       gt.image_sizes[id] = ls->second;
     else if (im != images.end())
       gt.image_sizes[id] = image_size(im->second);
   }
+  return id_of;
+}
+
+// The categories: the names file's in its order (ids from 0), else the boxes' labels sorted (ids from 1).
+std::unordered_map<std::string, std::int64_t> add_categories(CocoGroundTruth& gt,
+                                                             const std::vector<std::string>& names,
+                                                             const std::vector<LabeledBox>& boxes) {
   std::unordered_map<std::string, std::int64_t> cat_of;
-  if (!out.names.empty()) {
-    for (std::size_t k = 0; k < out.names.size(); ++k) {
-      cat_of.emplace(out.names[k], static_cast<std::int64_t>(k));
+  if (!names.empty()) {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      cat_of.emplace(names[k], static_cast<std::int64_t>(k));
       gt.category_ids.push_back(static_cast<std::int64_t>(k));
-      gt.category_names[static_cast<std::int64_t>(k)] = out.names[k];
+      gt.category_names[static_cast<std::int64_t>(k)] = names[k];
     }
-  } else {
-    std::set<std::string> labels;
-    for (const auto& b : boxes) labels.insert(b.label);
-    std::int64_t k = 1;
-    for (const auto& l : labels) {
-      cat_of.emplace(l, k);
-      gt.category_ids.push_back(k);
-      gt.category_names[k] = l;
-      ++k;
-    }
+    return cat_of;
   }
+  std::set<std::string> labels;
+  for (const auto& b : boxes) labels.insert(b.label);
+  std::int64_t k = 1;
+  for (const auto& l : labels) {
+    cat_of.emplace(l, k);
+    gt.category_ids.push_back(k);
+    gt.category_names[k] = l;
+    ++k;
+  }
+  return cat_of;
+}
+
+LabelSet load_label_set_any(const LabelSource& src) {
+  LabelSet out;
+  out.format = resolve_label_format(src);
+  if (out.format == "coco") {
+    out.gt = load_coco_ground_truth(src.path);
+    return out;
+  }
+  out.images_dir = out.format == "yolo" ? default_images(src) : src.images;
+  const std::map<std::string, std::string> images = images_in(out.images_dir);
+  const std::string names_file = out.format == "txt" && src.names.empty() ? "" : find_names_file(src);
+  if (out.format == "yolo" && names_file.empty())
+    throw InputError(src.path, "YOLO labels need class names: give --names (classes.txt or data.yaml)");
+  out.names = names_file.empty() ? std::vector<std::string>{} : names_from(names_file);
+  const FolderBoxes f = read_folder_boxes(src, out, images);
+  const std::set<std::string> labelled(f.stems.begin(), f.stems.end());
+  std::set<std::string> all = labelled;
+  for (const auto& [stem, file] : images) {
+    if (all.insert(stem).second) ++out.images_without_labels;
+  }
+  if (!out.images_dir.empty())
+    for (const auto& s : labelled) out.labels_without_image += images.count(s) == 0;
+  const auto id_of = add_images(out.gt, all, images, f);
+  const auto cat_of = add_categories(out.gt, out.names, f.boxes);
   std::int64_t ann = 1;
-  for (const LabeledBox& b : boxes) {
+  for (const LabeledBox& b : f.boxes) {
     const auto c = cat_of.find(b.label);
     if (c == cat_of.end())
       throw InputError(src.path + "/" + b.image,
@@ -335,7 +363,7 @@ LabelSet load_label_set_any(const LabelSource& src) {
     g.bbox = b.box;
     g.area = b.box.w * b.box.h;
     g.difficult = b.difficult;
-    gt.annotations.push_back(g);
+    out.gt.annotations.push_back(g);
   }
   return out;
 }
@@ -489,113 +517,139 @@ std::vector<LabeledBox> to_labeled_boxes(const CocoGroundTruth& gt, const std::v
   return out;
 }
 
+namespace {
+
+std::string category_name(const CocoGroundTruth& gt, std::int64_t c) {
+  const auto n = gt.category_names.find(c);
+  return n == gt.category_names.end() ? std::to_string(c) : n->second;
+}
+
+// The ground truth as a COCO json document (images with their sizes, categories, annotations).
+nlohmann::json coco_json(const CocoGroundTruth& gt, WriteReport& rep) {
+  nlohmann::json images = nlohmann::json::array(), anns = nlohmann::json::array(),
+                 cats = nlohmann::json::array();
+  for (const std::int64_t id : gt.image_ids) {
+    nlohmann::json im = {
+        {"id", id}, {"file_name", gt.image_files.count(id) ? gt.image_files.at(id) : std::to_string(id)}};
+    if (const auto s = gt.image_sizes.find(id); s != gt.image_sizes.end()) {
+      im["width"] = s->second.first;
+      im["height"] = s->second.second;
+    }
+    images.push_back(im);
+  }
+  for (const std::int64_t c : gt.category_ids) cats.push_back({{"id", c}, {"name", category_name(gt, c)}});
+  for (const auto& a : gt.annotations) {
+    nlohmann::json j = {{"id", a.id},
+                        {"image_id", a.image_id},
+                        {"category_id", a.category_id},
+                        {"bbox", {a.bbox.x, a.bbox.y, a.bbox.w, a.bbox.h}},
+                        {"area", a.area},
+                        {"iscrowd", a.iscrowd ? 1 : 0}};
+    if (a.difficult) j["difficult"] = 1;
+    anns.push_back(j);
+    ++rep.boxes;
+  }
+  return {{"images", images}, {"annotations", anns}, {"categories", cats}};
+}
+
+// classes.txt (in category id order) and image_sizes.txt of a YOLO folder.
+void write_yolo_lists(const CocoGroundTruth& gt, const fs::path& dir) {
+  std::string names, sizes = "# stem width height (what sarbench reads back instead of the images)\n";
+  for (const std::int64_t c : gt.category_ids) names += category_name(gt, c) + "\n";
+  write_text(dir / "classes.txt", names);
+  for (const std::int64_t id : gt.image_ids)
+    if (const auto z = gt.image_sizes.find(id); z != gt.image_sizes.end())
+      sizes += image_stem(gt, id) + " " + std::to_string(z->second.first) + " " +
+               std::to_string(z->second.second) + "\n";
+  write_text(dir / "image_sizes.txt", sizes);
+}
+
+// One image's YOLO label text: class index and the normalised centre and size; crowds left out.
+std::string yolo_labels(const CocoGroundTruth& gt, std::int64_t id,
+                        const std::vector<const GtAnnotation*>& anns,
+                        const std::map<std::int64_t, int>& yolo_class, WriteReport& rep) {
+  const std::string stem = image_stem(gt, id);
+  const auto size = gt.image_sizes.find(id);
+  if (size == gt.image_sizes.end() && !anns.empty())
+    throw InputError(stem, "YOLO output needs the image size: give --images with the image files");
+  std::string text;
+  for (const GtAnnotation* a : anns) {
+    if (a->iscrowd) {
+      ++rep.dropped_crowd;
+      continue;
+    }
+    rep.lost_difficult_flags += a->difficult;
+    const double W = size->second.first, H = size->second.second;
+    text += std::to_string(yolo_class.at(a->category_id)) + " " +
+            format_g((a->bbox.x + a->bbox.w / 2) / W, "%.6f") + " " +
+            format_g((a->bbox.y + a->bbox.h / 2) / H, "%.6f") + " " + format_g(a->bbox.w / W, "%.6f") + " " +
+            format_g(a->bbox.h / H, "%.6f") + "\n";
+    ++rep.boxes;
+  }
+  return text;
+}
+
+// One image's Pascal VOC XML: file name, size, and an object per box (corners rounded to pixels); crowds
+// left out.
+std::string voc_annotation(const CocoGroundTruth& gt, std::int64_t id,
+                           const std::vector<const GtAnnotation*>& anns, WriteReport& rep) {
+  pugi::xml_document doc;
+  pugi::xml_node root = doc.append_child("annotation");
+  root.append_child("filename").text() =
+      (gt.image_files.count(id) ? gt.image_files.at(id) : image_stem(gt, id)).c_str();
+  if (const auto size = gt.image_sizes.find(id); size != gt.image_sizes.end()) {
+    pugi::xml_node s = root.append_child("size");
+    s.append_child("width").text() = size->second.first;
+    s.append_child("height").text() = size->second.second;
+    s.append_child("depth").text() = 3;
+  }
+  for (const GtAnnotation* a : anns) {
+    if (a->iscrowd) {
+      ++rep.dropped_crowd;
+      continue;
+    }
+    pugi::xml_node o = root.append_child("object");
+    o.append_child("name").text() = category_name(gt, a->category_id).c_str();
+    o.append_child("pose").text() = "Unspecified";
+    o.append_child("truncated").text() = 0;
+    o.append_child("difficult").text() = a->difficult ? 1 : 0;
+    pugi::xml_node b = o.append_child("bndbox");
+    b.append_child("xmin").text() = static_cast<long long>(std::llround(a->bbox.x));
+    b.append_child("ymin").text() = static_cast<long long>(std::llround(a->bbox.y));
+    b.append_child("xmax").text() = static_cast<long long>(std::llround(a->bbox.x + a->bbox.w));
+    b.append_child("ymax").text() = static_cast<long long>(std::llround(a->bbox.y + a->bbox.h));
+    ++rep.boxes;
+  }
+  std::ostringstream os;
+  doc.save(os, "  ");
+  return os.str();
+}
+
+}  // namespace
+
 WriteReport write_label_set(const CocoGroundTruth& gt, const std::string& format, const std::string& out) {
   WriteReport rep;
   rep.images = static_cast<std::int64_t>(gt.image_ids.size());
-  std::map<std::int64_t, std::vector<const GtAnnotation*>> of_image;
-  for (const auto& a : gt.annotations) of_image[a.image_id].push_back(&a);
-  const auto name_of = [&](std::int64_t c) {
-    const auto n = gt.category_names.find(c);
-    return n == gt.category_names.end() ? std::to_string(c) : n->second;
-  };
   if (format == "coco") {
-    nlohmann::json images = nlohmann::json::array(), anns = nlohmann::json::array(),
-                   cats = nlohmann::json::array();
-    for (const std::int64_t id : gt.image_ids) {
-      nlohmann::json im = {
-          {"id", id}, {"file_name", gt.image_files.count(id) ? gt.image_files.at(id) : std::to_string(id)}};
-      if (const auto s = gt.image_sizes.find(id); s != gt.image_sizes.end()) {
-        im["width"] = s->second.first;
-        im["height"] = s->second.second;
-      }
-      images.push_back(im);
-    }
-    for (const std::int64_t c : gt.category_ids) cats.push_back({{"id", c}, {"name", name_of(c)}});
-    for (const auto& a : gt.annotations) {
-      nlohmann::json j = {{"id", a.id},
-                          {"image_id", a.image_id},
-                          {"category_id", a.category_id},
-                          {"bbox", {a.bbox.x, a.bbox.y, a.bbox.w, a.bbox.h}},
-                          {"area", a.area},
-                          {"iscrowd", a.iscrowd ? 1 : 0}};
-      if (a.difficult) j["difficult"] = 1;
-      anns.push_back(j);
-      ++rep.boxes;
-    }
-    const nlohmann::json root = {{"images", images}, {"annotations", anns}, {"categories", cats}};
-    write_file_atomic(out, root.dump() + "\n");
+    write_file_atomic(out, coco_json(gt, rep).dump() + "\n");
     return rep;
   }
   if (format != "voc-xml" && format != "yolo")
     throw InputError(format, "cannot write this format; expected coco, voc-xml or yolo");
+  std::map<std::int64_t, std::vector<const GtAnnotation*>> of_image;
+  for (const auto& a : gt.annotations) of_image[a.image_id].push_back(&a);
   // Category ids in order give the YOLO class indices.
   std::map<std::int64_t, int> yolo_class;
   for (const std::int64_t c : gt.category_ids) yolo_class.emplace(c, static_cast<int>(yolo_class.size()));
   write_folder_atomic(out, [&](const fs::path& dir) {
-    if (format == "yolo") {
-      std::string names, sizes = "# stem width height (what sarbench reads back instead of the images)\n";
-      for (const std::int64_t c : gt.category_ids) names += name_of(c) + "\n";
-      write_text(dir / "classes.txt", names);
-      for (const std::int64_t id : gt.image_ids)
-        if (const auto z = gt.image_sizes.find(id); z != gt.image_sizes.end())
-          sizes += image_stem(gt, id) + " " + std::to_string(z->second.first) + " " +
-                   std::to_string(z->second.second) + "\n";
-      write_text(dir / "image_sizes.txt", sizes);
-    }
+    if (format == "yolo") write_yolo_lists(gt, dir);
     for (const std::int64_t id : gt.image_ids) {
       const std::string stem = image_stem(gt, id);
-      const auto size = gt.image_sizes.find(id);
       const auto& anns = of_image[id];
-      if (format == "yolo") {
-        if (size == gt.image_sizes.end() && !anns.empty())
-          throw InputError(stem, "YOLO output needs the image size: give --images with the image files");
-        std::string text;
-        for (const GtAnnotation* a : anns) {
-          if (a->iscrowd) {
-            ++rep.dropped_crowd;
-            continue;
-          }
-          rep.lost_difficult_flags += a->difficult;
-          const double W = size->second.first, H = size->second.second;
-          text += std::to_string(yolo_class.at(a->category_id)) + " " +
-                  format_g((a->bbox.x + a->bbox.w / 2) / W, "%.6f") + " " +
-                  format_g((a->bbox.y + a->bbox.h / 2) / H, "%.6f") + " " + format_g(a->bbox.w / W, "%.6f") +
-                  " " + format_g(a->bbox.h / H, "%.6f") + "\n";
-          ++rep.boxes;
-        }
-        write_text(dir / (stem + ".txt"), text);
-      } else {
-        pugi::xml_document doc;
-        pugi::xml_node root = doc.append_child("annotation");
-        root.append_child("filename").text() =
-            (gt.image_files.count(id) ? gt.image_files.at(id) : stem).c_str();
-        if (size != gt.image_sizes.end()) {
-          pugi::xml_node s = root.append_child("size");
-          s.append_child("width").text() = size->second.first;
-          s.append_child("height").text() = size->second.second;
-          s.append_child("depth").text() = 3;
-        }
-        for (const GtAnnotation* a : anns) {
-          if (a->iscrowd) {
-            ++rep.dropped_crowd;
-            continue;
-          }
-          pugi::xml_node o = root.append_child("object");
-          o.append_child("name").text() = name_of(a->category_id).c_str();
-          o.append_child("pose").text() = "Unspecified";
-          o.append_child("truncated").text() = 0;
-          o.append_child("difficult").text() = a->difficult ? 1 : 0;
-          pugi::xml_node b = o.append_child("bndbox");
-          b.append_child("xmin").text() = static_cast<long long>(std::llround(a->bbox.x));
-          b.append_child("ymin").text() = static_cast<long long>(std::llround(a->bbox.y));
-          b.append_child("xmax").text() = static_cast<long long>(std::llround(a->bbox.x + a->bbox.w));
-          b.append_child("ymax").text() = static_cast<long long>(std::llround(a->bbox.y + a->bbox.h));
-          ++rep.boxes;
-        }
-        std::ostringstream os;
-        doc.save(os, "  ");
-        write_text(dir / (stem + ".xml"), os.str());
-      }
+      if (format == "yolo")
+        write_text(dir / (stem + ".txt"), yolo_labels(gt, id, anns, yolo_class, rep));
+      else
+        write_text(dir / (stem + ".xml"), voc_annotation(gt, id, anns, rep));
     }
   });
   return rep;
