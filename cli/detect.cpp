@@ -65,54 +65,12 @@ void run_detect(DetectArgs a) {
   if (set.image_ids.empty()) throw InputError(a.images, "no images (.jpg, .jpeg, .png, .bmp)");
   if (a.limit >= 0 && set.image_ids.size() > static_cast<std::size_t>(a.limit))
     set.image_ids.resize(static_cast<std::size_t>(a.limit));
-  std::vector<datasets::Detection> dets;
-  std::vector<double> latency, total;
-  std::map<std::string, std::int64_t> category_of;
-  for (const auto& [id, name] : set.category_names) category_of.emplace(name, id);
-  const auto t_all = std::chrono::steady_clock::now();
-  std::int64_t n = 0;
-  for (const std::int64_t id : set.image_ids) {
-    const std::string name = set.image_files.count(id) ? set.image_files.at(id) : std::to_string(id);
-    const std::string file = datasets::image_file(set, id, a.images);
-    const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
-    if (img.empty()) throw InputError(file.empty() ? a.images + "/" + name : file, "cannot read the image");
-    set.image_sizes[id] = {img.cols, img.rows};
-    const auto t1 = std::chrono::steady_clock::now();
-    const std::vector<datasets::LabeledBox> boxes = detector->detect(img);
-    const auto t2 = std::chrono::steady_clock::now();
-    ++n;
-    latency.push_back(std::chrono::duration<double>(t2 - t1).count());
-    total.push_back(std::chrono::duration<double>(t2 - t0).count());
-    for (const auto& b : boxes) {
-      datasets::Detection d;
-      d.id = static_cast<std::int64_t>(dets.size()) + 1;
-      d.image_id = id;
-      auto c = category_of.find(b.label);
-      if (c == category_of.end()) {
-        // A new class: its index in --names, a class index without names, COCO's person id 1 for the
-        // person baselines.
-        std::int64_t cid = b.label == "person" ? 1 : static_cast<std::int64_t>(category_of.size()) + 1;
-        if (!b.label.empty() && b.label.find_first_not_of("0123456789") == std::string::npos)
-          cid = std::stoll(b.label);
-        for (std::size_t k = 0; k < a.o.class_names.size(); ++k)
-          if (a.o.class_names[k] == b.label) cid = static_cast<std::int64_t>(k);
-        while (set.category_names.count(cid)) ++cid;
-        c = category_of.emplace(b.label, cid).first;
-        set.category_names[cid] = b.label;
-        set.category_ids.push_back(cid);
-      }
-      d.category_id = c->second;
-      d.bbox = b.box;
-      d.score = b.confidence;
-      d.area = b.box.w * b.box.h;
-      dets.push_back(d);
-    }
-  }
-  std::sort(set.category_ids.begin(), set.category_ids.end());
-  set.category_ids.erase(std::unique(set.category_ids.begin(), set.category_ids.end()),
-                         set.category_ids.end());
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  datasets::DetectionRun run = datasets::detect_images(*detector, set, a.images, a.o.class_names);
+  const std::vector<datasets::Detection>& dets = run.detections;
+  std::vector<double>& latency = run.latency_s;
+  std::vector<double>& total = run.with_decode_s;
+  const std::int64_t n = static_cast<std::int64_t>(latency.size());
+  const double wall = run.wall_s;
   // The first --warmup images are left out of the medians, unless nothing would be left.
   const int warm = latency.size() > static_cast<std::size_t>(a.warmup) ? a.warmup : 0;
   latency.erase(latency.begin(), latency.begin() + warm);

@@ -1,17 +1,20 @@
 #include "sarbench/datasets/detector.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numeric>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/input_file.hpp"
+#include "sarbench/datasets/labels.hpp"
 
 namespace sarbench::datasets {
 namespace {
@@ -319,6 +322,63 @@ std::unique_ptr<Detector> make_detector(const std::string& spec, const DetectorO
   if (spec == "haar-fullbody" || spec == "haar") return std::make_unique<HaarDetector>(o);
   if (spec.rfind("onnx:", 0) == 0) return std::make_unique<OnnxDetector>(spec.substr(5), o);
   throw UsageError("--detector", "'" + spec + "' is not a detector; available: " + detector_help());
+}
+
+namespace {
+
+// The category of a label not seen before (see detect_images).
+std::int64_t new_category(CocoGroundTruth& set, const std::string& label, std::size_t known,
+                          const std::vector<std::string>& class_names) {
+  std::int64_t cid = label == "person" ? 1 : static_cast<std::int64_t>(known) + 1;
+  if (!label.empty() && label.find_first_not_of("0123456789") == std::string::npos) cid = std::stoll(label);
+  for (std::size_t k = 0; k < class_names.size(); ++k)
+    if (class_names[k] == label) cid = static_cast<std::int64_t>(k);
+  while (set.category_names.count(cid)) ++cid;
+  set.category_names[cid] = label;
+  set.category_ids.push_back(cid);
+  return cid;
+}
+
+}  // namespace
+
+DetectionRun detect_images(Detector& detector, CocoGroundTruth& set, const std::string& images_dir,
+                           const std::vector<std::string>& class_names) {
+  using Clock = std::chrono::steady_clock;
+  DetectionRun run;
+  std::map<std::string, std::int64_t> category_of;
+  for (const auto& [id, name] : set.category_names) category_of.emplace(name, id);
+  const auto t_all = Clock::now();
+  for (const std::int64_t id : set.image_ids) {
+    const std::string name = set.image_files.count(id) ? set.image_files.at(id) : std::to_string(id);
+    const std::string file = image_file(set, id, images_dir);
+    const auto t0 = Clock::now();
+    const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
+    if (img.empty()) throw InputError(file.empty() ? images_dir + "/" + name : file, "cannot read the image");
+    set.image_sizes[id] = {img.cols, img.rows};
+    const auto t1 = Clock::now();
+    const std::vector<LabeledBox> boxes = detector.detect(img);
+    const auto t2 = Clock::now();
+    run.latency_s.push_back(std::chrono::duration<double>(t2 - t1).count());
+    run.with_decode_s.push_back(std::chrono::duration<double>(t2 - t0).count());
+    for (const auto& b : boxes) {
+      auto c = category_of.find(b.label);
+      if (c == category_of.end())
+        c = category_of.emplace(b.label, new_category(set, b.label, category_of.size(), class_names)).first;
+      Detection d;
+      d.id = static_cast<std::int64_t>(run.detections.size()) + 1;
+      d.image_id = id;
+      d.category_id = c->second;
+      d.bbox = b.box;
+      d.score = b.confidence;
+      d.area = b.box.w * b.box.h;
+      run.detections.push_back(d);
+    }
+  }
+  std::sort(set.category_ids.begin(), set.category_ids.end());
+  set.category_ids.erase(std::unique(set.category_ids.begin(), set.category_ids.end()),
+                         set.category_ids.end());
+  run.wall_s = std::chrono::duration<double>(Clock::now() - t_all).count();
+  return run;
 }
 
 }  // namespace sarbench::datasets

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "sarbench/datasets/coco.hpp"
 #include "sarbench/datasets/voc.hpp"
 
 namespace sarbench::datasets {
@@ -50,5 +51,20 @@ std::unique_ptr<Detector> make_detector(const std::string& spec, const DetectorO
 
 /// The detector names make_detector accepts, for --help.
 std::string detector_help();
+
+/// What `detect_images` found and how long it took per image.
+struct DetectionRun {
+  std::vector<Detection> detections;  ///< ids from 1 in image then detector order
+  std::vector<double> latency_s;      ///< per image: the detector alone
+  std::vector<double> with_decode_s;  ///< per image: reading and decoding the file too
+  double wall_s = 0;
+};
+
+/// Runs `detector` on every image of `set` (files found through image_file(set, id, images_dir)), in id
+/// order. Records each image's size in `set`, and gives each new label a category of `set`: its index in
+/// `class_names`, else a numeric label's value, else COCO's person id 1 for "person", else the next id
+/// (moved up past ids in use). InputError for an image that cannot be read.
+DetectionRun detect_images(Detector& detector, CocoGroundTruth& set, const std::string& images_dir,
+                           const std::vector<std::string>& class_names);
 
 }  // namespace sarbench::datasets
