@@ -56,6 +56,9 @@ class HogDetector final : public Detector {
     cv::Mat img = bgr;
     const double up = o_.hog_upscale;
     if (up != 1.0) cv::resize(bgr, img, cv::Size(), up, up, cv::INTER_LINEAR);
+    // No window fits an image smaller than the 64 x 128 window (and OpenCV 4.6's detectMultiScale reads
+    // out of bounds on one: a segmentation fault).
+    if (img.cols < hog_.winSize.width || img.rows < hog_.winSize.height) return {};
     hog_.detectMultiScale(img, found, weights, o_.hog_hit_threshold, cv::Size(8, 8), cv::Size(), o_.hog_scale,
                           o_.hog_group_threshold);
     return person_boxes(found, weights, img.size(), up);

@@ -236,6 +236,9 @@ sarbench_cli_test(detect_onnx_yolov5 EXIT 0 STDOUT "2 detections on 1 images" FI
        -o ${OUT}/onnx_preds.json --report ${OUT}/onnx_report.json --draw ${OUT}/onnx_drawn)
 sarbench_cli_test(detect_onnx_rtdetr_operator EXIT 3 STDERR "cannot import operator 'GridSample'.*PaddleDetection.*detect-eval" NO_FILE ${OUT}/grid.json
   ARGS detect --detector onnx:${DATA}/onnx/gridsample.onnx --images ${DATA}/onnx_images -o ${OUT}/grid.json)
+# An image smaller than HOG's window (128 x 96) is searched and has nobody in it (it crashed OpenCV 4.6).
+sarbench_cli_test(detect_hog_small_image EXIT 0 STDOUT "hog: 0 detections on 1 images" FILE ${OUT}/hog_small.json
+  ARGS detect --detector hog --images ${DATA}/onnx_images -o ${OUT}/hog_small.json)
 sarbench_cli_test(detect_unknown_detector EXIT 2 STDERR "--detector: 'yolo9000' is not a detector" ARGS detect --detector yolo9000 --images ${DATA}/onnx_images -o ${OUT}/x.json)
 
 # End to end on the shared detection fixtures (skipped, visibly, without them).

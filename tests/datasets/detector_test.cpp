@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "sarbench/core/error.hpp"
@@ -68,6 +70,23 @@ TEST(BuiltinDetectors, AUniformImageHasNobodyInIt) {
     EXPECT_TRUE(d->detect(img).empty()) << name;
     EXPECT_FALSE(d->score_meaning().empty());
   }
+}
+
+// An image smaller than HOG's 64 x 128 window (a 128 x 96 thumbnail) has no window to test; OpenCV 4.6's
+// detectMultiScale crashed on it (segmentation fault in sarbench detect).
+TEST(BuiltinDetectors, ImagesSmallerThanTheWindowHaveNobodyInThem) {
+  cv::Mat img(96, 128, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::rectangle(img, cv::Rect(40, 10, 30, 80), cv::Scalar(255, 255, 255), cv::FILLED);
+  for (const cv::Size size : {cv::Size(128, 96), cv::Size(63, 200), cv::Size(1, 1)}) {
+    cv::Mat small;
+    cv::resize(img, small, size);
+    for (const char* name : {"hog", "haar-fullbody"})
+      EXPECT_TRUE(make_detector(name, {})->detect(small).empty()) << name << " " << size;
+  }
+  // Upscaled to 256 x 192 the window fits and the detector runs.
+  DetectorOptions o;
+  o.hog_upscale = 2;
+  EXPECT_NO_THROW(make_detector("hog", o)->detect(img));
 }
 
 // The strongest box each baseline finds on coco128 (OpenCV 4.6, default options), as `sarbench detect`
