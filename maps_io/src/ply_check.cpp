@@ -54,10 +54,61 @@ bool is_signed(const std::string& t) {
 // Elements beyond this many rows are refused before any allocation (Open3D would reserve them).
 constexpr long long kMaxRows = 1LL << 31;
 
-}  // namespace
+struct PlyHeader {
+  std::string format;
+  std::vector<PlyElement> elements;
+};
 
-void check_ply(const std::string& path) {
-  std::ifstream in = open_input_file(path, "world file");
+// `element NAME COUNT` (the rest of line `ls`, at `where`).
+PlyElement parse_element(std::istringstream& ls, const std::string& where,
+                         const std::vector<PlyElement>& elements) {
+  PlyElement e;
+  std::string count, rest;
+  ls >> e.name >> count >> rest;
+  char* end = nullptr;
+  errno = 0;
+  e.count = std::strtoll(count.c_str(), &end, 10);
+  if (e.name.empty() || count.empty() || *end != '\0' || errno == ERANGE || e.count < 0 || !rest.empty())
+    throw InputError(where, "expected 'element NAME COUNT' with a count of 0 or more");
+  if (e.count > kMaxRows)
+    throw InputError(where, "element '" + e.name + "' has " + count + " rows, more than " +
+                                std::to_string(kMaxRows) + " are not supported");
+  for (const PlyElement& o : elements)
+    if (o.name == e.name) throw InputError(where, "element '" + e.name + "' is declared twice");
+  return e;
+}
+
+// `property TYPE NAME` or `property list COUNT_TYPE VALUE_TYPE NAME`, of the last element.
+void parse_property(std::istringstream& ls, const std::string& where, std::vector<PlyElement>& elements) {
+  if (elements.empty()) throw InputError(where, "a property before any element");
+  PlyProperty p;
+  std::string type, rest;
+  ls >> type;
+  if (type == "list") {
+    std::string count_type, value_type;
+    ls >> count_type >> value_type >> p.name >> rest;
+    p.count_size = type_size(count_type);
+    p.count_signed = is_signed(count_type);
+    p.size = type_size(value_type);
+    if (p.count_size == 0 || p.size == 0 || count_type == "float" || count_type == "float32" ||
+        count_type == "double" || count_type == "float64")
+      throw InputError(where,
+                       "expected 'property list COUNT_TYPE VALUE_TYPE NAME' with an integer count type");
+  } else {
+    ls >> p.name >> rest;
+    p.size = type_size(type);
+    if (p.size == 0) throw InputError(where, "unknown PLY property type '" + type + "'");
+  }
+  if (p.name.empty() || !rest.empty()) throw InputError(where, "expected 'property TYPE NAME'");
+  auto& props = elements.back().properties;
+  if (std::any_of(props.begin(), props.end(), [&](const PlyProperty& o) { return o.name == p.name; }))
+    throw InputError(where,
+                     "property '" + p.name + "' of element '" + elements.back().name + "' is declared twice");
+  props.push_back(p);
+}
+
+// The header up to end_header: format, elements and their properties, each line checked.
+PlyHeader parse_header(const std::string& path, std::ifstream& in) {
   std::string line;
   long line_no = 0;
   auto next_line = [&] {
@@ -67,8 +118,7 @@ void check_ply(const std::string& path) {
     return true;
   };
   if (!next_line() || line != "ply") throw InputError(path, "not a PLY file: the first line must be 'ply'");
-  std::string format;
-  std::vector<PlyElement> elements;
+  PlyHeader h;
   bool ended = false;
   while (next_line()) {
     std::istringstream ls(line);
@@ -78,53 +128,16 @@ void check_ply(const std::string& path) {
     if (key.empty() || key == "comment" || key == "obj_info") continue;
     if (key == "format") {
       std::string version;
-      ls >> format >> version;
-      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-        throw InputError(where, "unknown PLY format '" + format +
+      ls >> h.format >> version;
+      if (h.format != "ascii" && h.format != "binary_little_endian" && h.format != "binary_big_endian")
+        throw InputError(where, "unknown PLY format '" + h.format +
                                     "' (expected ascii, binary_little_endian or binary_big_endian)");
       if (version != "1.0")
         throw InputError(where, "unsupported PLY version '" + version + "' (expected 1.0)");
     } else if (key == "element") {
-      PlyElement e;
-      std::string count, rest;
-      ls >> e.name >> count >> rest;
-      char* end = nullptr;
-      errno = 0;
-      e.count = std::strtoll(count.c_str(), &end, 10);
-      if (e.name.empty() || count.empty() || *end != '\0' || errno == ERANGE || e.count < 0 || !rest.empty())
-        throw InputError(where, "expected 'element NAME COUNT' with a count of 0 or more");
-      if (e.count > kMaxRows)
-        throw InputError(where, "element '" + e.name + "' has " + count + " rows, more than " +
-                                    std::to_string(kMaxRows) + " are not supported");
-      for (const PlyElement& o : elements)
-        if (o.name == e.name) throw InputError(where, "element '" + e.name + "' is declared twice");
-      elements.push_back(e);
+      h.elements.push_back(parse_element(ls, where, h.elements));
     } else if (key == "property") {
-      if (elements.empty()) throw InputError(where, "a property before any element");
-      PlyProperty p;
-      std::string type, rest;
-      ls >> type;
-      if (type == "list") {
-        std::string count_type, value_type;
-        ls >> count_type >> value_type >> p.name >> rest;
-        p.count_size = type_size(count_type);
-        p.count_signed = is_signed(count_type);
-        p.size = type_size(value_type);
-        if (p.count_size == 0 || p.size == 0 || count_type == "float" || count_type == "float32" ||
-            count_type == "double" || count_type == "float64")
-          throw InputError(where,
-                           "expected 'property list COUNT_TYPE VALUE_TYPE NAME' with an integer count type");
-      } else {
-        ls >> p.name >> rest;
-        p.size = type_size(type);
-        if (p.size == 0) throw InputError(where, "unknown PLY property type '" + type + "'");
-      }
-      if (p.name.empty() || !rest.empty()) throw InputError(where, "expected 'property TYPE NAME'");
-      auto& props = elements.back().properties;
-      if (std::any_of(props.begin(), props.end(), [&](const PlyProperty& o) { return o.name == p.name; }))
-        throw InputError(
-            where, "property '" + p.name + "' of element '" + elements.back().name + "' is declared twice");
-      props.push_back(p);
+      parse_property(ls, where, h.elements);
     } else if (key == "end_header") {
       ended = true;
       break;
@@ -133,7 +146,12 @@ void check_ply(const std::string& path) {
     }
   }
   if (!ended) throw InputError(path, "broken PLY header: no end_header line");
-  if (format.empty()) throw InputError(path, "broken PLY header: no format line");
+  if (h.format.empty()) throw InputError(path, "broken PLY header: no format line");
+  return h;
+}
+
+// A vertex element with rows; x, y and z present, and the properties Open3D reads scalars.
+void check_vertex(const std::string& path, const std::vector<PlyElement>& elements) {
   const auto vertex =
       std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
   if (vertex == elements.end()) throw InputError(path, "no 'vertex' element: a point cloud needs one");
@@ -148,43 +166,47 @@ void check_ply(const std::string& path) {
     if (p != vertex->properties.end() && p->count_size != 0)
       throw InputError(path, std::string("vertex property '") + name + "' is a list, expected a number");
   }
+}
 
-  // Walk the data.
-  if (format == "ascii") {
-    std::istream_iterator<std::string> it(in), end;
-    long long token = 0;
-    auto next = [&](const PlyElement& e, long long row) -> double {
-      if (it == end)
-        throw InputError(path, "the data ends inside row " + std::to_string(row) + " of element '" + e.name +
-                                   "' (the header announces " + std::to_string(e.count) + " rows)");
-      const std::string& t = *it;
-      char* stop = nullptr;
-      const double v = std::strtod(t.c_str(), &stop);
-      if (stop == t.c_str() || *stop != '\0')
-        throw InputError(
-            path, "data token " + std::to_string(token) + " ('" + t.substr(0, 20) + "') is not a number");
-      ++it;
-      ++token;
-      return v;
-    };
-    for (const PlyElement& e : elements)
-      for (long long row = 0; row < e.count; ++row)
-        for (const PlyProperty& p : e.properties) {
-          if (p.count_size == 0) {
-            next(e, row);
-            continue;
-          }
-          const double n = next(e, row);
-          // The range test comes first: casting a value beyond long long is undefined.
-          if (!(n >= 0 && n <= 1e9) || n != std::floor(n))
-            throw InputError(path, "list '" + p.name + "' in row " + std::to_string(row) + " of element '" +
-                                       e.name + "' has a bad length");
-          for (long long k = 0; k < static_cast<long long>(n); ++k) next(e, row);
+// ASCII data: every element's rows as number tokens (a list's length first), nothing after them.
+void walk_ascii(const std::string& path, std::ifstream& in, const std::vector<PlyElement>& elements) {
+  std::istream_iterator<std::string> it(in), end;
+  long long token = 0;
+  auto next = [&](const PlyElement& e, long long row) -> double {
+    if (it == end)
+      throw InputError(path, "the data ends inside row " + std::to_string(row) + " of element '" + e.name +
+                                 "' (the header announces " + std::to_string(e.count) + " rows)");
+    const std::string& t = *it;
+    char* stop = nullptr;
+    const double v = std::strtod(t.c_str(), &stop);
+    if (stop == t.c_str() || *stop != '\0')
+      throw InputError(
+          path, "data token " + std::to_string(token) + " ('" + t.substr(0, 20) + "') is not a number");
+    ++it;
+    ++token;
+    return v;
+  };
+  for (const PlyElement& e : elements)
+    for (long long row = 0; row < e.count; ++row)
+      for (const PlyProperty& p : e.properties) {
+        if (p.count_size == 0) {
+          next(e, row);
+          continue;
         }
-    if (it != end) throw InputError(path, "data continues after the rows the header announces");
-    return;
-  }
-  const bool big_endian = format == "binary_big_endian";
+        const double n = next(e, row);
+        // The range test comes first: casting a value beyond long long is undefined.
+        if (!(n >= 0 && n <= 1e9) || n != std::floor(n))
+          throw InputError(path, "list '" + p.name + "' in row " + std::to_string(row) + " of element '" +
+                                     e.name + "' has a bad length");
+        for (long long k = 0; k < static_cast<long long>(n); ++k) next(e, row);
+      }
+  if (it != end) throw InputError(path, "data continues after the rows the header announces");
+}
+
+// Binary data: rows of fixed size skipped whole, rows with lists walked by their counts; the file must end
+// with the last row.
+void walk_binary(const std::string& path, std::ifstream& in, const std::vector<PlyElement>& elements,
+                 bool big_endian) {
   const std::streamoff data_start = in.tellg();
   in.seekg(0, std::ios::end);
   const long long file_size = in.tellg();
@@ -242,6 +264,18 @@ void check_ply(const std::string& path) {
   if (pos != file_size)
     throw InputError(path,
                      std::to_string(file_size - pos) + " bytes of data follow the rows the header announces");
+}
+
+}  // namespace
+
+void check_ply(const std::string& path) {
+  std::ifstream in = open_input_file(path, "world file");
+  const PlyHeader h = parse_header(path, in);
+  check_vertex(path, h.elements);
+  if (h.format == "ascii")
+    walk_ascii(path, in, h.elements);
+  else
+    walk_binary(path, in, h.elements, h.format == "binary_big_endian");
 }
 
 }  // namespace sarbench::maps::internal
