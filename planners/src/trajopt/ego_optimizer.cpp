@@ -529,132 +529,164 @@ LimitRatios limit_ratios(const UniformBspline& b, const EgoOptions& o) {
 }
 
 // Initial samples and boundary derivatives (EGO's polynomial, a front-end path or a kinodynamic trajectory).
-bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out, std::string& why) {
+// Samples of the initial curve at knot spacing ts, and the boundary states the fit holds.
+struct CurveSamples {
   std::vector<Vec3> pts;
-  double ts = o.ctrl_pt_dist_m / o.max_vel * 1.2;
-  Vec3 v0 = p.start_vel, a0 = p.start_acc, v1 = p.goal_vel, a1 = p.goal_acc;
+  double ts = 0;
+  Vec3 v0 = Vec3::Zero(), a0 = Vec3::Zero(), v1 = Vec3::Zero(), a1 = Vec3::Zero();
+};
+
+// A kinodynamic front end's trajectory, sampled at >= 7 equal times; its own boundary velocities.
+void sample_guide_trajectory(const std::vector<StateSample>& tr, CurveSamples& c) {
+  const double T = tr.back().t - tr.front().t;
+  const int K = std::max(7, static_cast<int>(std::ceil(T / c.ts)) + 1);
+  c.ts = T / (K - 1);
+  std::size_t k = 0;
+  for (int i = 0; i < K; ++i) {
+    const double t = tr.front().t + i * c.ts;
+    while (k + 1 < tr.size() && tr[k + 1].t <= t) ++k;
+    const StateSample& s = tr[k];
+    c.pts.push_back(s.p + s.v * (t - s.t) + 0.5 * s.a * (t - s.t) * (t - s.t));
+  }
+  c.pts.back() = tr.back().p;
+  c.v0 = tr.front().v;
+  c.a0 = tr.front().a;
+  c.v1 = tr.back().v;
+  c.a1 = Vec3::Zero();
+}
+
+// Cumulative arc length along a path's vertices.
+std::vector<double> arc_lengths(const std::vector<Vec3>& path) {
+  std::vector<double> cum{0};
+  for (std::size_t i = 1; i < path.size(); ++i) cum.push_back(cum.back() + (path[i] - path[i - 1]).norm());
+  return cum;
+}
+
+// The point at arc length s of the path (k: the segment search's start, advanced monotonically).
+Vec3 point_at(const std::vector<Vec3>& path, const std::vector<double>& cum, double s, std::size_t& k) {
+  while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
+  const double seg = cum[k + 1] - cum[k];
+  const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
+  return path[k] + u * (path[k + 1] - path[k]);
+}
+
+// sarbench before the clamped fit: the path at constant speed max_vel / 1.2 from t = 0, least squares.
+void sample_path_constant_speed(const EgoOptions& o, const std::vector<Vec3>& path, CurveSamples& c) {
+  const std::vector<double> cum = arc_lengths(path);
+  const double L = cum.back();
+  const int K = std::max(7, static_cast<int>(std::ceil(L / o.ctrl_pt_dist_m)) + 1);
+  const double step = L / (K - 1);
+  c.ts = step / o.max_vel * 1.2;
+  std::size_t k = 0;
+  for (int i = 0; i < K; ++i) c.pts.push_back(point_at(path, cum, i * step, k));
+}
+
+// The path timed with a trapezoidal speed profile from the start speed to the end speed (rest to rest for a
+// plan; a replan starts at the vehicle's speed), cruising at max_vel / 1.2 and accelerating at max_acc / 1.2,
+// so the samples agree with the boundary velocities and the clamped fit keeps the path's shape up to its
+// ends. False for a path of no length.
+bool sample_path_trapezoidal(const EgoOptions& o, const EgoProblem& p, CurveSamples& c) {
+  const std::vector<double> cum = arc_lengths(p.guide);
+  const double L = cum.back();
+  if (L < 1e-6) return false;
+  const double vc = o.max_vel / 1.2, ac = o.max_acc / 1.2;
+  const double vs = std::min(p.start_vel.norm(), vc), ve = std::min(p.goal_vel.norm(), vc);
+  // Peak speed: cruise, or the meeting point of the two ramps; a path too short for the ramps is flown at
+  // constant acceleration from vs to ve.
+  const double vp = std::min(vc, std::sqrt(ac * L + 0.5 * (vs * vs + ve * ve)));
+  double t1, t2, T, acc1, acc2;  // ramp ends, duration, ramp accelerations
+  if (vp >= std::max(vs, ve)) {
+    acc1 = ac;
+    acc2 = ac;
+    t1 = (vp - vs) / ac;
+    const double d1 = 0.5 * (vs + vp) * t1, d3 = 0.5 * (vp + ve) * (vp - ve) / ac;
+    t2 = t1 + (L - d1 - d3) / vp;
+    T = t2 + (vp - ve) / ac;
+  } else {
+    T = 2 * L / std::max(vs + ve, 1e-9);
+    acc1 = (ve - vs) / T;
+    acc2 = -acc1;
+    t1 = T;
+    t2 = T;
+  }
+  auto arc = [&](double t) {  // distance along the path at time t
+    if (t <= t1) return vs * t + 0.5 * acc1 * t * t;
+    const double d1 = vs * t1 + 0.5 * acc1 * t1 * t1;
+    if (t <= t2) return d1 + vp * (t - t1);
+    const double u = t - t2;
+    return d1 + vp * (t2 - t1) + vp * u - 0.5 * acc2 * u * u;
+  };
+  const int K = std::max(7, static_cast<int>(std::ceil(T / (o.ctrl_pt_dist_m / vc))) + 1);
+  c.ts = T / (K - 1);
+  std::size_t k = 0;
+  for (int i = 0; i < K; ++i)
+    c.pts.push_back(point_at(p.guide, cum, i + 1 == K ? L : std::clamp(arc(i * c.ts), 0.0, L), k));
+  return true;
+}
+
+// EGO's polynomial initialisation: the quintic from start to goal sampled at ts, shrunk by 1.5 until
+// consecutive samples are <= 1.5 x the control point spacing apart and there are >= 7; the goal
+// acceleration is the quintic's at the last sample. False when start and goal coincide.
+bool sample_polynomial(const EgoOptions& o, const EgoProblem& p, CurveSamples& c) {
+  const double dist = (p.goal - p.start).norm();
+  if (dist < 1e-6) return false;
+  const QuinticSegment poly(p.start, p.start_vel, p.start_acc, p.goal, p.goal_vel, p.goal_acc,
+                            ego_initial_time(dist, o.max_vel, o.max_acc));
+  c.ts *= 1.5;
+  bool too_far;
+  double t_last = 0;
+  do {
+    c.ts /= 1.5;
+    c.pts.clear();
+    too_far = false;
+    Vec3 last = poly.derivative(0, 0);
+    double t = 0;
+    for (; t < poly.duration(); t += c.ts) {
+      const Vec3 pt = poly.derivative(t, 0);
+      if ((last - pt).norm() > o.ctrl_pt_dist_m * 1.5) {
+        too_far = true;
+        break;
+      }
+      last = pt;
+      c.pts.push_back(pt);
+    }
+    t_last = t - c.ts;
+  } while (too_far || c.pts.size() < 7);
+  c.a1 = poly.derivative(t_last, 2);
+  return true;
+}
+
+// The initial B-spline: from the front end's trajectory, its path, or EGO's polynomial; false (and why)
+// when start and goal coincide.
+bool initial_curve(const EgoOptions& o, const EgoProblem& p, UniformBspline& out, std::string& why) {
+  CurveSamples c;
+  c.ts = o.ctrl_pt_dist_m / o.max_vel * 1.2;
+  c.v0 = p.start_vel;
+  c.a0 = p.start_acc;
+  c.v1 = p.goal_vel;
+  c.a1 = p.goal_acc;
   if (!p.guide_trajectory.empty()) {
-    const auto& tr = p.guide_trajectory;
-    const double T = tr.back().t - tr.front().t;
-    const int K = std::max(7, static_cast<int>(std::ceil(T / ts)) + 1);
-    ts = T / (K - 1);
-    std::size_t k = 0;
-    for (int i = 0; i < K; ++i) {
-      const double t = tr.front().t + i * ts;
-      while (k + 1 < tr.size() && tr[k + 1].t <= t) ++k;
-      const StateSample& s = tr[k];
-      pts.push_back(s.p + s.v * (t - s.t) + 0.5 * s.a * (t - s.t) * (t - s.t));
-    }
-    pts.back() = tr.back().p;
-    v0 = tr.front().v;
-    a0 = tr.front().a;
-    v1 = tr.back().v;
-    a1 = Vec3::Zero();
+    sample_guide_trajectory(p.guide_trajectory, c);
   } else if (!p.guide.empty() && !o.clamped_fit) {
-    // sarbench before the clamped fit: the path at constant speed max_vel / 1.2 from t = 0, least squares.
-    std::vector<double> cum{0};
-    for (std::size_t i = 1; i < p.guide.size(); ++i)
-      cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
-    const double L = cum.back();
-    const int K = std::max(7, static_cast<int>(std::ceil(L / o.ctrl_pt_dist_m)) + 1);
-    const double step = L / (K - 1);
-    ts = step / o.max_vel * 1.2;
-    std::size_t k = 0;
-    for (int i = 0; i < K; ++i) {
-      const double s = i * step;
-      while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
-      const double seg = cum[k + 1] - cum[k];
-      const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
-      pts.push_back(p.guide[k] + u * (p.guide[k + 1] - p.guide[k]));
-    }
+    sample_path_constant_speed(o, p.guide, c);
   } else if (!p.guide.empty()) {
-    // The path is timed with a trapezoidal speed profile from the start speed to the end speed (rest to rest
-    // for a plan; a replan starts at the vehicle's speed), cruising at max_vel / 1.2 and accelerating at
-    // max_acc / 1.2, so the samples agree with the boundary velocities and the clamped fit below keeps the
-    // path's shape up to its ends.
-    std::vector<double> cum{0};
-    for (std::size_t i = 1; i < p.guide.size(); ++i)
-      cum.push_back(cum.back() + (p.guide[i] - p.guide[i - 1]).norm());
-    const double L = cum.back();
-    if (L < 1e-6) {
+    if (!sample_path_trapezoidal(o, p, c)) {
       why = "start and goal coincide";
       return false;
-    }
-    const double vc = o.max_vel / 1.2, ac = o.max_acc / 1.2;
-    const double vs = std::min(p.start_vel.norm(), vc), ve = std::min(p.goal_vel.norm(), vc);
-    // Peak speed: cruise, or the meeting point of the two ramps; a path too short for the ramps is flown at
-    // constant acceleration from vs to ve.
-    const double vp = std::min(vc, std::sqrt(ac * L + 0.5 * (vs * vs + ve * ve)));
-    double t1, t2, T, acc1, acc2;  // ramp ends, duration, ramp accelerations
-    if (vp >= std::max(vs, ve)) {
-      acc1 = ac;
-      acc2 = ac;
-      t1 = (vp - vs) / ac;
-      const double d1 = 0.5 * (vs + vp) * t1, d3 = 0.5 * (vp + ve) * (vp - ve) / ac;
-      t2 = t1 + (L - d1 - d3) / vp;
-      T = t2 + (vp - ve) / ac;
-    } else {
-      T = 2 * L / std::max(vs + ve, 1e-9);
-      acc1 = (ve - vs) / T;
-      acc2 = -acc1;
-      t1 = T;
-      t2 = T;
-    }
-    auto arc = [&](double t) {  // distance along the path at time t
-      if (t <= t1) return vs * t + 0.5 * acc1 * t * t;
-      const double d1 = vs * t1 + 0.5 * acc1 * t1 * t1;
-      if (t <= t2) return d1 + vp * (t - t1);
-      const double u = t - t2;
-      return d1 + vp * (t2 - t1) + vp * u - 0.5 * acc2 * u * u;
-    };
-    const int K = std::max(7, static_cast<int>(std::ceil(T / (o.ctrl_pt_dist_m / vc))) + 1);
-    ts = T / (K - 1);
-    std::size_t k = 0;
-    for (int i = 0; i < K; ++i) {
-      const double s = i + 1 == K ? L : std::clamp(arc(i * ts), 0.0, L);
-      while (k + 2 < cum.size() && cum[k + 1] < s) ++k;
-      const double seg = cum[k + 1] - cum[k];
-      const double u = seg > 0 ? std::clamp((s - cum[k]) / seg, 0.0, 1.0) : 0.0;
-      pts.push_back(p.guide[k] + u * (p.guide[k + 1] - p.guide[k]));
     }
   } else {
-    const double dist = (p.goal - p.start).norm();
-    if (dist < 1e-6) {
+    if (!sample_polynomial(o, p, c)) {
       why = "start and goal coincide";
       return false;
     }
-    const QuinticSegment poly(p.start, p.start_vel, p.start_acc, p.goal, p.goal_vel, p.goal_acc,
-                              ego_initial_time(dist, o.max_vel, o.max_acc));
-    // EGO: shrink ts by 1.5 until consecutive samples are <= 1.5 x spacing apart and there are >= 7.
-    ts *= 1.5;
-    bool too_far;
-    double t_last = 0;
-    do {
-      ts /= 1.5;
-      pts.clear();
-      too_far = false;
-      Vec3 last = poly.derivative(0, 0);
-      double t = 0;
-      for (; t < poly.duration(); t += ts) {
-        const Vec3 pt = poly.derivative(t, 0);
-        if ((last - pt).norm() > o.ctrl_pt_dist_m * 1.5) {
-          too_far = true;
-          break;
-        }
-        last = pt;
-        pts.push_back(pt);
-      }
-      t_last = t - ts;
-    } while (too_far || pts.size() < 7);
     // EGO's own fit, whatever clamped_fit says: the polynomial's samples agree with its boundary states, so
-    // the least-squares curve ends within millimetres of them (2.9 mm at most on the 300 local replans of
-    // 400 pillars), and holding them exactly cost 16 % more evaluations there (the quintic's initial jerk).
-    a1 = poly.derivative(t_last, 2);
-    out = UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+    // the least-squares curve ends within millimetres of them, and holding them exactly costs evaluations
+    // (the quintic's initial jerk; results/measurements/ego.md).
+    out = UniformBspline::fit(c.pts, c.ts, c.v0, c.a0, c.v1, c.a1);
     return true;
   }
-  out = o.clamped_fit ? UniformBspline::fit_clamped(pts, ts, v0, a0, v1, a1)
-                      : UniformBspline::fit(pts, ts, v0, a0, v1, a1);
+  out = o.clamped_fit ? UniformBspline::fit_clamped(c.pts, c.ts, c.v0, c.a0, c.v1, c.a1)
+                      : UniformBspline::fit(c.pts, c.ts, c.v0, c.a0, c.v1, c.a1);
   return true;
 }
 
