@@ -100,7 +100,8 @@ datasets::ReportBlock coco_block(const DetectEvalArgs& a, const datasets::CocoGr
   return block;
 }
 
-void run_detect_eval(const DetectEvalArgs& a) {
+// The numeric flags, before any work.
+void check_detect_eval_args(const DetectEvalArgs& a) {
   if (a.max_dets.empty()) throw UsageError("--max-dets", "give at least one value");
   for (const int m : a.max_dets)
     if (m < 1) throw UsageError("--max-dets", "expected positive counts, got " + std::to_string(m));
@@ -109,20 +110,11 @@ void run_detect_eval(const DetectEvalArgs& a) {
       throw UsageError("--iou-thresholds", "expected IoU thresholds in (0, 1], got " + std::to_string(t));
   if (!(a.iou > 0 && a.iou <= 1)) throw UsageError("--iou", "expected an IoU threshold in (0, 1]");
   if (!(a.conf >= 0 && a.conf <= 1)) throw UsageError("--conf", "expected a confidence in [0, 1]");
-  check_outputs({a.output}, {a.draw});  // before any work, and before --draw writes into its folder
-  const bool voc = a.metric == "voc07" || a.metric == "voc";
-  const auto t0 = std::chrono::steady_clock::now();
-  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes, a.txt_boxes, a.relative};
-  datasets::LabelSet labels = datasets::load_label_set(gs);
-  datasets::CocoGroundTruth& gt = labels.gt;
-  datasets::LabelSource ps{
-      a.pred, a.pred_format, a.images,  a.pred_names.empty() ? a.names : a.pred_names, voc,
-      "",     a.txt_boxes,   a.relative};
-  datasets::ResultsReport rep;
-  std::vector<datasets::Detection> dets = datasets::load_predictions(ps, gt, rep);
-  std::int64_t other_classes = 0;
-  if (!a.classes.empty()) other_classes = datasets::restrict_classes(gt, dets, a.classes);
-  const double load_s = seconds_since(t0);
+}
+
+// What loading found that the user should know: images without labels, predictions dropped or rejoined.
+void report_loading(const DetectEvalArgs& a, const datasets::LabelSet& labels,
+                    const datasets::ResultsReport& rep) {
   if (labels.images_without_labels)
     spdlog::info("{}: {} images have no label file (counted as images without objects)", a.gt,
                  labels.images_without_labels);
@@ -139,6 +131,39 @@ void run_detect_eval(const DetectEvalArgs& a) {
   if (rep.unknown_category)
     spdlog::warn("{}: {} predictions of classes not in the ground truth are not evaluated", a.pred,
                  rep.unknown_category);
+}
+
+// The report's ground_truth block.
+json ground_truth_json(const DetectEvalArgs& a, const datasets::LabelSet& labels) {
+  const datasets::CocoGroundTruth& gt = labels.gt;
+  return {{"source", a.gt},
+          {"format", labels.format},
+          {"images", gt.image_ids.size()},
+          {"images_without_objects", datasets::dataset_stats(gt).images_without_objects},
+          {"images_without_label_file", labels.images_without_labels},
+          {"label_files_without_image", labels.labels_without_image},
+          {"annotations", gt.annotations.size()},
+          {"categories", gt.category_ids.size()},
+          {"classes_evaluated", a.classes.empty() ? json("all") : json(a.classes)}};
+}
+
+void run_detect_eval(const DetectEvalArgs& a) {
+  check_detect_eval_args(a);
+  check_outputs({a.output}, {a.draw});  // before any work, and before --draw writes into its folder
+  const bool voc = a.metric == "voc07" || a.metric == "voc";
+  const auto t0 = std::chrono::steady_clock::now();
+  datasets::LabelSource gs{a.gt, a.gt_format, a.images, a.names, voc, a.sizes, a.txt_boxes, a.relative};
+  datasets::LabelSet labels = datasets::load_label_set(gs);
+  datasets::CocoGroundTruth& gt = labels.gt;
+  datasets::LabelSource ps{
+      a.pred, a.pred_format, a.images,  a.pred_names.empty() ? a.names : a.pred_names, voc,
+      "",     a.txt_boxes,   a.relative};
+  datasets::ResultsReport rep;
+  std::vector<datasets::Detection> dets = datasets::load_predictions(ps, gt, rep);
+  std::int64_t other_classes = 0;
+  if (!a.classes.empty()) other_classes = datasets::restrict_classes(gt, dets, a.classes);
+  const double load_s = seconds_since(t0);
+  report_loading(a, labels, rep);
   const auto t1 = std::chrono::steady_clock::now();
   const datasets::ReportBlock block = a.metric == "coco" ? coco_block(a, gt, dets)
                                       : voc ? datasets::voc_block(gt, dets, a.iou, a.metric == "voc07")
@@ -150,22 +175,12 @@ void run_detect_eval(const DetectEvalArgs& a) {
   const double thr_s = seconds_since(t2);
   std::ostringstream os;
   os << block.text << at.text;
-  const std::int64_t without_objects = datasets::dataset_stats(gt).images_without_objects;
   json report = {
       {"schema_version", 2},
       {"kind", "detect_eval"},
       {"provenance", eval::provenance(process_argv())},
       {"metric", a.metric},
-      {"ground_truth",
-       {{"source", a.gt},
-        {"format", labels.format},
-        {"images", gt.image_ids.size()},
-        {"images_without_objects", without_objects},
-        {"images_without_label_file", labels.images_without_labels},
-        {"label_files_without_image", labels.labels_without_image},
-        {"annotations", gt.annotations.size()},
-        {"categories", gt.category_ids.size()},
-        {"classes_evaluated", a.classes.empty() ? json("all") : json(a.classes)}}},
+      {"ground_truth", ground_truth_json(a, labels)},
       {"predictions",
        {{"source", a.pred},
         {"format", datasets::resolve_prediction_format(ps)},
