@@ -253,11 +253,12 @@ void log_summary(const nlohmann::json& report) {
   }
 }
 
-int run_bench(BenchArgs& a, CLI::App& cmd) {
+// The suite: from the flags (one-off), the built-in one, or a file, with the command line's overrides;
+// `text` is the built-in suite's text while it still describes the suite.
+eval::Suite bench_suite(BenchArgs& a, CLI::App& cmd, std::string& suite_text) {
   const bool one_off = !a.world.world.empty();
   if (one_off && !a.suite.empty()) throw UsageError("bench", "give a SUITE or --world, not both");
   eval::Suite suite;
-  std::string suite_text;
   if (one_off) {
     // Missions fly a vehicle of known radius: without --inflate its map is inflated by that radius (as
     // sarbench mission does), not by 0.
@@ -284,6 +285,50 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
     suite = eval::select_configs(std::move(suite), split(a.configs), "--configs");
     suite_text.clear();  // the embedded text no longer describes the suite run
   }
+  return suite;
+}
+
+// The report of a finished sweep: the suite, its worlds and runs, this shard, the provenance.
+nlohmann::json bench_report(const eval::Suite& suite, const eval::SweepResult& r,
+                            const eval::SweepOptions& so, int jobs) {
+  eval::ReportInputs in;
+  in.suite = eval::suite_json(suite);
+  in.fingerprint = eval::suite_fingerprint(suite);
+  in.worlds = r.worlds;
+  in.runs = r.runs;
+  in.runs_total = r.runs_total;
+  in.shards.push_back(so.shard);
+  in.provenance = eval::provenance(process_argv());
+  in.provenance["jobs"] = jobs;
+  in.wall_seconds = r.wall_seconds;
+  return eval::build_report(std::move(in));
+}
+
+// Runs the sweep with SIGINT and SIGTERM stopping it between runs. A journal this run starts is removed
+// again when the run ends in an input or usage error (a world that does not load, a bad query file): left
+// behind, it would make the corrected rerun refuse to start.
+eval::SweepResult sweep_with_signals(const eval::Suite& suite, eval::SweepOptions& so) {
+  so.stop = &g_stop;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  const bool new_journal = !so.journal_path.empty() && !std::filesystem::exists(so.journal_path);
+  try {
+    eval::SweepResult r = eval::run_sweep(suite, so);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    return r;
+  } catch (const InputError&) {
+    if (new_journal) std::filesystem::remove(so.journal_path);
+    throw;
+  } catch (const UsageError&) {
+    if (new_journal) std::filesystem::remove(so.journal_path);
+    throw;
+  }
+}
+
+int run_bench(BenchArgs& a, CLI::App& cmd) {
+  std::string suite_text;
+  const eval::Suite suite = bench_suite(a, cmd, suite_text);
   if (a.print_suite) {
     write_output(a.output, suite_text.empty() ? eval::dump_report(eval::suite_json(suite)) : suite_text);
     return kExitOk;
@@ -301,26 +346,7 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   check_outputs({a.output, a.table2, table2_csv, so.journal_path});
   Progress progress(!a.no_progress);
   so.progress = [&](const eval::SweepProgress& p) { progress(p); };
-  so.stop = &g_stop;
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  // A journal this run starts is removed again when the run ends in an input or usage error (a world that
-  // does not load, a bad query file): left behind, it would make the corrected rerun refuse to start.
-  const bool new_journal = !so.journal_path.empty() && !std::filesystem::exists(so.journal_path);
-  const auto sweep = [&] {
-    try {
-      return eval::run_sweep(suite, so);
-    } catch (const InputError&) {
-      if (new_journal) std::filesystem::remove(so.journal_path);
-      throw;
-    } catch (const UsageError&) {
-      if (new_journal) std::filesystem::remove(so.journal_path);
-      throw;
-    }
-  };
-  const eval::SweepResult r = sweep();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  const eval::SweepResult r = sweep_with_signals(suite, so);
   if (r.interrupted) {
     throw Failure{130, "bench",
                   "interrupted after " + std::to_string(r.runs.size()) + " of " +
@@ -331,17 +357,7 @@ int run_bench(BenchArgs& a, CLI::App& cmd) {
   }
   if (r.resumed > 0)
     spdlog::info("{} of {} runs came from the journal {}", r.resumed, r.runs_in_shard, so.journal_path);
-  eval::ReportInputs in;
-  in.suite = eval::suite_json(suite);
-  in.fingerprint = eval::suite_fingerprint(suite);
-  in.worlds = r.worlds;
-  in.runs = r.runs;
-  in.runs_total = r.runs_total;
-  in.shards.push_back(so.shard);
-  in.provenance = eval::provenance(process_argv());
-  in.provenance["jobs"] = a.jobs;
-  in.wall_seconds = r.wall_seconds;
-  const nlohmann::json report = eval::build_report(std::move(in));
+  const nlohmann::json report = bench_report(suite, r, so, a.jobs);
   write_json(a.output, report);
   if (!a.table2.empty()) {
     write_output(a.table2, eval::table2_markdown(report));
