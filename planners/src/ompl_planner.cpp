@@ -531,6 +531,68 @@ PlanResult OmplPlanner::solve(const PlanningProblem& problem, const Termination&
   return r;
 }
 
+namespace {
+
+// Start and goal (snapped ones where the front end moved them), a goal region of half a voxel (the exact
+// goal is appended when that last segment is free), and the path-length objective. first_solution: any
+// exact solution satisfies the objective, so optimizing planners stop at the first one (otherwise OMPL
+// 1.5's optimizing planners always run to the limit).
+ob::ProblemDefinitionPtr problem_definition(const Setup& s, const PlanningProblem& problem,
+                                            const PlanResult& r, OmplMode mode, Vec3& exact_goal) {
+  ob::ScopedState<> start(s.space), goal(s.space);
+  const Vec3 from = r.start_snapped ? r.start_used : problem.start;
+  const Vec3 to = r.goal_snapped ? r.goal_used : problem.goal;
+  for (int k = 0; k < 3; ++k) {
+    start[k] = from[k];
+    goal[k] = to[k];
+  }
+  exact_goal = Vec3(goal[0], goal[1], goal[2]);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(s.si);
+  pdef->setStartAndGoalStates(start, goal, 0.5 * problem.map->geometry().resolution);
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(s.si);
+  objective->setCostThreshold(mode == OmplMode::kFirstSolution ? objective->infiniteCost() : ob::Cost(0.0));
+  pdef->setOptimizationObjective(objective);
+  return pdef;
+}
+
+// The OMPL planner `name` with its parameters set by name (SST's radii "auto": 5 and 2 voxels).
+ob::PlannerPtr configured_planner(const std::string& name,
+                                  const std::vector<std::pair<std::string, std::string>>& params,
+                                  const Setup& s, double resolution) {
+  ob::PlannerPtr planner = make_ompl(name, s.si);
+  if (name == "SST") {  // the radii's "auto" (see the constructor), unless set by name below
+    planner->params().setParam("selection_radius", format_double(5 * resolution));
+    planner->params().setParam("pruning_radius", format_double(2 * resolution));
+  }
+  for (const auto& [k, v] : params) {
+    if (v == "auto" && name == "SST") continue;
+    if (!planner->params().setParam(k, v)) throw std::runtime_error("OMPL rejected parameter " + k + "=" + v);
+  }
+  return planner;
+}
+
+// The exact solution's waypoints into r (simplified when asked; the exact goal appended when reachable).
+void take_solution(const Setup& s, const ob::ProblemDefinitionPtr& pdef, bool simplify,
+                   const Vec3& exact_goal, const maps::CollisionMap& map, PlanResult& r) {
+  auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  r.raw_length_m = path->length();
+  if (simplify) {
+    const auto ts = std::chrono::steady_clock::now();
+    og::PathSimplifier(s.si).simplifyMax(*path);
+    r.simplify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+  }
+  for (std::size_t i = 0; i < path->getStateCount(); ++i)
+    r.waypoints.push_back(DdaMotionValidator::point(path->getState(i)));
+  if ((r.waypoints.back() - exact_goal).norm() > 1e-12 &&
+      maps::segment_free(map, r.waypoints.back(), exact_goal))
+    r.waypoints.push_back(exact_goal);
+  r.length_m = polyline_length(r.waypoints);
+  r.cost = r.length_m;
+  r.status = PlanStatus::kSolved;
+}
+
+}  // namespace
+
 PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
@@ -538,34 +600,10 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   // No OMPL console output, in the child or here without isolation.
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   Setup s = make_setup(*problem.map);
-  ob::ScopedState<> start(s.space), goal(s.space);
-  for (int k = 0; k < 3; ++k) {
-    start[k] = problem.start[k];
-    goal[k] = problem.goal[k];
-  }
-  if (r.start_snapped)
-    for (int k = 0; k < 3; ++k) start[k] = r.start_used[k];
-  if (r.goal_snapped)
-    for (int k = 0; k < 3; ++k) goal[k] = r.goal_used[k];
-  auto pdef = std::make_shared<ob::ProblemDefinition>(s.si);
-  // Goal region: half a voxel around the goal (the exact goal is appended when that last segment is free).
-  pdef->setStartAndGoalStates(start, goal, 0.5 * problem.map->geometry().resolution);
-  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(s.si);
-  // first_solution: any exact solution satisfies the objective, so optimizing planners stop at the first one
-  // (otherwise OMPL 1.5's optimizing planners always run to the limit).
-  objective->setCostThreshold(options_.mode == OmplMode::kFirstSolution ? objective->infiniteCost()
-                                                                        : ob::Cost(0.0));
-  pdef->setOptimizationObjective(objective);
-  ob::PlannerPtr planner = make_ompl(ompl_name_, s.si);
-  if (ompl_name_ == "SST") {  // the radii's "auto" (see the constructor), unless set by name below
-    const double res = problem.map->geometry().resolution;
-    planner->params().setParam("selection_radius", format_double(5 * res));
-    planner->params().setParam("pruning_radius", format_double(2 * res));
-  }
-  for (const auto& [k, v] : ompl_params_) {
-    if (v == "auto" && ompl_name_ == "SST") continue;
-    if (!planner->params().setParam(k, v)) throw std::runtime_error("OMPL rejected parameter " + k + "=" + v);
-  }
+  Vec3 exact_goal;
+  const ob::ProblemDefinitionPtr pdef = problem_definition(s, problem, r, options_.mode, exact_goal);
+  ob::PlannerPtr planner =
+      configured_planner(ompl_name_, ompl_params_, s, problem.map->geometry().resolution);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const double limit = std::min(termination.seconds_left(), 3600.0);
@@ -594,22 +632,7 @@ PlanResult OmplPlanner::solve_here(const PlanningProblem& problem, const Termina
   r.counters.iterations = iterations;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
-    auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    r.raw_length_m = path->length();
-    if (options_.simplify) {
-      const auto ts = std::chrono::steady_clock::now();
-      og::PathSimplifier(s.si).simplifyMax(*path);
-      r.simplify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
-    }
-    for (std::size_t i = 0; i < path->getStateCount(); ++i)
-      r.waypoints.push_back(DdaMotionValidator::point(path->getState(i)));
-    const Vec3 exact_goal(goal[0], goal[1], goal[2]);
-    if ((r.waypoints.back() - exact_goal).norm() > 1e-12 &&
-        maps::segment_free(*problem.map, r.waypoints.back(), exact_goal))
-      r.waypoints.push_back(exact_goal);
-    r.length_m = polyline_length(r.waypoints);
-    r.cost = r.length_m;
-    r.status = PlanStatus::kSolved;
+    take_solution(s, pdef, options_.simplify, exact_goal, *problem.map, r);
   } else if (out_of_budget) {  // before an approximate solution: the budget is what ended the run
     r.status = PlanStatus::kBudgetExhausted;
     r.message = "work budget exhausted after " + std::to_string(r.counters.expansions) + " motion checks, " +
