@@ -32,8 +32,22 @@ struct PcdHeader {
   std::optional<GridGeometry> sarbench_grid;  // from a "# sarbench grid ..." comment
 };
 
-PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
-  PcdHeader h;
+// sarbench's "# sarbench grid origin X Y Z resolution R size NX NY NZ" comment (after the '#').
+void read_grid_comment(std::istringstream& ls, PcdHeader& h) {
+  std::string hash, tag, what;
+  ls >> hash >> tag >> what;
+  if (tag == "sarbench" && what == "grid") {
+    GridGeometry g;
+    std::string k1, k2, k3;
+    if (ls >> k1 >> g.origin.x() >> g.origin.y() >> g.origin.z() >> k2 >> g.resolution >> k3 >> g.size.x() >>
+            g.size.y() >> g.size.z() &&
+        k1 == "origin" && k2 == "resolution" && k3 == "size" && g.resolution > 0 && g.size.minCoeff() > 0)
+      h.sarbench_grid = g;
+  }
+}
+
+// The header's lines up to DATA, each key read into h.
+void read_pcd_header_lines(const std::string& path, std::ifstream& in, PcdHeader& h) {
   std::string line;
   long line_no = 0;
   while (std::getline(in, line)) {
@@ -42,16 +56,7 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
     if (line.empty()) continue;
     std::istringstream ls(line);
     if (line[0] == '#') {
-      std::string hash, tag, what;
-      ls >> hash >> tag >> what;
-      if (tag == "sarbench" && what == "grid") {
-        GridGeometry g;
-        std::string k1, k2, k3;
-        if (ls >> k1 >> g.origin.x() >> g.origin.y() >> g.origin.z() >> k2 >> g.resolution >> k3 >>
-                g.size.x() >> g.size.y() >> g.size.z() &&
-            k1 == "origin" && k2 == "resolution" && k3 == "size" && g.resolution > 0 && g.size.minCoeff() > 0)
-          h.sarbench_grid = g;
-      }
+      read_grid_comment(ls, h);
       continue;
     }
     std::string key;
@@ -88,10 +93,10 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
       throw InputError(at_line(path, line_no), "unexpected PCD header line '" + line.substr(0, 40) + "'");
     }
   }
-  if (h.data.empty()) throw InputError(path, "broken PCD header: no DATA line");
-  if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
-    throw InputError(
-        path, "broken PCD header: DATA must be ascii, binary or binary_compressed, not '" + h.data + "'");
+}
+
+// FIELDS, SIZE, TYPE and COUNT agree and describe numbers; x, y and z are single values.
+void check_pcd_fields(const std::string& path, PcdHeader& h) {
   auto has = [&](const char* f) { return std::find(h.fields.begin(), h.fields.end(), f) != h.fields.end(); };
   if (!has("x") || !has("y") || !has("z"))
     throw InputError(path, "broken PCD header: FIELDS must include x, y and z");
@@ -123,6 +128,10 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
     if ((f == "x" || f == "y" || f == "z") && h.counts[i] != 1)
       throw InputError(path, "broken PCD header: field '" + f + "' must have COUNT 1");
   }
+}
+
+// WIDTH, HEIGHT and POINTS agree and stay within 2^31 points.
+void check_pcd_counts(const std::string& path, PcdHeader& h) {
   if (h.width < 0) throw InputError(path, "broken PCD header: no WIDTH");
   constexpr long long kMaxPoints = 1LL << 31;
   if (h.width > kMaxPoints || h.height > kMaxPoints || h.width * h.height > kMaxPoints)
@@ -132,6 +141,17 @@ PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
   if (h.points != h.width * h.height)
     throw InputError(path, "broken PCD header: POINTS " + std::to_string(h.points) +
                                " differs from WIDTH x HEIGHT = " + std::to_string(h.width * h.height));
+}
+
+PcdHeader parse_pcd_header(const std::string& path, std::ifstream& in) {
+  PcdHeader h;
+  read_pcd_header_lines(path, in, h);
+  if (h.data.empty()) throw InputError(path, "broken PCD header: no DATA line");
+  if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
+    throw InputError(
+        path, "broken PCD header: DATA must be ascii, binary or binary_compressed, not '" + h.data + "'");
+  check_pcd_fields(path, h);
+  check_pcd_counts(path, h);
   return h;
 }
 
