@@ -18,6 +18,7 @@
 #include "sarbench/eval/report.hpp"
 #include "sarbench/planners/grid_search.hpp"
 #include "tests/eval/report_inputs.hpp"
+#include "tests/planners/renamed_astar.hpp"
 
 extern char** environ;
 
@@ -72,23 +73,8 @@ TEST(Sweep, ThreadCountDoesNotChangeResults) {
 // A planner registered by an embedding program runs in a suite through the registry the suite was parsed
 // with: the same results as the built-in it wraps, its own name in the report.
 TEST(Sweep, SuitesRunPlannersOfTheRegistryTheyAreGiven) {
-  class Renamed : public planners::Planner {
-   public:
-    Renamed() {
-      spec_ = inner_.spec();
-      spec_.name = "my_astar";
-    }
-    const planners::PlannerSpec& spec() const override { return spec_; }
-    planners::PlanResult solve(const planners::PlanningProblem& p, const planners::Termination& t) override {
-      return inner_.solve(p, t);
-    }
-
-   private:
-    planners::AStarPlanner inner_{true};
-    planners::PlannerSpec spec_;
-  };
   planners::PlannerRegistry reg = planners::builtin_registry();
-  reg.add("my_astar", [] { return std::make_unique<Renamed>(); });
+  reg.add("my_astar", [] { return std::make_unique<planners::testing::RenamedAStar>("my_astar"); });
   const auto suite = [](const char* planner) {
     nlohmann::json j = nlohmann::json::parse(R"({"name": "reg", "seed": 2,
       "worlds": [{"name": "m", "source": "maze:cells_x=3,cells_y=3,cells_z=1,resolution=0.2", "queries": {"random": 4}}],

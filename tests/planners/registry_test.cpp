@@ -7,6 +7,7 @@
 #include "sarbench/core/error.hpp"
 #include "sarbench/planners/grid_search.hpp"
 #include "sarbench/planners/trajopt/ego_optimizer.hpp"
+#include "tests/planners/renamed_astar.hpp"
 
 namespace sarbench::planners {
 namespace {
@@ -83,31 +84,12 @@ TEST(Registry, SstRecordsTheRadiiItRuns) {
 namespace sarbench::planners {
 namespace {
 
-// A planner an embedding program registers: a straight-line-first grid search (here A* under another name,
-// counting its calls), to show that every consumer takes the registry it is given.
-class CountingGridSearch : public Planner {
- public:
-  explicit CountingGridSearch(int* calls) : calls_(calls) {
-    spec_ = inner_.spec();
-    spec_.name = "counting_grid";
-    spec_.description = "A* that counts its calls (test)";
-  }
-  const PlannerSpec& spec() const override { return spec_; }
-  PlanResult solve(const PlanningProblem& p, const Termination& t) override {
-    ++*calls_;
-    return inner_.solve(p, t);
-  }
-
- private:
-  AStarPlanner inner_{true};
-  PlannerSpec spec_;
-  int* calls_;
-};
+using testing::RenamedAStar;
 
 TEST(Registry, EmbeddingProgramsRegisterTheirOwnPlanners) {
   int calls = 0;
   PlannerRegistry reg = builtin_registry();
-  reg.add("counting_grid", [&calls] { return std::make_unique<CountingGridSearch>(&calls); });
+  reg.add("counting_grid", [&calls] { return std::make_unique<RenamedAStar>("counting_grid", &calls); });
   EXPECT_TRUE(reg.has("counting_grid"));
   EXPECT_FALSE(default_registry().has("counting_grid"));
   EXPECT_EQ(reg.segment_searches(),
