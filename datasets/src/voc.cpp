@@ -104,6 +104,90 @@ double voc_iou(const Box& a, const Box& b) {
   return inter / ua;
 }
 
+namespace {
+
+// VOC2007's 11-point AP: the mean of the best precision at recall >= 0, 0.1, ..., 1.
+double eleven_point_ap(const std::vector<double>& rec, const std::vector<double>& prec) {
+  double ap = 0;
+  for (int k = 0; k <= 10; ++k) {
+    // np.linspace(0, 1, 11) as numpy computes it (k * 0.1, so 0.30000000000000004 at k = 3): a recall of
+    // exactly 0.6 is then below the 0.6 threshold, as in the reference evaluators.
+    const double r = k == 10 ? 1.0 : static_cast<double>(k) * (1.0 / 10.0);
+    double p = 0;
+    for (std::size_t i = 0; i < rec.size(); ++i)
+      if (rec[i] >= r) p = std::max(p, prec[i]);
+    ap += p;
+  }
+  return ap / 11.0;
+}
+
+// The all-point AP (VOC 2010 on): the area under the precision envelope.
+double all_point_ap(const std::vector<double>& rec, const std::vector<double>& prec) {
+  std::vector<double> mrec{0}, mpre{0};
+  mrec.insert(mrec.end(), rec.begin(), rec.end());
+  mpre.insert(mpre.end(), prec.begin(), prec.end());
+  mrec.push_back(1);
+  mpre.push_back(0);
+  for (std::size_t i = mpre.size() - 1; i > 0; --i) mpre[i - 1] = std::max(mpre[i - 1], mpre[i]);
+  double ap = 0;
+  for (std::size_t i = 1; i < mrec.size(); ++i)
+    if (mrec[i] != mrec[i - 1]) ap += (mrec[i] - mrec[i - 1]) * mpre[i];
+  return ap;
+}
+
+// One class: its detections by confidence, each matched to the unseen ground truth of highest IoU in its
+// image (a difficult one counts as neither TP nor FP); recall and precision after each counted detection.
+void class_precision_recall(const std::vector<LabeledBox>& gt, const std::vector<LabeledBox>& dets,
+                            double thr, VocClassResult& c, std::vector<double>& rec,
+                            std::vector<double>& prec) {
+  std::map<std::string, std::vector<const LabeledBox*>> by_image;
+  for (const auto& g : gt)
+    if (g.label == c.label) {
+      by_image[g.image].push_back(&g);
+      c.positives += !g.difficult;
+    }
+  std::vector<const LabeledBox*> d;
+  for (const auto& x : dets)
+    if (x.label == c.label) d.push_back(&x);
+  std::stable_sort(d.begin(), d.end(),
+                   [](const LabeledBox* a, const LabeledBox* b) { return a->confidence > b->confidence; });
+  c.detections = static_cast<int>(d.size());
+  std::map<std::string, std::vector<char>> seen;
+  for (const auto& [img, v] : by_image) seen[img].assign(v.size(), 0);
+  std::vector<double> tp(d.size(), 0), fp(d.size(), 0);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const auto it = by_image.find(d[i]->image);
+    double best = -1;
+    int jmax = -1;
+    if (it != by_image.end())
+      for (std::size_t j = 0; j < it->second.size(); ++j) {
+        const double o = voc_iou(d[i]->box, it->second[j]->box);
+        if (o > best) {
+          best = o;
+          jmax = static_cast<int>(j);
+        }
+      }
+    if (jmax >= 0 && best >= thr) {
+      if (it->second[jmax]->difficult) continue;  // neither TP nor FP
+      char& s = seen[d[i]->image][jmax];
+      (s ? fp[i] : tp[i]) = 1;
+      s = 1;
+    } else {
+      fp[i] = 1;
+    }
+  }
+  double acc_tp = 0, acc_fp = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    acc_tp += tp[i];
+    acc_fp += fp[i];
+    if (tp[i] == 0 && fp[i] == 0) continue;  // a difficult match
+    rec.push_back(c.positives ? acc_tp / c.positives : 0.0);
+    prec.push_back(acc_tp / (acc_tp + acc_fp));
+  }
+}
+
+}  // namespace
+
 VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<LabeledBox>& dets, double thr,
                        bool eleven_point) {
   std::set<std::string> labels;
@@ -114,75 +198,9 @@ VocResult evaluate_voc(const std::vector<LabeledBox>& gt, const std::vector<Labe
   for (const std::string& label : labels) {
     VocClassResult c;
     c.label = label;
-    std::map<std::string, std::vector<const LabeledBox*>> by_image;
-    for (const auto& g : gt)
-      if (g.label == label) {
-        by_image[g.image].push_back(&g);
-        c.positives += !g.difficult;
-      }
-    std::vector<const LabeledBox*> d;
-    for (const auto& x : dets)
-      if (x.label == label) d.push_back(&x);
-    std::stable_sort(d.begin(), d.end(),
-                     [](const LabeledBox* a, const LabeledBox* b) { return a->confidence > b->confidence; });
-    c.detections = static_cast<int>(d.size());
-    std::map<std::string, std::vector<char>> seen;
-    for (const auto& [img, v] : by_image) seen[img].assign(v.size(), 0);
-    std::vector<double> tp(d.size(), 0), fp(d.size(), 0);
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      const auto it = by_image.find(d[i]->image);
-      double best = -1;
-      int jmax = -1;
-      if (it != by_image.end())
-        for (std::size_t j = 0; j < it->second.size(); ++j) {
-          const double o = voc_iou(d[i]->box, it->second[j]->box);
-          if (o > best) {
-            best = o;
-            jmax = static_cast<int>(j);
-          }
-        }
-      if (jmax >= 0 && best >= thr) {
-        if (it->second[jmax]->difficult) continue;  // neither TP nor FP
-        char& s = seen[d[i]->image][jmax];
-        (s ? fp[i] : tp[i]) = 1;
-        s = 1;
-      } else {
-        fp[i] = 1;
-      }
-    }
     std::vector<double> rec, prec;
-    double acc_tp = 0, acc_fp = 0;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      acc_tp += tp[i];
-      acc_fp += fp[i];
-      if (tp[i] == 0 && fp[i] == 0) continue;  // a difficult match
-      rec.push_back(c.positives ? acc_tp / c.positives : 0.0);
-      prec.push_back(acc_tp / (acc_tp + acc_fp));
-    }
-    if (eleven_point) {
-      double ap = 0;
-      for (int k = 0; k <= 10; ++k) {
-        // np.linspace(0, 1, 11) as numpy computes it (k * 0.1, so 0.30000000000000004 at k = 3): a recall
-        // of exactly 0.6 is then below the 0.6 threshold, as in the reference evaluators.
-        const double r = k == 10 ? 1.0 : static_cast<double>(k) * (1.0 / 10.0);
-        double p = 0;
-        for (std::size_t i = 0; i < rec.size(); ++i)
-          if (rec[i] >= r) p = std::max(p, prec[i]);
-        ap += p;
-      }
-      c.ap = ap / 11.0;
-    } else {
-      std::vector<double> mrec{0}, mpre{0};
-      mrec.insert(mrec.end(), rec.begin(), rec.end());
-      mpre.insert(mpre.end(), prec.begin(), prec.end());
-      mrec.push_back(1);
-      mpre.push_back(0);
-      for (std::size_t i = mpre.size() - 1; i > 0; --i) mpre[i - 1] = std::max(mpre[i - 1], mpre[i]);
-      double ap = 0;
-      for (std::size_t i = 1; i < mrec.size(); ++i)
-        if (mrec[i] != mrec[i - 1]) ap += (mrec[i] - mrec[i - 1]) * mpre[i];
-      c.ap = ap;
-    }
+    class_precision_recall(gt, dets, thr, c, rec, prec);
+    c.ap = eleven_point ? eleven_point_ap(rec, prec) : all_point_ap(rec, prec);
     if (c.positives > 0) {
       sum += c.ap;
       ++with_gt;
