@@ -46,7 +46,7 @@ void register_gate_command(CLI::App& app) {
                          "a repetition of another suite than the first --current");
     const eval::GateOutcome o = eval::run_gate(b, currents, rules);
     std::size_t bad = 0;
-    for (const auto& ch : o.checks) bad += ch.verdict == "regressed" || ch.verdict == "missing";
+    for (const auto& ch : o.checks) bad += !eval::passes(ch.verdict);
     if (!o.passed || a->all) std::cout << eval::gate_table(o, !a->all);
     std::cout << (o.passed ? "gate passed: " : "gate FAILED: ") << o.checks.size() << " checks, " << bad
               << " regressed or missing\n";

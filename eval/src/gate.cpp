@@ -103,11 +103,11 @@ GateOutcome run_gate(const nlohmann::json& baseline, const nlohmann::json& curre
   return run_gate(baseline, std::vector<nlohmann::json>{current}, rules);
 }
 
-GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann::json>& currents,
-                     const GateRules& rules) {
-  GateOutcome out;
-  if (currents.empty()) throw UsageError("gate", "no current report");
-  const nlohmann::json& current = currents.front();
+namespace {
+
+// Every metric rule on every (world, configuration) of the baseline's summary.
+void metric_checks(const nlohmann::json& baseline, const nlohmann::json& current, const GateRules& rules,
+                   GateOutcome& out) {
   std::map<std::pair<std::string, std::string>, const nlohmann::json*> cur;
   for (const auto& s : current["summary"])
     cur[{s["world"].get<std::string>(), s["config"].get<std::string>()}] = &s;
@@ -115,59 +115,65 @@ GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann:
     const std::string world = b["world"].get<std::string>(), config = b["config"].get<std::string>();
     const auto it = cur.find({world, config});
     for (const GateMetricRule& rule : rules.metrics) {
-      GateCheck c{world, config, rule.metric, 0, 0, "ok"};
+      GateCheck c{world, config, rule.metric, 0, 0, GateVerdict::kOk};
       bool have_b = false, have_c = false;
       c.baseline = summary_value(b, rule.metric, &have_b);
       if (!have_b) continue;  // the baseline has no such metric here: nothing to hold
       if (it == cur.end()) {
-        c.verdict = "missing";
+        c.verdict = GateVerdict::kMissing;
       } else {
         c.current = summary_value(*it->second, rule.metric, &have_c);
         const double tol = rule.absolute_tolerance + rule.relative_tolerance * std::abs(c.baseline);
         const double worse = rule.higher_is_better ? c.baseline - c.current : c.current - c.baseline;
         if (!have_c)
-          c.verdict = "missing";
+          c.verdict = GateVerdict::kMissing;
         else if (worse > tol)
-          c.verdict = "regressed";
+          c.verdict = GateVerdict::kRegressed;
         else if (-worse > tol)
-          c.verdict = "improved";
+          c.verdict = GateVerdict::kImproved;
       }
-      out.metrics_passed = out.metrics_passed && (c.verdict == "ok" || c.verdict == "improved");
-      out.passed = out.passed && (c.verdict == "ok" || c.verdict == "improved");
+      out.metrics_passed = out.metrics_passed && passes(c.verdict);
+      out.passed = out.passed && passes(c.verdict);
       out.checks.push_back(c);
     }
   }
-  // A timing ratio: the median of the per-query ratios (both configurations timed on the same query, close
-  // together, so a change of machine load between them is rare), as the report's `ratios` give it; the
-  // ratio of the two medians where the report has no such entry.
-  const auto ratio_of = [](const nlohmann::json& report, const GateRatioRule& r, bool* found) {
-    *found = false;
-    if (report.contains("ratios") && report["ratios"].is_array())
-      for (const auto& x : report["ratios"])
-        if (x.value("world", "") == r.world && x.value("numerator", "") == r.numerator &&
-            x.value("denominator", "") == r.denominator && x.value("metric", "") == r.metric &&
-            x.contains("median") && x["median"].is_number()) {
-          *found = true;
-          return x["median"].get<double>();
-        }
-    const nlohmann::json *num = nullptr, *den = nullptr;
-    for (const auto& s : report["summary"]) {
-      if (s["world"] != r.world) continue;
-      if (s["config"] == r.numerator) num = &s;
-      if (s["config"] == r.denominator) den = &s;
-    }
-    if (!num || !den) return std::nan("");
-    bool a = false, b = false;
-    const double x = summary_value(*num, r.metric, &a), y = summary_value(*den, r.metric, &b);
-    *found = a && b && y > 0;
-    return *found ? x / y : std::nan("");
-  };
+}
+
+// A timing ratio: the median of the per-query ratios (both configurations timed on the same query, close
+// together, so a change of machine load between them is rare), as the report's `ratios` give it; the ratio
+// of the two medians where the report has no such entry.
+double ratio_of(const nlohmann::json& report, const GateRatioRule& r, bool* found) {
+  *found = false;
+  if (report.contains("ratios") && report["ratios"].is_array())
+    for (const auto& x : report["ratios"])
+      if (x.value("world", "") == r.world && x.value("numerator", "") == r.numerator &&
+          x.value("denominator", "") == r.denominator && x.value("metric", "") == r.metric &&
+          x.contains("median") && x["median"].is_number()) {
+        *found = true;
+        return x["median"].get<double>();
+      }
+  const nlohmann::json *num = nullptr, *den = nullptr;
+  for (const auto& s : report["summary"]) {
+    if (s["world"] != r.world) continue;
+    if (s["config"] == r.numerator) num = &s;
+    if (s["config"] == r.denominator) den = &s;
+  }
+  if (!num || !den) return std::nan("");
+  bool a = false, b = false;
+  const double x = summary_value(*num, r.metric, &a), y = summary_value(*den, r.metric, &b);
+  *found = a && b && y > 0;
+  return *found ? x / y : std::nan("");
+}
+
+// Every ratio rule. Repetitions (several current reports of one build): the best of them counts, so a load
+// spike during one repetition does not fail the gate, while a real slowdown shows in every repetition.
+void ratio_checks(const nlohmann::json& baseline, const std::vector<nlohmann::json>& currents,
+                  const GateRules& rules, GateOutcome& out) {
   for (const GateRatioRule& rule : rules.ratios) {
-    GateCheck c{rule.world, rule.numerator + "/" + rule.denominator, rule.metric + " ratio", 0, 0, "ok"};
+    GateCheck c{rule.world,      rule.numerator + "/" + rule.denominator, rule.metric + " ratio", 0, 0,
+                GateVerdict::kOk};
     bool fb = false;
     c.baseline = ratio_of(baseline, rule, &fb);
-    // Repetitions (several current reports of one build): the best of them counts, so a load spike during
-    // one repetition does not fail the gate, while a real slowdown shows in every repetition.
     bool fc = false;
     c.current = std::nan("");
     for (const nlohmann::json& rep : currents) {
@@ -178,15 +184,25 @@ GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann:
     }
     c.repetitions = static_cast<int>(currents.size());
     if (!fb || !fc)
-      c.verdict = "missing";
+      c.verdict = GateVerdict::kMissing;
     else if (c.current > c.baseline * (1.0 + rule.relative_tolerance))
-      c.verdict = "regressed";
+      c.verdict = GateVerdict::kRegressed;
     else if (c.current * (1.0 + rule.relative_tolerance) < c.baseline)
-      c.verdict = "improved";
-    out.timing_passed = out.timing_passed && (c.verdict == "ok" || c.verdict == "improved");
-    out.passed = out.passed && (c.verdict == "ok" || c.verdict == "improved");
+      c.verdict = GateVerdict::kImproved;
+    out.timing_passed = out.timing_passed && passes(c.verdict);
+    out.passed = out.passed && passes(c.verdict);
     out.checks.push_back(c);
   }
+}
+
+}  // namespace
+
+GateOutcome run_gate(const nlohmann::json& baseline, const std::vector<nlohmann::json>& currents,
+                     const GateRules& rules) {
+  if (currents.empty()) throw UsageError("gate", "no current report");
+  GateOutcome out;
+  metric_checks(baseline, currents.front(), rules, out);
+  ratio_checks(baseline, currents, rules, out);
   return out;
 }
 
@@ -194,10 +210,10 @@ std::string gate_table(const GateOutcome& o, bool failures_only) {
   std::ostringstream os;
   os << "| world | configuration | check | baseline | current | verdict |\n|---|---|---|---|---|---|\n";
   for (const GateCheck& c : o.checks) {
-    if (failures_only && (c.verdict == "ok" || c.verdict == "improved")) continue;
+    if (failures_only && passes(c.verdict)) continue;
     os << "| " << c.world << " | " << c.config << " | " << c.what << " | " << fmt(c.baseline) << " | "
-       << (c.verdict == "missing" && !std::isfinite(c.current) ? "-" : fmt(c.current)) << " | " << c.verdict
-       << " |\n";
+       << (c.verdict == GateVerdict::kMissing && !std::isfinite(c.current) ? "-" : fmt(c.current)) << " | "
+       << to_string(c.verdict) << " |\n";
   }
   return os.str();
 }

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/core/choices.hpp"
+
 namespace sarbench::eval {
 
 struct GateMetricRule {
@@ -38,10 +40,24 @@ GateRules default_gate_rules();
 /// timings are refused as metrics (InputError).
 GateRules parse_gate_rules(const nlohmann::json& j, const std::string& where);
 
+/// A check's outcome: within tolerance, better or worse beyond it, or not measurable (absent from a report).
+enum class GateVerdict { kOk, kImproved, kRegressed, kMissing };
+inline constexpr Choices<GateVerdict, 4> kGateVerdicts{{{{GateVerdict::kOk, "ok"},
+                                                         {GateVerdict::kImproved, "improved"},
+                                                         {GateVerdict::kRegressed, "regressed"},
+                                                         {GateVerdict::kMissing, "missing"}}}};
+inline const char* to_string(GateVerdict v) {
+  return kGateVerdicts.name(v);
+}
+/// Whether a verdict passes the gate (ok or improved).
+inline bool passes(GateVerdict v) {
+  return v == GateVerdict::kOk || v == GateVerdict::kImproved;
+}
+
 struct GateCheck {
   std::string world, config, what;  ///< what: the metric, or "num/den metric" for ratios
   double baseline = 0, current = 0;
-  std::string verdict;  ///< ok, improved, regressed, missing
+  GateVerdict verdict = GateVerdict::kOk;
   int repetitions = 1;  ///< timing ratios: the current reports the best value was taken from
 };
 
