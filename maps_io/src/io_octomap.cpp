@@ -199,32 +199,39 @@ class TreeParser {
 
 }  // namespace
 
-VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
-  const bool binary = format_from_path(path) == WorldFormat::kOctomapBinary;
-  const std::string bytes = read_file(path);
-  const Header h = parse_header(path, bytes, binary);
-  // Two walks of the tree data, so that no list of its leaves is held (at 1 km, 8 bytes for each of some
-  // 1e8 leaves): the first checks the data and finds the leaves' bounds, the second rasterises them.
-  const auto walk = [&](auto&& on_leaf) {
-    TreeParser parser(path, bytes, h.data_offset);
-    if (h.size > 0) {
-      if (binary) {
-        parser.add_root();
-        parser.parse_bt(0, {0, 0, 0}, on_leaf);
-      } else {
-        parser.parse_ot(0, {0, 0, 0}, on_leaf);
-      }
+namespace {
+
+// One walk of the tree data, calling on_leaf for each leaf; the parser after it (node count, bytes left).
+template <class OnLeaf>
+TreeParser walk_tree(const std::string& path, const std::string& bytes, const Header& h, bool binary,
+                     OnLeaf&& on_leaf) {
+  TreeParser parser(path, bytes, h.data_offset);
+  if (h.size > 0) {
+    if (binary) {
+      parser.add_root();
+      parser.parse_bt(0, {0, 0, 0}, on_leaf);
+    } else {
+      parser.parse_ot(0, {0, 0, 0}, on_leaf);
     }
-    return parser;
-  };
-  std::int64_t leaf_count = 0;
+  }
+  return parser;
+}
+
+// The leaves' key bounds, from a first walk that checks the data against the header.
+struct LeafBounds {
+  std::int64_t leaves = 0;
   std::array<std::int64_t, 3> kmin{INT64_MAX, INT64_MAX, INT64_MAX}, kmax{0, 0, 0};
-  const TreeParser parser = walk([&](const Leaf& l) {
-    ++leaf_count;
+};
+
+LeafBounds leaf_bounds(const std::string& path, const std::string& bytes, const Header& h, bool binary,
+                       LoadReport& report) {
+  LeafBounds lb;
+  const TreeParser parser = walk_tree(path, bytes, h, binary, [&](const Leaf& l) {
+    ++lb.leaves;
     const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
     for (int k = 0; k < 3; ++k) {
-      kmin[k] = std::min<std::int64_t>(kmin[k], l.key[k]);
-      kmax[k] = std::max<std::int64_t>(kmax[k], l.key[k] + span);
+      lb.kmin[k] = std::min<std::int64_t>(lb.kmin[k], l.key[k]);
+      lb.kmax[k] = std::max<std::int64_t>(lb.kmax[k], l.key[k] + span);
     }
   });
   if (parser.nodes() != h.size)
@@ -232,41 +239,57 @@ VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, Load
                                " nodes, the data holds " + std::to_string(parser.nodes()));
   if (parser.remaining() > 0)
     report.warnings.push_back(std::to_string(parser.remaining()) + " bytes after the tree data were ignored");
-  if (leaf_count == 0) throw InputError(path, "the tree has no leaves: nothing to rasterise");
+  if (lb.leaves == 0) throw InputError(path, "the tree has no leaves: nothing to rasterise");
   report.tree_resolution_m = h.res;
   report.tree_nodes = parser.nodes();
-  report.tree_leaves = leaf_count;
+  report.tree_leaves = lb.leaves;
+  return lb;
+}
 
-  const double res = options.resolution_m.value_or(h.res);
-  if (!(res > 0.0)) throw UsageError("--resolution", "must be positive");
-  const bool native = std::abs(res - h.res) <= 1e-12 * h.res;
+// The grid: the leaves' bounds at the tree's resolution (native), else aligned at `res`.
+GridGeometry tree_geometry(const std::string& path, const Header& h, const LeafBounds& lb, double res,
+                           bool native) {
   GridGeometry g;
   if (native) {
     g.resolution = h.res;
     for (int k = 0; k < 3; ++k) {
-      g.origin[k] = static_cast<double>(kmin[k] - kKeyOffset) * h.res;
-      g.size[k] = static_cast<int>(kmax[k] - kmin[k]);
+      g.origin[k] = static_cast<double>(lb.kmin[k] - kKeyOffset) * h.res;
+      g.size[k] = static_cast<int>(lb.kmax[k] - lb.kmin[k]);
     }
-  } else {
-    Vec3 lo, hi;
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = static_cast<double>(kmin[k] - kKeyOffset) * h.res;
-      hi[k] = static_cast<double>(kmax[k] - kKeyOffset) * h.res;
-    }
-    g = internal::aligned_geometry(path, lo, hi, res);
+    return g;
   }
+  Vec3 lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = static_cast<double>(lb.kmin[k] - kKeyOffset) * h.res;
+    hi[k] = static_cast<double>(lb.kmax[k] - kKeyOffset) * h.res;
+  }
+  return internal::aligned_geometry(path, lo, hi, res);
+}
+
+}  // namespace
+
+// Two walks of the tree data, so that no list of its leaves is held (at 1 km, 8 bytes for each of some 1e8
+// leaves): the first checks the data and finds the leaves' bounds, the second rasterises them.
+VoxelGrid load_octomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
+  const bool binary = format_from_path(path) == WorldFormat::kOctomapBinary;
+  const std::string bytes = read_file(path);
+  const Header h = parse_header(path, bytes, binary);
+  const LeafBounds lb = leaf_bounds(path, bytes, h, binary, report);
+  const double res = options.resolution_m.value_or(h.res);
+  if (!(res > 0.0)) throw UsageError("--resolution", "must be positive");
+  const bool native = std::abs(res - h.res) <= 1e-12 * h.res;
+  const GridGeometry g = tree_geometry(path, h, lb, res, native);
   check_memory_budget(path, g, options.memory_budget_bytes,
                       2 + options.extra_planes);  // known and occupied planes
-
   VoxelGrid grid(g, VoxelState::kUnknown);
   BitGrid& occ = grid.occupied_bits();
-  walk([&](const Leaf& l) {
+  walk_tree(path, bytes, h, binary, [&](const Leaf& l) {
     const std::int64_t span = std::int64_t{1} << (kTreeDepth - l.depth);
     std::array<int, 3> a{}, b{};
     for (int k = 0; k < 3; ++k) {
       if (native) {
-        a[k] = static_cast<int>(l.key[k] - kmin[k]);
-        b[k] = static_cast<int>(l.key[k] + span - kmin[k]);
+        a[k] = static_cast<int>(l.key[k] - lb.kmin[k]);
+        b[k] = static_cast<int>(l.key[k] + span - lb.kmin[k]);
       } else {
         const double lo = static_cast<double>(l.key[k] - kKeyOffset) * h.res;
         const double hi = static_cast<double>(l.key[k] + span - kKeyOffset) * h.res;
