@@ -571,8 +571,10 @@ struct SearchConfig {
 };
 
 /// One direction of a search: node store, open list (RadixHeap for consistent heuristics, OpenList for
-/// weighted A*), heuristic toward `target`.
-template <class Open>
+/// weighted A*), heuristic toward `target`. With kMeetInMiddle the open list is ordered by MM's priority
+/// max(g + h, g_scale g) (set_g_scale: 2 for MM, 1/p and 1/(1-p) for fMM's sides); along any path both terms
+/// grow, so the keys stay monotone and the radix heap applies.
+template <class Open, bool kMeetInMiddle = false>
 class SearchSide {
  public:
   using Config = SearchConfig;
@@ -596,6 +598,9 @@ class SearchSide {
     push(slot, 0.0, h(source.x(), source.y(), source.z()));
   }
 
+  /// MM's g factor (before start()).
+  void set_g_scale(double s) { g_scale_ = s; }
+
   /// Admissible, consistent distance to the target in metres (unweighted).
   double h(int x, int y, int z) const { return h_(x, y, z); }
 
@@ -614,7 +619,7 @@ class SearchSide {
     }
     return false;
   }
-  /// Best f on the open list (infinity when empty).
+  /// Best key on the open list, f (MM: its priority; infinity when empty).
   double top_f() { return clean_top() ? open_.top().f : kInf; }
 
   /// Pops the best open node and closes it. Returns false when the open list is empty.
@@ -674,7 +679,7 @@ class SearchSide {
     }
     const std::unique_ptr<NodeStore::Block>* const blocks = store_.blocks();  // no allocation below
     const Heuristic h = h_;
-    const double weight = cfg_.weight;
+    const double weight = cfg_.weight, g_scale = kMeetInMiddle ? g_scale_ : 0.0;
     const bool high_g = cfg_.high_g, reopen = cfg_.reopen_closed;
     std::int64_t pushed = 0;
     for (int k = 0; k < count; ++k) {
@@ -692,7 +697,7 @@ class SearchSide {
       nb.g[nl] = ng;
       nb.parent[nl] = static_cast<std::uint8_t>(m);
       const int nx = x + mv.dx, ny = y + mv.dy, nz = z + mv.dz;
-      open_.push(entry(ns, ng, h(nx, ny, nz), weight, high_g));
+      open_.push(entry(ns, ng, h(nx, ny, nz), weight, g_scale, high_g));
       ++pushed;
       on_improve(nx, ny, nz, ng);
     }
@@ -706,6 +711,11 @@ class SearchSide {
   double g_of(int x, int y, int z) {
     const std::int64_t s = store_.find(x, y, z);
     return s < 0 ? kInf : store_.g(static_cast<std::uint32_t>(s));
+  }
+  /// Whether (x, y, z) has been expanded and not reopened.
+  bool closed_at(int x, int y, int z) {
+    const std::int64_t s = store_.find(x, y, z);
+    return s >= 0 && (store_.state(static_cast<std::uint32_t>(s)) & kClosed);
   }
   /// Voxels from the source to (x, y, z).
   std::vector<Index3> path_to(int x, int y, int z) {
@@ -733,12 +743,16 @@ class SearchSide {
   }
 
  private:
-  /// The open-list entry of a node reached at cost g: f = g + weight h, tie key -g (high-g first) or g.
-  static OpenEntry entry(std::uint32_t slot, double g, double hv, double weight, bool high_g) {
-    return OpenEntry{g + weight * hv, static_cast<float>(high_g ? -g : g), slot};
+  /// The open-list entry of a node reached at cost g: key f = g + weight h (MM: max(f, g_scale g)), tie key
+  /// -g (high-g first) or g.
+  static OpenEntry entry(std::uint32_t slot, double g, double hv, double weight, double g_scale,
+                         bool high_g) {
+    double key = g + weight * hv;
+    if constexpr (kMeetInMiddle) key = std::max(key, g_scale * g);
+    return OpenEntry{key, static_cast<float>(high_g ? -g : g), slot};
   }
   void push(std::uint32_t slot, double g, double hv) {
-    open_.push(entry(slot, g, hv, cfg_.weight, cfg_.high_g));
+    open_.push(entry(slot, g, hv, cfg_.weight, g_scale_, cfg_.high_g));
     ++generated_;
     if (static_cast<std::int64_t>(open_.size()) > peak_open_)
       peak_open_ = static_cast<std::int64_t>(open_.size());
@@ -750,6 +764,7 @@ class SearchSide {
   Open open_;
   std::vector<int> offsets_;
   std::int64_t expansions_ = 0, generated_ = 0, reexpansions_ = 0, peak_open_ = 0;
+  double g_scale_ = 0.0;
 };
 
 }  // namespace sarbench::planners::detail

@@ -57,6 +57,7 @@ void register_builtin_planners(PlannerRegistry& registry) {
   registry.add("astar", [] { return std::make_unique<AStarPlanner>(true); });
   registry.add("dijkstra", [] { return std::make_unique<AStarPlanner>(false); });
   registry.add("bidir_astar", [] { return std::make_unique<BidirectionalAStarPlanner>(); });
+  registry.add("mm", [] { return std::make_unique<MmPlanner>(); });
   registry.add("kino_astar", [] { return std::make_unique<KinodynamicAStarPlanner>(); });
   register_ompl_planners(registry);
 }

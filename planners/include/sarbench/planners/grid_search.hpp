@@ -1,5 +1,5 @@
 #pragma once
-// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, and bidirectional A*.
+// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, bidirectional A* and MM.
 //
 // Cost model (the MovingAI 3-D benchmark's, Brewer & Sturtevant 2018): 6-, 18- or 26-connected moves
 // (default 26) costing their Euclidean length (1, sqrt2, sqrt3 voxels, times the resolution). Without
@@ -90,6 +90,33 @@ class BidirectionalAStarPlanner : public Planner {
   struct Impl;
   PlannerSpec spec_;
   BidirectionalOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct MmOptions {
+  GridSearchOptions grid;
+  /// fMM's meeting fraction p: the forward priority is max(f, g / p), the backward max(f, g / (1 - p)); 0.5
+  /// is MM (max(f, 2 g) on both sides).
+  double fraction = 0.5;
+};
+
+/// MM (Holte, Felner, Sharon, Sturtevant, AAAI 2016) and fMM (Shaham, Felner, Chen, Sturtevant 2017): a
+/// bidirectional front-to-end search whose sides meet at the fraction p of the optimal cost. It expands the
+/// side with the lower minimum priority and stops when the best path found costs no more than
+/// max(C, fmin_F, fmin_B, gmin_F + gmin_B + epsilon) (C the lower minimum priority, epsilon the cheapest
+/// move); optimal with consistent heuristics (planners/src/mm.cpp).
+class MmPlanner : public Planner {
+ public:
+  MmPlanner();
+  ~MmPlanner() override;
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
+  MmOptions& options() { return options_; }
+
+ private:
+  struct Impl;
+  PlannerSpec spec_;
+  MmOptions options_;
   std::unique_ptr<Impl> impl_;
 };
 
