@@ -38,7 +38,7 @@ target_include_directories(maps_io_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} 
 
 sarbench_test(planners_tests
   SOURCES
-    planners/grid_search_test.cpp
+    planners/grid_search_test.cpp planners/bidir_bound_test.cpp
     planners/grid_engine_test.cpp
     planners/kinodynamic_astar_test.cpp
     planners/registry_test.cpp
