@@ -20,12 +20,6 @@ using planners::PlanResult;
 
 namespace {
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
 nlohmann::json vec(const maps::Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
