@@ -36,17 +36,11 @@ struct BenchArgs {
   bool print_suite = false;
   // One-off runs (one world from flags).
   WorldOptions world;
-  std::string queries, planners = "astar,bidir_astar,dijkstra", ratio_baseline;
-  int map_id = -1;
-  int random_queries = 0;
-  double min_distance_m = 0.0, max_distance_m = 1e300;
-  int max_queries = -1;
-  int query_stride = 1;
+  QueryOptions queries;
+  std::string planners = "astar,bidir_astar,dijkstra", ratio_baseline;
   std::vector<std::string> params;
   std::string optimizer = "none", init = "frontend", segment_search;
   bool mission = false;
-  int local_queries = 0;
-  double query_length_m = 7.5, query_height_m = 1.0;
   // Suite overrides and the run.
   std::uint64_t seed = 1;
   int trials = 1;
@@ -141,26 +135,7 @@ eval::Suite suite_from_flags(const BenchArgs& a) {
   w.name = std::filesystem::path(w.source).filename().string();
   w.inflation();  // validates --kernel and --unknown before anything runs
   w.unknown_policy();
-  eval::QuerySpec& q = w.queries;
-  if (!a.queries.empty()) {
-    q.kind = eval::QuerySpec::Kind::kFile;
-    q.file = a.queries;
-    q.map_id = a.map_id;
-  } else if (a.local_queries > 0) {
-    q.kind = eval::QuerySpec::Kind::kLocal;
-    q.count = a.local_queries;
-    q.length_m = a.query_length_m;
-    q.height_m = a.query_height_m;
-  } else if (a.random_queries > 0) {
-    q.kind = eval::QuerySpec::Kind::kRandom;
-    q.count = a.random_queries;
-    q.min_distance_m = a.min_distance_m;
-    q.max_distance_m = a.max_distance_m;
-  } else {
-    throw UsageError("bench", "give --queries FILE, --random-queries N or --local-queries N with --world");
-  }
-  q.stride = a.query_stride;
-  q.max = a.max_queries;
+  w.queries = a.queries.spec("bench");
   s.worlds.push_back(w);
   const eval::OptimizerKind optimizer =
       a.mission ? eval::OptimizerKind::kEgo : eval::kOptimizerKinds.parse(a.optimizer, "--optimizer");
@@ -421,35 +396,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--world", a->world.world,
                   "World file or generator spec: run this one world with the flags below")
       ->group(one);
-  cmd->add_option("--queries", a->queries,
-                  "Query file: MovingAI .3dscen (voxel coordinates, optimal costs) or CSV in metres")
-      ->group(one);
-  cmd->add_option("--map-id", a->map_id, "forest_gen CSV: keep only the rows of this map_id (-1: all)")
-      ->capture_default_str()
-      ->group(one);
-  cmd->add_option("--random-queries", a->random_queries, "Generate N random queries between free voxels")
-      ->group(one);
-  cmd->add_option("--min-distance", a->min_distance_m, "Random queries: minimum start-goal distance, metres")
-      ->capture_default_str()
-      ->group(one);
-  cmd->add_option("--max-distance", a->max_distance_m, "Random queries: maximum start-goal distance, metres")
-      ->group(one);
-  cmd->add_option("--local-queries", a->local_queries,
-                  "Generate N local queries (EGO replanning): free start, goal --query-length away")
-      ->group(one);
-  cmd->add_option("--query-length", a->query_length_m, "Local queries: start-goal distance, metres")
-      ->capture_default_str()
-      ->group(one);
-  cmd->add_option("--query-height", a->query_height_m, "Local queries: height, metres")
-      ->capture_default_str()
-      ->group(one);
-  cmd->add_option("--max-queries", a->max_queries, "Use at most this many queries (-1: all)")
-      ->capture_default_str()
-      ->group(one);
-  cmd->add_option("--query-stride", a->query_stride, "Use every k-th query")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber)
-      ->group(one);
+  add_query_options(*cmd, a->queries, one);
   cmd->add_option("--planners", a->planners, "Comma-separated planner names")
       ->capture_default_str()
       ->group(one);

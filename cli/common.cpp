@@ -74,6 +74,56 @@ maps::UnknownPolicy WorldOptions::unknown_policy() const {
   return spec().unknown_policy();
 }
 
+eval::QuerySpec QueryOptions::spec(const std::string& command) const {
+  eval::QuerySpec q;
+  if (!file.empty()) {
+    q.kind = eval::QuerySpec::Kind::kFile;
+    q.file = file;
+    q.map_id = map_id;
+  } else if (local > 0) {
+    q.kind = eval::QuerySpec::Kind::kLocal;
+    q.count = local;
+    q.length_m = length_m;
+    q.height_m = height_m;
+  } else if (random > 0) {
+    q.kind = eval::QuerySpec::Kind::kRandom;
+    q.count = random;
+    q.min_distance_m = min_distance_m;
+    q.max_distance_m = max_distance_m;
+  } else {
+    throw UsageError(command, "give --queries FILE, --random-queries N or --local-queries N with --world");
+  }
+  q.stride = stride;
+  q.max = max;
+  return q;
+}
+
+void add_query_options(CLI::App& cmd, QueryOptions& q, const std::string& group) {
+  std::vector<CLI::Option*> added = {
+      cmd.add_option("--queries", q.file,
+                     "Query file: MovingAI .3dscen (voxel coordinates, optimal costs) or CSV in metres"),
+      cmd.add_option("--map-id", q.map_id, "forest_gen CSV: keep only the rows of this map_id (-1: all)")
+          ->capture_default_str(),
+      cmd.add_option("--random-queries", q.random, "Generate N random queries between free voxels"),
+      cmd.add_option("--min-distance", q.min_distance_m,
+                     "Random queries: minimum start-goal distance, metres")
+          ->capture_default_str(),
+      cmd.add_option("--max-distance", q.max_distance_m,
+                     "Random queries: maximum start-goal distance, metres"),
+      cmd.add_option("--local-queries", q.local,
+                     "Generate N local queries (EGO replanning): free start, goal --query-length away"),
+      cmd.add_option("--query-length", q.length_m, "Local queries: start-goal distance, metres")
+          ->capture_default_str(),
+      cmd.add_option("--query-height", q.height_m, "Local queries: height, metres")->capture_default_str(),
+      cmd.add_option("--max-queries", q.max, "Use at most this many queries (-1: all)")
+          ->capture_default_str(),
+      cmd.add_option("--query-stride", q.stride, "Use every k-th query")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber)};
+  if (!group.empty())
+    for (CLI::Option* o : added) o->group(group);
+}
+
 void add_world_options(CLI::App& cmd, WorldOptions& o, bool planning) {
   cmd.add_option("--resolution", o.resolution_m,
                  "Voxel size in metres (default: the octree's own; 0.1 for point clouds; 1 for MovingAI)")

@@ -70,6 +70,24 @@ CLI::Option* add_choice(CLI::App& cmd, const std::string& name, E& target, const
       ->default_str(choices.name(target));
 }
 
+/// The queries of a one-world command (the command-line form of eval::QuerySpec).
+struct QueryOptions {
+  std::string file;
+  int map_id = -1;
+  int random = 0, local = 0;
+  double min_distance_m = 0.0, max_distance_m = 1e300;
+  double length_m = 7.5, height_m = 1.0;
+  int max = -1, stride = 1;
+
+  /// The spec; UsageError naming `command` when none of --queries, --random-queries, --local-queries is
+  /// given.
+  eval::QuerySpec spec(const std::string& command) const;
+};
+
+/// Adds --queries, --map-id, --random-queries, --min-distance, --max-distance, --local-queries,
+/// --query-length, --query-height, --max-queries and --query-stride (in `group` when not empty).
+void add_query_options(CLI::App& cmd, QueryOptions& q, const std::string& group = "");
+
 /// Adds --resolution, --margin, --memory-budget (and, with `planning`, --inflate, --kernel, --unknown).
 void add_world_options(CLI::App& cmd, WorldOptions& o, bool planning);
 
