@@ -116,5 +116,6 @@ void register_mission_command(CLI::App& app);
 void register_calibrate_command(CLI::App& app);
 void register_replay_command(CLI::App& app);
 void register_verify_command(CLI::App& app);
+void register_analyze_command(CLI::App& app);
 
 }  // namespace sarbench::cli

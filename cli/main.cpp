@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   register_calibrate_command(app);
   register_replay_command(app);
   register_verify_command(app);
+  register_analyze_command(app);
 
   // A misspelt command: CLI11 would only say that a subcommand is required. The top level takes flags only,
   // so the first other word is the command.

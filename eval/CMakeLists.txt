@@ -13,6 +13,7 @@ sarbench_library(eval
     src/figures.cpp
     src/replay.cpp
     src/verify.cpp
+    src/bidir_analysis.cpp
     ${PROJECT_BINARY_DIR}/generated/version_info.cpp
   PUBLIC_DEPS sarbench::core sarbench::maps sarbench::maps_io sarbench::planners sarbench::sim nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb SQLite::SQLite3)

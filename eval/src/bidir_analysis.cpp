@@ -1,0 +1,195 @@
+#include "sarbench/eval/bidir_analysis.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "sarbench/core/error.hpp"
+#include "sarbench/core/rng.hpp"
+#include "sarbench/eval/stats.hpp"
+#include "sarbench/planners/registry.hpp"
+
+namespace sarbench::eval {
+
+namespace {
+
+nlohmann::json vec3(const maps::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// The planners of one worker, configured alike (settings, the bound's grid options).
+std::vector<std::unique_ptr<planners::Planner>> make_planners(const BidirAnalysisOptions& o) {
+  std::vector<std::unique_ptr<planners::Planner>> out;
+  for (const std::string& name : o.planners) {
+    auto p = planners::default_registry().create(name);
+    if (!p->spec().grid || !p->spec().optimal)
+      throw UsageError("--planners", "'" + name + "' is not an optimal grid search");
+    p->params().set("connectivity", std::to_string(o.bound.grid.connectivity), "--connectivity");
+    p->params().set("corner_cutting", o.bound.grid.corner_cutting ? "true" : "false", "--corner-cutting");
+    for (const std::string& s : o.settings)
+      if (s.rfind(name + ".", 0) == 0) planners::apply_setting(*p, s);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// One query: the bound and every planner's expansions and cost.
+nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std::size_t index,
+                             const BidirAnalysisOptions& o,
+                             std::vector<std::unique_ptr<planners::Planner>>& searches) {
+  planners::PlanningProblem prob{&map, q.start, q.goal};
+  const planners::Termination term = planners::Termination::after_seconds(o.time_limit_s);
+  const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, term);
+  nlohmann::json rec = {{"query", index},
+                        {"start", vec3(q.start)},
+                        {"goal", vec3(q.goal)},
+                        {"status", planners::kBidirBoundStatuses.name(b.status)},
+                        {"message", b.message}};
+  if (b.status != planners::BidirBoundStatus::kComputed) return rec;
+  rec["cost"] = b.cost;
+  rec["epsilon"] = b.epsilon;
+  rec["forward_candidates"] = b.forward_candidates;
+  rec["backward_candidates"] = b.backward_candidates;
+  rec["vertex_cover"] = b.vertex_cover;
+  rec["forward_in_cover"] = b.forward_in_cover;
+  rec["backward_in_cover"] = b.backward_in_cover;
+  rec["meeting_g"] = b.meeting_g;
+  rec["meeting_fraction"] = b.cost > 0 ? b.meeting_g / b.cost : 0.0;
+  rec["dijkstra_expansions"] = b.dijkstra_expansions;
+  if (q.reference_cost) rec["reference_cost"] = *q.reference_cost;
+  nlohmann::json runs = nlohmann::json::object();
+  for (std::size_t i = 0; i < searches.size(); ++i) {
+    const planners::PlanResult r = searches[i]->solve(prob, term);
+    nlohmann::json j = {{"status", planners::to_string(r.status)}, {"expansions", r.counters.expansions}};
+    if (r.solved()) {
+      j["cost"] = r.cost;
+      j["optimal"] = std::abs(r.cost - b.cost) <= 1e-9 * std::max(1.0, b.cost);
+    }
+    runs[o.planners[i]] = j;
+  }
+  rec["planners"] = runs;
+  return rec;
+}
+
+nlohmann::json sample(const std::vector<double>& v, std::uint64_t seed) {
+  const SampleSummary s = summarize_sample(v, seed);
+  return {{"n", s.n},
+          {"median", s.median},
+          {"p5", s.p5},
+          {"p95", s.p95},
+          {"min", s.min},
+          {"max", s.max},
+          {"median_ci95", {s.median_ci95.first, s.median_ci95.second}}};
+}
+
+// Per planner: expansions relative to A* and to the bound; the bound relative to A*; and how often a
+// front-to-end search could halve A*'s expansions (bound <= A* / 2) and how often each one did.
+nlohmann::json summarise(const nlohmann::json& records, const BidirAnalysisOptions& o) {
+  std::map<std::string, std::int64_t> statuses;
+  std::vector<double> bound_over_astar, bound_over_candidates;
+  std::map<std::string, std::vector<double>> over_astar, over_bound;
+  std::map<std::string, std::int64_t> halved, not_optimal;
+  std::int64_t halvable = 0, computed = 0, without_candidates = 0, halvable_by_candidates = 0;
+  for (const auto& r : records) {
+    ++statuses[r["status"].get<std::string>()];
+    if (r["status"] != "computed") continue;
+    const auto& runs = r["planners"];
+    if (!runs.contains("astar") || !runs["astar"].contains("cost")) continue;
+    ++computed;
+    const double astar = runs["astar"]["expansions"].get<double>(), vc = r["vertex_cover"].get<double>();
+    if (astar > 0) bound_over_astar.push_back(vc / astar);
+    halvable += vc <= 0.5 * astar;
+    // Against A*'s own must-expand set (f < C*), a bound of the same kind: where it is empty (the straight
+    // line is free, every node ties at C*), neither bound says anything.
+    const double fc = r["forward_candidates"].get<double>();
+    if (fc > 0) {
+      bound_over_candidates.push_back(vc / fc);
+      halvable_by_candidates += vc <= 0.5 * fc;
+    } else {
+      ++without_candidates;
+    }
+    for (const std::string& name : o.planners) {
+      const auto& run = runs[name];
+      if (!run.contains("cost")) continue;
+      not_optimal[name] += !run["optimal"].get<bool>();
+      const double e = run["expansions"].get<double>();
+      if (astar > 0) over_astar[name].push_back(e / astar);
+      if (vc > 0) over_bound[name].push_back(e / vc);
+      halved[name] += e <= 0.5 * astar;
+    }
+  }
+  nlohmann::json per = nlohmann::json::object();
+  for (const std::string& name : o.planners)
+    per[name] = {
+        {"expansions_over_astar", sample(over_astar[name], mix_seed(o.seed, fnv1a(name + "/astar")))},
+        {"expansions_over_bound", sample(over_bound[name], mix_seed(o.seed, fnv1a(name + "/bound")))},
+        {"queries_at_most_half_of_astar", halved[name]},
+        {"queries_not_optimal", not_optimal[name]}};
+  return {{"queries", records.size()},
+          {"statuses", statuses},
+          {"analysed", computed},
+          {"bound_over_astar", sample(bound_over_astar, mix_seed(o.seed, fnv1a("bound/astar")))},
+          {"queries_where_half_of_astar_is_reachable", halvable},
+          {"queries_without_candidates", without_candidates},
+          {"bound_over_astar_must_expand",
+           sample(bound_over_candidates, mix_seed(o.seed, fnv1a("bound/candidates")))},
+          {"queries_where_half_of_astar_must_expand_is_reachable", halvable_by_candidates},
+          {"planners", per}};
+}
+
+}  // namespace
+
+nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions& o) {
+  BidirAnalysisOptions opts = o;
+  if (std::find(opts.planners.begin(), opts.planners.end(), "astar") == opts.planners.end())
+    opts.planners.insert(opts.planners.begin(), "astar");
+  make_planners(opts);  // refuses bad names and settings before the world loads
+  const LoadedSuiteWorld w = load_suite_world(world);
+  const std::vector<Query> queries = make_queries(world, *w.map, opts.seed);
+  std::vector<nlohmann::json> records(queries.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    try {
+      auto searches = make_planners(opts);
+      for (std::size_t i; (i = next++) < queries.size();) {
+        records[i] = analyse_query(*w.map, queries[i], i, opts, searches);
+        const std::size_t d = ++done;
+        if (opts.progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          opts.progress(d, queries.size());
+        }
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      if (!failure) failure = std::current_exception();
+      next = queries.size();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::max(1, opts.jobs); ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  nlohmann::json recs = nlohmann::json::array();
+  for (auto& r : records) recs.push_back(std::move(r));
+  nlohmann::json info = w.info;
+  info["name"] = world.name;
+  return {{"schema_version", 1},
+          {"kind", "bidir_bound"},
+          {"world", info},
+          {"options",
+           {{"planners", opts.planners},
+            {"settings", opts.settings},
+            {"connectivity", opts.bound.grid.connectivity},
+            {"corner_cutting", opts.bound.grid.corner_cutting},
+            {"max_nodes", opts.bound.max_nodes},
+            {"time_limit_s", opts.time_limit_s},
+            {"seed", opts.seed}}},
+          {"queries", recs},
+          {"summary", summarise(recs, opts)}};
+}
+
+}  // namespace sarbench::eval
