@@ -59,7 +59,7 @@ sarbench_test(eval_tests
     eval/sweep_test.cpp
     eval/report_test.cpp
     eval/replay_test.cpp
-    eval/verify_test.cpp
+    eval/verify_test.cpp eval/bidir_analysis_test.cpp
     eval/figures_test.cpp
   LIBS sarbench::eval SQLite::SQLite3 TBB::tbb)
 # The sweep tests interrupt and resume the real binary.

@@ -29,6 +29,10 @@ std::vector<std::unique_ptr<planners::Planner>> make_planners(const BidirAnalysi
     p->params().set("corner_cutting", o.bound.grid.corner_cutting ? "true" : "false", "--corner-cutting");
     for (const std::string& s : o.settings)
       if (s.rfind(name + ".", 0) == 0) planners::apply_setting(*p, s);
+    if (!p->optimal_with_current_params())
+      throw UsageError(
+          "--param",
+          "'" + name + "' is not optimal with these settings: the bound compares optimal searches");
     out.push_back(std::move(p));
   }
   return out;

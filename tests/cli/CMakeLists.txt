@@ -106,6 +106,18 @@ sarbench_cli_test(detect_eval_unknown_metric EXIT 2 STDERR "--metric: foo not in
 sarbench_cli_test(detect_eval_voc EXIT 0 STDOUT "mAP \\(VOC all-point, IoU >= 0\\.5.* = 0\\.5000"
   ARGS detect-eval --metric voc --gt ${DATA}/voc_gt --pred ${DATA}/voc_pred -o ${OUT}/voc.json)
 
+# The bidirectional lower bound (sarbench analyze bidir).
+sarbench_cli_test(analyze_bidir EXIT 0 FILE ${OUT}/bidir.json STDOUT "5 of 5 queries analysed.*mm: expansions / A\\* median"
+  ARGS analyze bidir --world ${SMALL} --random-queries 5 --min-distance 4 --planners bidir_astar,mm --param mm.fraction=0.4 -o ${OUT}/bidir.json)
+sarbench_cli_test(analyze_bidir_not_optimal EXIT 2 STDERR "--planners: 'kino_astar' is not an optimal grid search" NO_FILE ${OUT}/bidir_kino.json
+  ARGS analyze bidir --world ${SMALL} --random-queries 5 --planners kino_astar -o ${OUT}/bidir_kino.json)
+sarbench_cli_test(analyze_bidir_no_queries EXIT 2 STDERR "analyze bidir: give --queries FILE"
+  ARGS analyze bidir --world ${SMALL})
+sarbench_cli_test(analyze_bidir_bad_param EXIT 2 STDERR "--param bidir_astar.fraction=0.3: names no planner of --planners"
+  ARGS analyze bidir --world ${SMALL} --random-queries 2 --planners mm --param bidir_astar.fraction=0.3)
+sarbench_cli_test(analyze_bidir_missing_world EXIT 3 STDERR "nope\\.bt" NO_FILE ${OUT}/bidir_nope.json
+  ARGS analyze bidir --world ${OUT}/nope.bt --random-queries 2 -o ${OUT}/bidir_nope.json)
+
 # Suites, shards, merge, Table II, exports and the gate.
 set(SUITES ${PROJECT_SOURCE_DIR}/tests/data/suites)
 sarbench_cli_test(bench_suite EXIT 0 FILE ${OUT}/suite.json

@@ -1,0 +1,62 @@
+#include "sarbench/eval/bidir_analysis.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sarbench/core/error.hpp"
+
+namespace sarbench::eval {
+namespace {
+
+WorldSpec small_forest() {
+  WorldSpec w;
+  w.name = "f";
+  w.source = "forest:seed=2,pillars=30,hoops=5,size_x=10,size_y=10";
+  w.queries.kind = QuerySpec::Kind::kRandom;
+  w.queries.count = 6;
+  w.queries.min_distance_m = 5;
+  return w;
+}
+
+std::int64_t total(const nlohmann::json& report, const std::string& planner) {
+  std::int64_t n = 0;
+  for (const auto& q : report["queries"])
+    if (q["status"] == "computed") n += q["planners"][planner]["expansions"].get<std::int64_t>();
+  return n;
+}
+
+// What the report records is what ran: the fraction and the connectivity change the searches they name.
+TEST(BidirAnalysis, RecordedSettingsReachTheSearches) {
+  BidirAnalysisOptions o;
+  o.planners = {"mm"};
+  const nlohmann::json mm = analyze_bidir(small_forest(), o);
+  EXPECT_EQ(mm["options"]["planners"], nlohmann::json({"astar", "mm"}));  // A* is always the reference
+  ASSERT_EQ(mm["queries"].size(), 6U);
+  for (const auto& q : mm["queries"]) {
+    ASSERT_EQ(q["status"], "computed") << q["message"];
+    EXPECT_TRUE(q["planners"]["mm"]["optimal"].get<bool>());
+    EXPECT_LE(q["vertex_cover"].get<std::int64_t>(), q["planners"]["mm"]["expansions"].get<std::int64_t>());
+  }
+  o.settings = {"mm.fraction=0.2"};
+  const nlohmann::json fmm = analyze_bidir(small_forest(), o);
+  EXPECT_EQ(fmm["options"]["settings"], nlohmann::json({"mm.fraction=0.2"}));
+  EXPECT_NE(total(mm, "mm"), total(fmm, "mm"));
+  EXPECT_EQ(total(mm, "astar"), total(fmm, "astar"));
+  o.bound.grid.connectivity = 6;
+  const nlohmann::json six = analyze_bidir(small_forest(), o);
+  EXPECT_EQ(six["options"]["connectivity"], 6);
+  EXPECT_GT(six["queries"][0]["cost"].get<double>(), mm["queries"][0]["cost"].get<double>());
+  EXPECT_GT(six["queries"][0]["planners"]["mm"]["cost"].get<double>(),
+            mm["queries"][0]["planners"]["mm"]["cost"].get<double>());
+}
+
+TEST(BidirAnalysis, RefusesSearchesWithoutTheBoundsGuarantees) {
+  BidirAnalysisOptions o;
+  o.planners = {"kino_astar"};
+  EXPECT_THROW(analyze_bidir(small_forest(), o), UsageError);
+  o.planners = {"astar"};
+  o.settings = {"astar.weight=2"};  // weighted A* is not optimal: its settings would be refused per run
+  EXPECT_THROW(analyze_bidir(small_forest(), o), UsageError);
+}
+
+}  // namespace
+}  // namespace sarbench::eval
