@@ -292,6 +292,32 @@ std::vector<nlohmann::json> bidir_figure(const nlohmann::json& r, const std::str
            {"points", points}}};
 }
 
+// Per analysed query of an `analyze bidir` report: A*'s expansions and must-expand set, the bound, and each
+// bidirectional search's expansions.
+std::vector<nlohmann::json> bidir_bound_figure(const nlohmann::json& r, const std::string& stem,
+                                               const std::string& where) {
+  need_kind(r, "bidir_bound", where, "bidir-bound");
+  nlohmann::json points = nlohmann::json::array();
+  std::vector<std::string> searches;
+  for (const auto& n : r["options"]["planners"])
+    if (n != "astar") searches.push_back(n.get<std::string>());
+  for (const auto& q : r["queries"]) {
+    if (q["status"] != "computed" || !q["planners"]["astar"].contains("cost")) continue;
+    nlohmann::json p = {{"astar", q["planners"]["astar"]["expansions"]},
+                        {"astar_must_expand", q["forward_candidates"]},
+                        {"bound", q["vertex_cover"]}};
+    for (const std::string& n : searches)
+      if (q["planners"][n].contains("cost")) p[n] = q["planners"][n]["expansions"];
+    points.push_back(p);
+  }
+  need(!points.empty(), where, "no analysed query with A* solved");
+  return {{{"figure", "bidir-bound"},
+           {"name", stem + "_bidir_bound"},
+           {"title", r["world"].value("name", stem)},
+           {"searches", searches},
+           {"points", points}}};
+}
+
 std::vector<nlohmann::json> mission_figure(const nlohmann::json& r, const std::string& stem,
                                            const std::string& where) {
   need_kind(r, "mission", where, "mission");
@@ -363,6 +389,8 @@ const std::vector<FigureKind>& figure_kinds() {
        "planning time (log) and path length / duration box plots, success rates with intervals"},
       {"table2", "benchmark", "the paper's Table II values beside sarbench's, with intervals"},
       {"bidir", "benchmark", "bidirectional A* against A* per query: expansions and time, log-log"},
+      {"bidir-bound", "bidir_bound",
+       "per query, expansions relative to A*: the lower bound on any bidirectional search, and each search"},
       {"detection", "detect_eval", "precision-recall curves per class and object size, AP per class"},
       {"mission", "mission",
        "a mission: the true and the sensed map, the flown path coloured by speed, the replans"}};
@@ -376,6 +404,7 @@ std::vector<nlohmann::json> figure_data(const std::string& kind, const nlohmann:
   if (kind == "planners") return planners_figure(report, stem, where);
   if (kind == "table2") return table2_figure(report, stem, where);
   if (kind == "bidir") return bidir_figure(report, stem, where);
+  if (kind == "bidir-bound") return bidir_bound_figure(report, stem, where);
   if (kind == "detection") return detection_figure(report, stem, where);
   if (kind == "mission") return mission_figure(report, stem, where);
   std::string names;

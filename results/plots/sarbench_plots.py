@@ -207,6 +207,33 @@ def bidir(plt, d):
     return fig
 
 
+def bidir_bound(plt, d):
+    """Expansions relative to A*'s per query (left), and their distribution (right)."""
+    fig, axes = plt.subplots(1, 2, figsize=(DOUBLE, 3.0))
+    pts = [p for p in d["points"] if p["astar"] > 0]
+    series = [("lower bound (any front-to-end search)", "bound", "#000000")]
+    series += [(n, n, OKABE_ITO[(i + 1) % len(OKABE_ITO)]) for i, n in enumerate(d["searches"])]
+    for label, key, color in series:
+        xs = [p["astar"] for p in pts if key in p]
+        ys = [max(p[key] / p["astar"], 1e-3) for p in pts if key in p]
+        axes[0].scatter(xs, ys, s=6, alpha=0.75, color=color, label=label, linewidths=0)
+        ys = sorted(ys)
+        axes[1].step(ys, [(i + 1) / len(ys) for i in range(len(ys))], where="post", color=color, lw=1.0, label=label)
+    axes[0].axhline(0.5, ls=":", color=OKABE_ITO[3], lw=0.8)
+    axes[1].axvline(0.5, ls=":", color=OKABE_ITO[3], lw=0.8)
+    axes[0].axhline(1.0, color="#777777", lw=0.6)
+    axes[0].set_xscale("log")
+    axes[0].set_yscale("log")
+    axes[0].set_xlabel("A* expansions")
+    axes[0].set_ylabel("expansions / A*'s (dotted: the paper's 50 %)")
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("expansions / A*'s")
+    axes[1].set_ylabel("share of queries")
+    axes[1].legend(loc="lower right", fontsize=6)
+    fig.suptitle("%s: how far below A* can a bidirectional search go? (%d queries)" % (d["title"], len(pts)), fontsize=8)
+    return fig
+
+
 def detection(plt, d):
     rec = d["recall_thresholds"]
     curves = [c for c in d["pr_curves"] if c["iou"] == 0.5]
@@ -310,6 +337,7 @@ def mission(plt, d):
 
 
 FIGURES = {"mission": mission, "trajectory": trajectory, "profiles": profiles, "planners": planners, "table2": table2, "bidir": bidir,
+           "bidir-bound": bidir_bound,
            "detection": detection}
 
 

@@ -90,5 +90,21 @@ TEST(Figures, AFrontEndOnlyPlanDrawsItsPathAndRefusesProfiles) {
   EXPECT_THROW(figure_data("profiles", front_only, "p", "p.json"), InputError);
 }
 
+// The bidir-bound figure reads an analyze-bidir report: analysed queries only, each search's expansions.
+TEST(Figures, BidirBoundPlotsAnalysedQueries) {
+  const nlohmann::json r = nlohmann::json::parse(R"({"kind": "bidir_bound", "world": {"name": "w"},
+    "options": {"planners": ["astar", "mm"]},
+    "queries": [{"status": "computed", "forward_candidates": 40, "vertex_cover": 12,
+                 "planners": {"astar": {"expansions": 50, "cost": 3.0}, "mm": {"expansions": 70, "cost": 3.0}}},
+                {"status": "too_large"}]})");
+  const auto figs = figure_data("bidir-bound", r, "bb", "bb.json");
+  ASSERT_EQ(figs.size(), 1U);
+  EXPECT_EQ(figs[0]["searches"], nlohmann::json({"mm"}));
+  ASSERT_EQ(figs[0]["points"].size(), 1U);
+  EXPECT_EQ(figs[0]["points"][0]["bound"], 12);
+  EXPECT_EQ(figs[0]["points"][0]["mm"], 70);
+  EXPECT_THROW(figure_data("bidir-bound", report("plan_ego.json"), "p", "p.json"), InputError);
+}
+
 }  // namespace
 }  // namespace sarbench::eval
