@@ -66,6 +66,8 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
   for (std::size_t i = 0; i < searches.size(); ++i) {
     const planners::PlanResult r = searches[i]->solve(prob, term);
     nlohmann::json j = {{"status", planners::to_string(r.status)}, {"expansions", r.counters.expansions}};
+    if (const auto* nbs = dynamic_cast<const planners::NbsPlanner*>(searches[i].get()))
+      j["expansions_below_cstar"] = nbs->strict_expansions();  // NBS's pairs with lb < C*
     if (r.solved()) {
       j["cost"] = r.cost;
       j["optimal"] = std::abs(r.cost - b.cost) <= 1e-9 * std::max(1.0, b.cost);

@@ -633,6 +633,22 @@ class SearchSide {
     ++expansions_;
     return true;
   }
+  /// Pops the best open entry without closing its node (NBS moves it to its ready list). Returns false when
+  /// the open list is empty.
+  bool take(std::uint32_t& slot) {
+    if (!clean_top()) return false;
+    slot = open_.top().slot;
+    open_.pop();
+    return true;
+  }
+  /// Closes the node in `slot` and counts its expansion (then expand() it).
+  void close(std::uint32_t slot) {
+    std::uint8_t& st = store_.state(slot);
+    if (st & kExpanded) ++reexpansions_;
+    st |= kClosed | kExpanded;
+    ++expansions_;
+  }
+  bool closed(std::uint32_t slot) { return store_.state(slot) & kClosed; }
 
   /// Generates the neighbours of the node in `slot`. on_improve(x, y, z, g) is called for every node whose
   /// g improved.

@@ -47,6 +47,7 @@ std::size_t max_matching(const std::vector<std::vector<std::size_t>>& adj, std::
 
 TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
   int computed = 0;
+  int ties = 0;  // queries where NBS's pairs with lb = C* take it past 2 VC
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const maps::VoxelGrid grid = random_world(seed, Index3(24 + seed % 4, 16, 5), 0.12 + 0.04 * (seed % 6));
     const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
@@ -88,7 +89,7 @@ TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
     EXPECT_EQ(b.forward_in_cover + b.backward_in_cover, b.vertex_cover);
     // A lower bound on what the optimal searches expand: A* at least its forward candidates, the
     // bidirectional ones at least the cover.
-    for (const std::string setting : {"astar", "bidir_astar", "mm", "mm.fraction=0.25"}) {
+    for (const std::string setting : {"astar", "bidir_astar", "mm", "mm.fraction=0.25", "nbs"}) {
       const std::string name = setting.substr(0, setting.find('.'));
       auto p = default_registry().create(name);
       if (setting != name) apply_setting(*p, setting);
@@ -96,10 +97,18 @@ TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
       ASSERT_TRUE(r.solved());
       EXPECT_GE(r.counters.expansions, name == "astar" ? b.forward_candidates : b.vertex_cover)
           << setting << " seed " << seed;
+      // NBS expands both sides of at most one must-expand pair per cover vertex (Chen et al. 2017).
+      if (name == "nbs") {
+        const auto& nbs = dynamic_cast<const NbsPlanner&>(*p);
+        EXPECT_LE(nbs.strict_expansions(), 2 * b.vertex_cover) << "seed " << seed;
+        EXPECT_LE(nbs.strict_expansions(), r.counters.expansions);
+        ties += r.counters.expansions > 2 * b.vertex_cover;
+      }
     }
     ++computed;
   }
   EXPECT_GT(computed, 30);
+  EXPECT_GT(ties, 0);  // the strict count matters: ties at C* are frequent on these grids
 }
 
 TEST(BidirBound, StatusesForLargeAndInvalidQueries) {

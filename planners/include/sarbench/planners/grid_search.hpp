@@ -1,5 +1,5 @@
 #pragma once
-// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, bidirectional A* and MM.
+// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, bidirectional A*, MM and NBS.
 //
 // Cost model (the MovingAI 3-D benchmark's, Brewer & Sturtevant 2018): 6-, 18- or 26-connected moves
 // (default 26) costing their Euclidean length (1, sqrt2, sqrt3 voxels, times the resolution). Without
@@ -118,6 +118,29 @@ class MmPlanner : public Planner {
   PlannerSpec spec_;
   MmOptions options_;
   std::unique_ptr<Impl> impl_;
+};
+
+/// NBS (Chen, Holte, Zilles, Sturtevant, IJCAI 2017): expands pairs (u, v) of least
+/// lb = max(f_F(u), f_B(v), g_F(u) + g_B(v) + epsilon), both at once, and stops when the least lb reaches the
+/// best path's cost; optimal, and within twice the fewest expansions of any front-to-end search
+/// (planners/src/nbs.cpp, planners/bidir_bound.hpp).
+class NbsPlanner : public Planner {
+ public:
+  NbsPlanner();
+  ~NbsPlanner() override;
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
+  GridSearchOptions& options() { return options_; }
+  /// Of the last solve's expansions, those of pairs with lb < C* (the ones the 2 VC guarantee counts; NBS
+  /// may expand pairs with lb = C* on top before it finds an optimal path).
+  std::int64_t strict_expansions() const { return strict_expansions_; }
+
+ private:
+  struct Impl;
+  PlannerSpec spec_;
+  GridSearchOptions options_;
+  std::unique_ptr<Impl> impl_;
+  std::int64_t strict_expansions_ = 0;
 };
 
 }  // namespace sarbench::planners
