@@ -9,7 +9,7 @@
 // pairs are expanded in order of lb, and NBS stops when CLB >= U (the best path seen). With consistent
 // heuristics every pair with lb < C* has a side expanded by any admissible front-to-end search, and NBS
 // expands both sides of at most one such pair per cover vertex: at most twice the minimum vertex cover
-// (Chen et al., Theorem 2), plus the pairs with lb = C* it may expand before U reaches C*.
+// (Chen et al. 2017 prove the bound), plus the pairs with lb = C* it may expand before U reaches C*.
 //
 // Ready lists hold (g, slot) entries; a node moved twice (a stale waiting entry) or expanded since is
 // skipped when it comes up.
