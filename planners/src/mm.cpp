@@ -12,12 +12,12 @@
 // MM expands the side whose minimum priority is lower (C = min(prmin_F, prmin_B)) and keeps U, the cost of
 // the best s-t path seen (updated whenever a side improves a node the other side has reached). It stops
 // when U <= max(C, fmin_F, fmin_B, gmin_F + gmin_B + epsilon), epsilon the cheapest move. While an optimal
-// path of cost C* < U is not yet found, each of the four terms is at most C* (C for MM's priority: Holte et al.
-// 2016 prove it; fmin from A*'s argument: an optimal path has a node open in F with its optimal g, and
-// f <= C* there; gmin_F + gmin_B + epsilon: the path has a node open in F and a later one open in B with
-// their optimal g, at least one move apart). So at the stop U = C*. fmin and gmin are read from lazy heaps
-// beside the open lists (an entry is live while its node is open at that g). Tests check the cost against
-// A* and MovingAI's optimal costs.
+// path of cost C* < U is not yet found, each of the four terms is at most C* (C for MM's priority: Holte et
+// al. 2016 prove it; fmin from A*'s argument: an optimal path has a node open in F with its optimal g, and f
+// <= C* there; gmin_F + gmin_B + epsilon: the path has a node open in F and a later one open in B with their
+// optimal g, at least one move apart). So at the stop U = C*. fmin and gmin are read from lazy heaps beside
+// the open lists (an entry is live while its node is open at that g). Tests check the cost against A* and
+// MovingAI's optimal costs.
 
 #include <chrono>
 #include <queue>
