@@ -16,7 +16,7 @@ namespace {
 struct AnalyzeArgs {
   WorldOptions world;
   QueryOptions queries;
-  std::string planners = "astar,bidir_astar,mm,nbs", output;
+  std::string planners = "astar,bidir_astar,mm,nbs,dibbs", output;
   std::vector<std::string> params;
   eval::BidirAnalysisOptions o;
 };

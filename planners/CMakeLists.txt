@@ -23,7 +23,7 @@ sarbench_library(planners
     src/grid_engine.cpp
     src/grid_common.cpp
     src/astar.cpp
-    src/bidirectional_astar.cpp src/mm.cpp src/nbs.cpp src/bidir_bound.cpp
+    src/bidirectional_astar.cpp src/mm.cpp src/nbs.cpp src/dibbs.cpp src/bidir_bound.cpp
     src/kinodynamic_astar.cpp
     src/trajopt/bspline.cpp
     src/trajopt/costs.cpp

@@ -570,11 +570,14 @@ struct SearchConfig {
   bool reopen_closed = false;  ///< weighted A*: closed nodes may improve
 };
 
+/// What orders a side's open list: f = g + w h (A*), MM's max(f, g_scale g), or DIBBS's
+/// f-bar = 2 g + h(n, target) - h(n, source). All three are monotone along paths under a consistent h.
+enum class OpenKey { kF, kMm, kDibbs };
+
 /// One direction of a search: node store, open list (RadixHeap for consistent heuristics, OpenList for
-/// weighted A*), heuristic toward `target`. With kMeetInMiddle the open list is ordered by MM's priority
-/// max(g + h, g_scale g) (set_g_scale: 2 for MM, 1/p and 1/(1-p) for fMM's sides); along any path both terms
-/// grow, so the keys stay monotone and the radix heap applies.
-template <class Open, bool kMeetInMiddle = false>
+/// weighted A*), heuristic toward `target`, keyed by kKey (MM: set_g_scale, 2 for MM, 1/p and 1/(1-p) for
+/// fMM's sides); the keys stay monotone along paths, so the radix heap applies to all three.
+template <class Open, OpenKey kKey = OpenKey::kF>
 class SearchSide {
  public:
   using Config = SearchConfig;
@@ -583,6 +586,8 @@ class SearchSide {
     cfg_ = c;
     h_ =
         Heuristic{target.x(), target.y(), target.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
+    h_source_ =
+        Heuristic{source.x(), source.y(), source.z(), c.map->geometry().resolution, c.heuristic, c.manhattan};
     store_.reset(c.map->geometry());
     open_.clear();
     if constexpr (std::is_same_v<Open, RadixHeap>) open_.drop_closed_of(c.reopen_closed ? nullptr : &store_);
@@ -695,7 +700,7 @@ class SearchSide {
     }
     const std::unique_ptr<NodeStore::Block>* const blocks = store_.blocks();  // no allocation below
     const Heuristic h = h_;
-    const double weight = cfg_.weight, g_scale = kMeetInMiddle ? g_scale_ : 0.0;
+    const double weight = cfg_.weight, g_scale = kKey == OpenKey::kMm ? g_scale_ : 0.0;
     const bool high_g = cfg_.high_g, reopen = cfg_.reopen_closed;
     std::int64_t pushed = 0;
     for (int k = 0; k < count; ++k) {
@@ -713,7 +718,9 @@ class SearchSide {
       nb.g[nl] = ng;
       nb.parent[nl] = static_cast<std::uint8_t>(m);
       const int nx = x + mv.dx, ny = y + mv.dy, nz = z + mv.dz;
-      open_.push(entry(ns, ng, h(nx, ny, nz), weight, g_scale, high_g));
+      double hb = 0.0;
+      if constexpr (kKey == OpenKey::kDibbs) hb = h_source_(nx, ny, nz);
+      open_.push(entry(ns, ng, h(nx, ny, nz), hb, weight, g_scale, high_g));
       ++pushed;
       on_improve(nx, ny, nz, ng);
     }
@@ -761,21 +768,22 @@ class SearchSide {
  private:
   /// The open-list entry of a node reached at cost g: key f = g + weight h (MM: max(f, g_scale g)), tie key
   /// -g (high-g first) or g.
-  static OpenEntry entry(std::uint32_t slot, double g, double hv, double weight, double g_scale,
+  static OpenEntry entry(std::uint32_t slot, double g, double hv, double hb, double weight, double g_scale,
                          bool high_g) {
     double key = g + weight * hv;
-    if constexpr (kMeetInMiddle) key = std::max(key, g_scale * g);
+    if constexpr (kKey == OpenKey::kMm) key = std::max(key, g_scale * g);
+    if constexpr (kKey == OpenKey::kDibbs) key = 2 * g + hv - hb;
     return OpenEntry{key, static_cast<float>(high_g ? -g : g), slot};
   }
   void push(std::uint32_t slot, double g, double hv) {
-    open_.push(entry(slot, g, hv, cfg_.weight, g_scale_, cfg_.high_g));
+    open_.push(entry(slot, g, hv, 0.0, cfg_.weight, g_scale_, cfg_.high_g));  // the source: h_source = 0
     ++generated_;
     if (static_cast<std::int64_t>(open_.size()) > peak_open_)
       peak_open_ = static_cast<std::int64_t>(open_.size());
   }
 
   Config cfg_;
-  Heuristic h_;
+  Heuristic h_, h_source_;  ///< toward the target; toward the source (DIBBS)
   NodeStore store_;
   Open open_;
   std::vector<int> offsets_;

@@ -57,7 +57,7 @@ class OpenMinimum {
 }  // namespace
 
 struct MmPlanner::Impl {
-  detail::SearchSide<detail::RadixHeap, true> fwd, bwd;
+  detail::SearchSide<detail::RadixHeap, detail::OpenKey::kMm> fwd, bwd;
   OpenMinimum fmin_fwd, fmin_bwd, gmin_fwd, gmin_bwd;
   detail::MoveTable moves;
 };

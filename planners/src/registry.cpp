@@ -59,6 +59,7 @@ void register_builtin_planners(PlannerRegistry& registry) {
   registry.add("bidir_astar", [] { return std::make_unique<BidirectionalAStarPlanner>(); });
   registry.add("mm", [] { return std::make_unique<MmPlanner>(); });
   registry.add("nbs", [] { return std::make_unique<NbsPlanner>(); });
+  registry.add("dibbs", [] { return std::make_unique<DibbsPlanner>(); });
   registry.add("kino_astar", [] { return std::make_unique<KinodynamicAStarPlanner>(); });
   register_ompl_planners(registry);
 }

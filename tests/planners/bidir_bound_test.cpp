@@ -47,7 +47,7 @@ std::size_t max_matching(const std::vector<std::vector<std::size_t>>& adj, std::
 
 TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
   int computed = 0;
-  int ties = 0;  // queries where NBS's pairs with lb = C* take it past 2 VC
+  int ties = 0, dibbs_below = 0;  // queries where NBS's pairs with lb = C* take it past 2 VC
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const maps::VoxelGrid grid = random_world(seed, Index3(24 + seed % 4, 16, 5), 0.12 + 0.04 * (seed % 6));
     const maps::CollisionMap map(grid, {}, maps::UnknownPolicy::kFree);
@@ -89,12 +89,19 @@ TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
     EXPECT_EQ(b.forward_in_cover + b.backward_in_cover, b.vertex_cover);
     // A lower bound on what the optimal searches expand: A* at least its forward candidates, the
     // bidirectional ones at least the cover.
-    for (const std::string setting : {"astar", "bidir_astar", "mm", "mm.fraction=0.25", "nbs"}) {
+    for (const std::string setting : {"astar", "bidir_astar", "mm", "mm.fraction=0.25", "nbs", "dibbs"}) {
       const std::string name = setting.substr(0, setting.find('.'));
       auto p = default_registry().create(name);
       if (setting != name) apply_setting(*p, setting);
       const PlanResult r = p->solve(prob, Termination());
       ASSERT_TRUE(r.solved());
+      EXPECT_NEAR(r.cost, b.cost, 1e-9 * std::max(1.0, b.cost)) << setting << " seed " << seed;
+      // DIBBS orders each side by 2g + h_to - h_from: it uses the heuristic toward its own start too, so it
+      // is not a front-to-end search and the bound does not bind it (it goes below on some queries).
+      if (name == "dibbs") {
+        dibbs_below += r.counters.expansions < b.vertex_cover;
+        continue;
+      }
       EXPECT_GE(r.counters.expansions, name == "astar" ? b.forward_candidates : b.vertex_cover)
           << setting << " seed " << seed;
       // NBS expands both sides of at most one must-expand pair per cover vertex (Chen et al. 2017).
@@ -108,7 +115,8 @@ TEST(BidirBound, EqualsTheMinimumVertexCoverOfTheMustExpandPairs) {
     ++computed;
   }
   EXPECT_GT(computed, 30);
-  EXPECT_GT(ties, 0);  // the strict count matters: ties at C* are frequent on these grids
+  EXPECT_GT(ties, 0);
+  EXPECT_GT(dibbs_below, 0);  // the strict count matters: ties at C* are frequent on these grids
 }
 
 TEST(BidirBound, StatusesForLargeAndInvalidQueries) {

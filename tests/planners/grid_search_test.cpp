@@ -47,7 +47,8 @@ std::vector<std::unique_ptr<Planner>> optimal_planners(int conn, bool cc) {
       {"mm", ""},
       {"mm", "mm.fraction=0.25"},
       {"mm", "mm.tie_break=low_g"},
-      {"nbs", ""}};
+      {"nbs", ""},
+      {"dibbs", ""}};
   for (const auto& [name, setting] : configs) {
     auto p = default_registry().create(name);
     p->params().set("connectivity", std::to_string(conn), "test");
@@ -227,7 +228,7 @@ TEST(MovingAi, SampledScenariosHaveTheOptimalCost) {
     const maps::CollisionMap map(w.grid, {}, maps::UnknownPolicy::kFree);
     const auto queries = eval::load_3dscen(base + ".3dscen", w.grid.geometry());
     ASSERT_GT(queries.size(), 1000U);
-    for (const std::string name : {"astar", "bidir_astar", "mm", "nbs", "dijkstra"}) {
+    for (const std::string name : {"astar", "bidir_astar", "mm", "nbs", "dibbs", "dijkstra"}) {
       auto p = default_registry().create(name);
       if (name == "dijkstra" && map_name == "DA1") continue;  // seconds per query: the benchmark covers it
       const std::size_t stride = name == "dijkstra" ? 1000 : 250;

@@ -15,9 +15,10 @@ namespace {
 TEST(Registry, ListsBuiltinsWithCapabilities) {
   const auto& reg = default_registry();
   const auto names = reg.names();
-  ASSERT_EQ(names.size(), 6U + 24U);
-  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 6),
-            (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "mm", "nbs", "kino_astar"}));
+  ASSERT_EQ(names.size(), 7U + 24U);
+  EXPECT_EQ(
+      std::vector<std::string>(names.begin(), names.begin() + 7),
+      (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "mm", "nbs", "dibbs", "kino_astar"}));
   EXPECT_TRUE(reg.spec("mm").bidirectional && reg.spec("mm").optimal && reg.spec("mm").grid);
   EXPECT_TRUE(reg.has("ompl:BITstar"));
   EXPECT_TRUE(reg.create("ompl:RRTstar")->spec().sampling);
@@ -93,8 +94,8 @@ TEST(Registry, EmbeddingProgramsRegisterTheirOwnPlanners) {
   reg.add("counting_grid", [&calls] { return std::make_unique<RenamedAStar>("counting_grid", &calls); });
   EXPECT_TRUE(reg.has("counting_grid"));
   EXPECT_FALSE(default_registry().has("counting_grid"));
-  EXPECT_EQ(reg.segment_searches(),
-            (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "mm", "nbs", "counting_grid"}));
+  EXPECT_EQ(reg.segment_searches(), (std::vector<std::string>{"astar", "dijkstra", "bidir_astar", "mm", "nbs",
+                                                              "dibbs", "counting_grid"}));
   EXPECT_TRUE(reg.spec("counting_grid").grid);
   EXPECT_FALSE(reg.spec("kino_astar").grid);
   EXPECT_THROW(reg.add("astar", [] { return std::make_unique<AStarPlanner>(true); }), UsageError);  // taken

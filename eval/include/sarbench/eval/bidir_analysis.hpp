@@ -17,7 +17,7 @@ namespace sarbench::eval {
 
 struct BidirAnalysisOptions {
   /// Registry names; A* is the reference of the ratios and is always run.
-  std::vector<std::string> planners = {"astar", "bidir_astar", "mm", "nbs"};
+  std::vector<std::string> planners = {"astar", "bidir_astar", "mm", "nbs", "dibbs"};
   std::vector<std::string> settings;  ///< "name.param=value" for the planners above
   planners::BidirBoundOptions bound;  ///< its grid options (connectivity, corner cutting) are every planner's
   double time_limit_s = 60.0;         ///< per query and search

@@ -1,5 +1,6 @@
 #pragma once
-// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, bidirectional A*, MM and NBS.
+// Optimal grid searches on a CollisionMap: A* (optionally weighted), Dijkstra, bidirectional A*, MM, NBS and
+// DIBBS.
 //
 // Cost model (the MovingAI 3-D benchmark's, Brewer & Sturtevant 2018): 6-, 18- or 26-connected moves
 // (default 26) costing their Euclidean length (1, sqrt2, sqrt3 voxels, times the resolution). Without
@@ -141,6 +142,24 @@ class NbsPlanner : public Planner {
   GridSearchOptions options_;
   std::unique_ptr<Impl> impl_;
   std::int64_t strict_expansions_ = 0;
+};
+
+/// DIBBS (Sewell and Jacobson, AIJ 2021): each side ordered by f-bar = 2g + h_to - h_from, the side with the
+/// lower minimum expanded, stopping when the best path costs at most the mean of the two minima; optimal with
+/// consistent heuristics (planners/src/dibbs.cpp).
+class DibbsPlanner : public Planner {
+ public:
+  DibbsPlanner();
+  ~DibbsPlanner() override;
+  const PlannerSpec& spec() const override { return spec_; }
+  PlanResult solve(const PlanningProblem& problem, const Termination& termination) override;
+  GridSearchOptions& options() { return options_; }
+
+ private:
+  struct Impl;
+  PlannerSpec spec_;
+  GridSearchOptions options_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace sarbench::planners
