@@ -70,9 +70,7 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
   F.start(cfg, s, g);
   B.start(cfg, g, s);
 
-  double mu = detail::kInf;
-  Index3 meet = s;
-  if (s == g) mu = 0.0;
+  detail::Meeting meet(s, g);  // mu and the meeting node
   const bool first_meet = options_.stop == BidirectionalStop::kFirstMeet;
   const Alternation policy = options_.alternation;
   bool forward_turn = true;
@@ -81,20 +79,14 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
 
   auto expand = [&](auto& me, auto& other) {
     if (!me.pop(slot)) return;
-    me.expand(slot, [&](int x, int y, int z, double ng) {
-      const double og = other.g_of(x, y, z);
-      if (ng + og < mu) {
-        mu = ng + og;
-        meet = Index3(x, y, z);
-      }
-    });
+    me.expand(slot, [&](int x, int y, int z, double ng) { meet.offer(other, x, y, z, ng); });
   };
 
   for (;;) {
     if (detail::should_stop(termination, F.expansions() + B.expansions(), r)) break;
-    if (first_meet && mu < detail::kInf) break;
+    if (first_meet && meet.cost < detail::kInf) break;
     const double ff = F.top_f(), fb = B.top_f();  // infinity when a list is empty
-    if (mu <= std::max(ff, fb)) break;            // the stopping rule (covers empty lists: max = inf)
+    if (meet.cost <= std::max(ff, fb)) break;     // the stopping rule (covers empty lists: max = inf)
     peak_open = std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(F.open_size() + B.open_size()));
     bool fwd = true;
     switch (policy) {
@@ -114,23 +106,7 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
     else
       expand(B, F);
   }
-  if (r.message.empty()) {
-    if (mu < detail::kInf) {
-      std::vector<Index3> path = F.path_to(meet.x(), meet.y(), meet.z());
-      std::vector<Index3> back = B.path_to(meet.x(), meet.y(), meet.z());  // t ... meet
-      for (auto it = back.rbegin() + 1; it != back.rend(); ++it) path.push_back(*it);
-      detail::set_path(r, path, mu, problem.map->geometry());
-    } else {
-      r.status = PlanStatus::kNoPath;
-      r.message = "start and goal are in different free components (" +
-                  std::to_string(F.expansions() + B.expansions()) + " expansions)";
-    }
-  }
-  r.counters.expansions = F.expansions() + B.expansions();
-  r.counters.generated = F.generated() + B.generated();
-  r.counters.reexpansions = F.reexpansions() + B.reexpansions();
-  r.counters.peak_open = peak_open;
-  r.counters.peak_memory_bytes = F.memory_bytes() + B.memory_bytes();
+  detail::finish_bidirectional(r, F, B, meet, peak_open, problem.map->geometry());
   r.wall_seconds = detail::seconds_since(t0);
   return r;
 }

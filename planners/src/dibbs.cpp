@@ -4,10 +4,10 @@
 // Each side orders its open list by f-bar(n) = g(n) + h(n, its target) + (g(n) - h(n, its source)) =
 // 2 g + h_to - h_from: the usual f plus how far g exceeds what the opposite heuristic promises. Along a move
 // of cost c, g grows by c and each consistent heuristic changes by at most c, so f-bar never decreases (the
-// engine's radix heap applies). It expands the side with the lower minimum f-bar and keeps U, the best s-t
-// path seen; (min f-bar_F + min f-bar_B) / 2 is a lower bound on the cost of any path not yet found (Sewell
-// and Jacobson prove it), so it stops when U reaches that bound. Tests check the cost against a brute-force
-// Dijkstra and MovingAI's optimal costs.
+// engine's radix heap applies). It expands the side with the lower minimum f-bar and keeps U, the meet.cost
+// s-t path seen; (min f-bar_F + min f-bar_B) / 2 is a lower bound on the cost of any path not yet found
+// (Sewell and Jacobson prove it), so it stops when U reaches that bound. Tests check the cost against a
+// brute-force Dijkstra and MovingAI's optimal costs.
 
 #include <chrono>
 
@@ -46,24 +46,17 @@ PlanResult DibbsPlanner::solve(const PlanningProblem& problem, const Termination
   const detail::SearchConfig cfg = detail::make_config(options_, *problem.map, true, m.moves);
   m.fwd.start(cfg, s, g);
   m.bwd.start(cfg, g, s);
-  double best = s == g ? 0.0 : detail::kInf;  // U
-  Index3 meet = s;
+  detail::Meeting meet(s, g);  // U and the meeting node
   std::int64_t peak_open = 0;
   std::uint32_t slot;
   const auto expand = [&](auto& me, auto& other) {
     if (!me.pop(slot)) return;
-    me.expand(slot, [&](int x, int y, int z, double ng) {
-      const double og = other.g_of(x, y, z);
-      if (ng + og < best) {
-        best = ng + og;
-        meet = Index3(x, y, z);
-      }
-    });
+    me.expand(slot, [&](int x, int y, int z, double ng) { meet.offer(other, x, y, z, ng); });
   };
   for (;;) {
     if (detail::should_stop(termination, m.fwd.expansions() + m.bwd.expansions(), r)) break;
     const double bf = m.fwd.top_f(), bb = m.bwd.top_f();  // minimum f-bar; infinity when empty
-    if (best <= 0.5 * (bf + bb)) break;                   // covers empty lists (infinite bound)
+    if (meet.cost <= 0.5 * (bf + bb)) break;              // covers empty lists (infinite bound)
     peak_open =
         std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(m.fwd.open_size() + m.bwd.open_size()));
     if (bf <= bb)
@@ -71,23 +64,7 @@ PlanResult DibbsPlanner::solve(const PlanningProblem& problem, const Termination
     else
       expand(m.bwd, m.fwd);
   }
-  if (r.message.empty()) {
-    if (best < detail::kInf) {
-      std::vector<Index3> path = m.fwd.path_to(meet.x(), meet.y(), meet.z());
-      const std::vector<Index3> back = m.bwd.path_to(meet.x(), meet.y(), meet.z());  // t ... meet
-      for (auto it = back.rbegin() + 1; it != back.rend(); ++it) path.push_back(*it);
-      detail::set_path(r, path, best, problem.map->geometry());
-    } else {
-      r.status = PlanStatus::kNoPath;
-      r.message = "start and goal are in different free components (" +
-                  std::to_string(m.fwd.expansions() + m.bwd.expansions()) + " expansions)";
-    }
-  }
-  r.counters.expansions = m.fwd.expansions() + m.bwd.expansions();
-  r.counters.generated = m.fwd.generated() + m.bwd.generated();
-  r.counters.reexpansions = m.fwd.reexpansions() + m.bwd.reexpansions();
-  r.counters.peak_open = peak_open;
-  r.counters.peak_memory_bytes = m.fwd.memory_bytes() + m.bwd.memory_bytes();
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
   r.wall_seconds = detail::seconds_since(t0);
   return r;
 }

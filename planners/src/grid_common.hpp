@@ -39,6 +39,48 @@ inline bool should_stop(const Termination& t, std::int64_t expansions, PlanResul
   return false;
 }
 
+/// The best s-t path a bidirectional search has seen: its cost (U, or mu) and the node where its two sides
+/// meet on it.
+struct Meeting {
+  double cost = kInf;
+  Index3 node = Index3::Zero();
+  Meeting(const Index3& s, const Index3& g) : cost(s == g ? 0.0 : kInf), node(s) {}
+  /// One side improved (x, y, z) to g: a path through it costs g plus the other side's g there.
+  template <class Other>
+  void offer(Other& other, int x, int y, int z, double g) {
+    const double og = other.g_of(x, y, z);
+    if (g + og < cost) {
+      cost = g + og;
+      node = Index3(x, y, z);
+    }
+  }
+};
+
+/// A bidirectional search's result, unless a termination stop set it: the path through the meeting node
+/// (the forward side's path to it, then the backward side's reversed) or no_path; the two sides' counters.
+template <class Forward, class Backward>
+void finish_bidirectional(PlanResult& r, Forward& fwd, Backward& bwd, const Meeting& meet,
+                          std::int64_t peak_open, const GridGeometry& geo) {
+  if (r.message.empty()) {
+    if (meet.cost < kInf) {
+      const Index3& m = meet.node;
+      std::vector<Index3> path = fwd.path_to(m.x(), m.y(), m.z());
+      const std::vector<Index3> back = bwd.path_to(m.x(), m.y(), m.z());  // t ... meet
+      for (auto it = back.rbegin() + 1; it != back.rend(); ++it) path.push_back(*it);
+      set_path(r, path, meet.cost, geo);
+    } else {
+      r.status = PlanStatus::kNoPath;
+      r.message = "start and goal are in different free components (" +
+                  std::to_string(fwd.expansions() + bwd.expansions()) + " expansions)";
+    }
+  }
+  r.counters.expansions = fwd.expansions() + bwd.expansions();
+  r.counters.generated = fwd.generated() + bwd.generated();
+  r.counters.reexpansions = fwd.reexpansions() + bwd.reexpansions();
+  r.counters.peak_open = peak_open;
+  r.counters.peak_memory_bytes = fwd.memory_bytes() + bwd.memory_bytes();
+}
+
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -10,7 +10,7 @@
 // optimal path to it, whose priority is at most the optimal one, leaves first.
 //
 // MM expands the side whose minimum priority is lower (C = min(prmin_F, prmin_B)) and keeps U, the cost of
-// the best s-t path seen (updated whenever a side improves a node the other side has reached). It stops
+// the meet.cost s-t path seen (updated whenever a side improves a node the other side has reached). It stops
 // when U <= max(C, fmin_F, fmin_B, gmin_F + gmin_B + epsilon), epsilon the cheapest move. While an optimal
 // path of cost C* < U is not yet found, each of the four terms is at most C* (C for MM's priority: Holte et
 // al. 2016 prove it; fmin from A*'s argument: an optimal path has a node open in F with its optimal g, and f
@@ -102,8 +102,7 @@ PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& t
   double epsilon = detail::kInf;  // the cheapest move
   for (const detail::Move& mv : *cf.moves) epsilon = std::min(epsilon, mv.cost);
 
-  double best = s == g ? 0.0 : detail::kInf;  // U
-  Index3 meet = s;
+  detail::Meeting meet(s, g);  // U and the meeting node
   std::int64_t peak_open = 0;
   std::uint32_t slot;
   const auto expand = [&](auto& me, auto& other, OpenMinimum& fmin, OpenMinimum& gmin) {
@@ -112,11 +111,7 @@ PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& t
       const Index3 v(x, y, z);
       fmin.push(ng + me.h(x, y, z), ng, v);
       gmin.push(ng, ng, v);
-      const double og = other.g_of(x, y, z);
-      if (ng + og < best) {
-        best = ng + og;
-        meet = v;
-      }
+      meet.offer(other, x, y, z, ng);
     });
   };
   for (;;) {
@@ -124,7 +119,7 @@ PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& t
     const double pf = m.fwd.top_f(), pb = m.bwd.top_f();  // minimum priorities; infinity when empty
     const double bound = std::max({std::min(pf, pb), m.fmin_fwd.top(m.fwd), m.fmin_bwd.top(m.bwd),
                                    m.gmin_fwd.top(m.fwd) + m.gmin_bwd.top(m.bwd) + epsilon});
-    if (best <= bound) break;  // covers empty lists (infinite bound)
+    if (meet.cost <= bound) break;  // covers empty lists (infinite bound)
     peak_open =
         std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(m.fwd.open_size() + m.bwd.open_size()));
     if (pf <= pb)
@@ -132,23 +127,7 @@ PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& t
     else
       expand(m.bwd, m.fwd, m.fmin_bwd, m.gmin_bwd);
   }
-  if (r.message.empty()) {
-    if (best < detail::kInf) {
-      std::vector<Index3> path = m.fwd.path_to(meet.x(), meet.y(), meet.z());
-      const std::vector<Index3> back = m.bwd.path_to(meet.x(), meet.y(), meet.z());  // t ... meet
-      for (auto it = back.rbegin() + 1; it != back.rend(); ++it) path.push_back(*it);
-      detail::set_path(r, path, best, problem.map->geometry());
-    } else {
-      r.status = PlanStatus::kNoPath;
-      r.message = "start and goal are in different free components (" +
-                  std::to_string(m.fwd.expansions() + m.bwd.expansions()) + " expansions)";
-    }
-  }
-  r.counters.expansions = m.fwd.expansions() + m.bwd.expansions();
-  r.counters.generated = m.fwd.generated() + m.bwd.generated();
-  r.counters.reexpansions = m.fwd.reexpansions() + m.bwd.reexpansions();
-  r.counters.peak_open = peak_open;
-  r.counters.peak_memory_bytes = m.fwd.memory_bytes() + m.bwd.memory_bytes();
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
   r.wall_seconds = detail::seconds_since(t0);
   return r;
 }

@@ -6,7 +6,7 @@
 // then if gmin(ready_F) + gmin(ready_B) + epsilon <= CLB, the two ready minima form a pair whose
 // lb = max(f_F(u), f_B(v), g_F(u) + g_B(v) + epsilon) is at most CLB, and both are expanded; otherwise CLB
 // rises to the least of fmin(waiting_F), fmin(waiting_B) and gmin(ready_F) + gmin(ready_B) + epsilon. So
-// pairs are expanded in order of lb, and NBS stops when CLB >= U (the best path seen). With consistent
+// pairs are expanded in order of lb, and NBS stops when CLB >= U (the meet.cost path seen). With consistent
 // heuristics every pair with lb < C* has a side expanded by any admissible front-to-end search, and NBS
 // expands both sides of at most one such pair per cover vertex: at most twice the minimum vertex cover
 // (Chen et al. 2017 prove the bound), plus the pairs with lb = C* it may expand before U reaches C*.
@@ -97,25 +97,19 @@ PlanResult NbsPlanner::solve(const PlanningProblem& problem, const Termination& 
   m.ready_bwd.clear();
   double epsilon = detail::kInf;
   for (const detail::Move& mv : *cfg.moves) epsilon = std::min(epsilon, mv.cost);
-  double best = s == g ? 0.0 : detail::kInf, clb = 0.0;
+  detail::Meeting meet(s, g);  // U and the meeting node
+  double clb = 0.0;
   std::vector<double> pair_bounds;  // the CLB of each expanded pair (non-decreasing)
-  Index3 meet = s;
   std::int64_t peak_open = 0;
   const auto expand = [&](Side& me, Side& other, std::uint32_t slot) {
     me.close(slot);
-    me.expand(slot, [&](int x, int y, int z, double ng) {
-      const double og = other.g_of(x, y, z);
-      if (ng + og < best) {
-        best = ng + og;
-        meet = Index3(x, y, z);
-      }
-    });
+    me.expand(slot, [&](int x, int y, int z, double ng) { meet.offer(other, x, y, z, ng); });
   };
   for (;;) {
     if (detail::should_stop(termination, m.fwd.expansions() + m.bwd.expansions(), r)) break;
     // PrepareBest: raise CLB until a ready pair has lb <= CLB (or the lists run out).
     bool pair = false;
-    while (clb < best) {
+    while (clb < meet.cost) {
       make_ready(m.fwd, m.ready_fwd, clb);
       make_ready(m.bwd, m.ready_bwd, clb);
       const double gf = m.ready_fwd.gmin(m.fwd), gb = m.ready_bwd.gmin(m.bwd);
@@ -127,7 +121,7 @@ PlanResult NbsPlanner::solve(const PlanningProblem& problem, const Termination& 
       if (next == detail::kInf) break;  // a side has nothing left: no pair remains
       clb = std::max(clb, next);
     }
-    if (!pair || clb >= best) break;
+    if (!pair || clb >= meet.cost) break;
     peak_open =
         std::max<std::int64_t>(peak_open, static_cast<std::int64_t>(m.fwd.open_size() + m.bwd.open_size()));
     const std::uint32_t u = m.ready_fwd.pop(), v = m.ready_bwd.pop();
@@ -135,28 +129,12 @@ PlanResult NbsPlanner::solve(const PlanningProblem& problem, const Termination& 
     expand(m.fwd, m.bwd, u);
     expand(m.bwd, m.fwd, v);
   }
-  if (r.message.empty()) {
-    if (best < detail::kInf) {
-      std::vector<Index3> path = m.fwd.path_to(meet.x(), meet.y(), meet.z());
-      const std::vector<Index3> back = m.bwd.path_to(meet.x(), meet.y(), meet.z());  // t ... meet
-      for (auto it = back.rbegin() + 1; it != back.rend(); ++it) path.push_back(*it);
-      detail::set_path(r, path, best, problem.map->geometry());
-    } else {
-      r.status = PlanStatus::kNoPath;
-      r.message = "start and goal are in different free components (" +
-                  std::to_string(m.fwd.expansions() + m.bwd.expansions()) + " expansions)";
-    }
-  }
   // The expansions of pairs with lb < C* (Chen et al.'s bound covers these; ties at C* come on top).
-  const double strict = best - 1e-9 * std::max(1.0, best);
+  const double strict = meet.cost - 1e-9 * std::max(1.0, meet.cost);
   strict_expansions_ =
       2 * static_cast<std::int64_t>(std::lower_bound(pair_bounds.begin(), pair_bounds.end(), strict) -
                                     pair_bounds.begin());
-  r.counters.expansions = m.fwd.expansions() + m.bwd.expansions();
-  r.counters.generated = m.fwd.generated() + m.bwd.generated();
-  r.counters.reexpansions = m.fwd.reexpansions() + m.bwd.reexpansions();
-  r.counters.peak_open = peak_open;
-  r.counters.peak_memory_bytes = m.fwd.memory_bytes() + m.bwd.memory_bytes();
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
   r.wall_seconds = detail::seconds_since(t0);
   return r;
 }
