@@ -21,14 +21,6 @@ struct AnalyzeArgs {
   eval::BidirAnalysisOptions o;
 };
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 // The summary: the bound and each search relative to A*, and where halving A* is within reach.
 std::string summary_text(const nlohmann::json& report) {
   const auto& s = report["summary"];
@@ -60,7 +52,7 @@ void run_analyze_bidir(AnalyzeArgs& a) {
   w.inflation();  // validates --kernel and --unknown before anything runs
   w.unknown_policy();
   w.queries = a.queries.spec("analyze bidir");
-  a.o.planners = split_list(a.planners);
+  a.o.planners = split(a.planners);
   a.o.settings = a.params;
   for (const std::string& p : a.params) {
     const std::string prefix = p.substr(0, p.find('.'));

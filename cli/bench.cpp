@@ -53,15 +53,6 @@ struct BenchArgs {
   bool resume = false, no_progress = false;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 // Progress on stderr: a live line on a terminal, a plain line every 10 s otherwise.
 class Progress {
  public:

@@ -74,6 +74,15 @@ maps::UnknownPolicy WorldOptions::unknown_policy() const {
   return spec().unknown_policy();
 }
 
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 eval::QuerySpec QueryOptions::spec(const std::string& command) const {
   eval::QuerySpec q;
   if (!file.empty()) {

@@ -94,6 +94,9 @@ void add_world_options(CLI::App& cmd, WorldOptions& o, bool planning);
 /// The world part of a report: geometry, counts, inflation, policy, load statistics, warnings.
 nlohmann::json world_json(const maps::LoadedWorld& w, const maps::CollisionMap* map, const WorldOptions& o);
 
+/// The non-empty items of a comma-separated list ("astar,,mm" -> astar, mm).
+std::vector<std::string> split(const std::string& s);
+
 /// Parses "x,y,z" (metres).
 maps::Vec3 parse_vec3(const std::string& option, const std::string& text);
 
