@@ -7,16 +7,13 @@
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
+#include "sarbench/eval/pipeline.hpp"
 #include "sarbench/eval/stats.hpp"
 #include "sarbench/planners/registry.hpp"
 
 namespace sarbench::eval {
 
 namespace {
-
-nlohmann::json vec3(const maps::Vec3& v) {
-  return {v.x(), v.y(), v.z()};
-}
 
 // The planners of one worker, configured alike (settings, the bound's grid options).
 std::vector<std::unique_ptr<planners::Planner>> make_planners(const BidirAnalysisOptions& o) {
@@ -46,8 +43,8 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
   const planners::Termination term = planners::Termination::after_seconds(o.time_limit_s);
   const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, term);
   nlohmann::json rec = {{"query", index},
-                        {"start", vec3(q.start)},
-                        {"goal", vec3(q.goal)},
+                        {"start", vec3_json(q.start)},
+                        {"goal", vec3_json(q.goal)},
                         {"status", planners::kBidirBoundStatuses.name(b.status)},
                         {"message", b.message}};
   if (b.status != planners::BidirBoundStatus::kComputed) return rec;
