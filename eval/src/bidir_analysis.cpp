@@ -40,8 +40,10 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
                              const BidirAnalysisOptions& o,
                              std::vector<std::unique_ptr<planners::Planner>>& searches) {
   planners::PlanningProblem prob{&map, q.start, q.goal};
-  const planners::Termination term = planners::Termination::after_seconds(o.time_limit_s);
-  const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, term);
+  // Each search has its own time limit (a deadline shared by all of them would leave the later ones what the
+  // earlier ones left over).
+  const auto limit = [&] { return planners::Termination::after_seconds(o.time_limit_s); };
+  const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, limit());
   nlohmann::json rec = {{"query", index},
                         {"start", vec3_json(q.start)},
                         {"goal", vec3_json(q.goal)},
@@ -61,7 +63,7 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
   if (q.reference_cost) rec["reference_cost"] = *q.reference_cost;
   nlohmann::json runs = nlohmann::json::object();
   for (std::size_t i = 0; i < searches.size(); ++i) {
-    const planners::PlanResult r = searches[i]->solve(prob, term);
+    const planners::PlanResult r = searches[i]->solve(prob, limit());
     nlohmann::json j = {{"status", planners::to_string(r.status)}, {"expansions", r.counters.expansions}};
     if (const auto* nbs = dynamic_cast<const planners::NbsPlanner*>(searches[i].get()))
       j["expansions_below_cstar"] = nbs->strict_expansions();  // NBS's pairs with lb < C*
