@@ -35,7 +35,7 @@ std::vector<std::unique_ptr<planners::Planner>> make_planners(const BidirAnalysi
   return out;
 }
 
-// One query: the bound and every planner's expansions and cost.
+// One query: the bound (C* from A*'s run) and every planner's expansions and cost.
 nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std::size_t index,
                              const BidirAnalysisOptions& o,
                              std::vector<std::unique_ptr<planners::Planner>>& searches) {
@@ -43,7 +43,15 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
   // Each search has its own time limit (a deadline shared by all of them would leave the later ones what the
   // earlier ones left over).
   const auto limit = [&] { return planners::Termination::after_seconds(o.time_limit_s); };
-  const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, limit());
+  // A* first: its cost is C* for the bound; the other searches run only on queries the bound covers.
+  const std::size_t astar =
+      static_cast<std::size_t>(std::find(o.planners.begin(), o.planners.end(), "astar") - o.planners.begin());
+  std::vector<planners::PlanResult> results(searches.size());
+  std::vector<std::int64_t> below_cstar(searches.size(), -1);
+  results[astar] = searches[astar]->solve(prob, limit());
+  std::optional<double> cstar;
+  if (results[astar].solved()) cstar = results[astar].cost;
+  const planners::BidirBound b = planners::bidirectional_lower_bound(prob, o.bound, limit(), cstar);
   nlohmann::json rec = {{"query", index},
                         {"start", vec3_json(q.start)},
                         {"goal", vec3_json(q.goal)},
@@ -61,12 +69,17 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
   rec["meeting_fraction"] = b.cost > 0 ? b.meeting_g / b.cost : 0.0;
   rec["dijkstra_expansions"] = b.dijkstra_expansions;
   if (q.reference_cost) rec["reference_cost"] = *q.reference_cost;
+  for (std::size_t i = 0; i < searches.size(); ++i) {
+    if (i == astar) continue;
+    results[i] = searches[i]->solve(prob, limit());
+    if (const auto* nbs = dynamic_cast<const planners::NbsPlanner*>(searches[i].get()))
+      below_cstar[i] = nbs->strict_expansions();  // NBS's pairs with lb < C*
+  }
   nlohmann::json runs = nlohmann::json::object();
   for (std::size_t i = 0; i < searches.size(); ++i) {
-    const planners::PlanResult r = searches[i]->solve(prob, limit());
+    const planners::PlanResult& r = results[i];
     nlohmann::json j = {{"status", planners::to_string(r.status)}, {"expansions", r.counters.expansions}};
-    if (const auto* nbs = dynamic_cast<const planners::NbsPlanner*>(searches[i].get()))
-      j["expansions_below_cstar"] = nbs->strict_expansions();  // NBS's pairs with lb < C*
+    if (below_cstar[i] >= 0) j["expansions_below_cstar"] = below_cstar[i];
     if (r.solved()) {
       j["cost"] = r.cost;
       j["optimal"] = std::abs(r.cost - b.cost) <= 1e-9 * std::max(1.0, b.cost);

@@ -62,7 +62,7 @@ void smallest_cover(std::vector<double>& a, std::vector<double>& bv, double limi
 }  // namespace
 
 BidirBound bidirectional_lower_bound(const PlanningProblem& problem, const BidirBoundOptions& o,
-                                     const Termination& termination) {
+                                     const Termination& termination, std::optional<double> known_cost) {
   BidirBound b;
   PlanResult ends;
   Index3 s, t;
@@ -70,20 +70,25 @@ BidirBound bidirectional_lower_bound(const PlanningProblem& problem, const Bidir
     b.message = ends.message;
     return b;
   }
-  AStarPlanner astar(true);
-  astar.options() = o.grid;
-  const PlanResult best = astar.solve(problem, termination);
-  if (best.status == PlanStatus::kNoPath) {
-    b.status = BidirBoundStatus::kNoPath;
-    b.message = best.message;
-    return b;
+  if (known_cost) {
+    b.cost = *known_cost;
+  } else {
+    AStarPlanner astar(true);
+    astar.options() = o.grid;
+    const PlanResult best = astar.solve(problem, termination);
+    if (best.status == PlanStatus::kNoPath) {
+      b.status = BidirBoundStatus::kNoPath;
+      b.message = best.message;
+      return b;
+    }
+    if (!best.solved()) {
+      b.status =
+          best.status == PlanStatus::kTimeout ? BidirBoundStatus::kTimeout : BidirBoundStatus::kInvalid;
+      b.message = best.message;
+      return b;
+    }
+    b.cost = best.cost;
   }
-  if (!best.solved()) {
-    b.status = best.status == PlanStatus::kTimeout ? BidirBoundStatus::kTimeout : BidirBoundStatus::kInvalid;
-    b.message = best.message;
-    return b;
-  }
-  b.cost = best.cost;
   detail::MoveTable moves;
   const detail::SearchConfig cfg = detail::make_config(o.grid, *problem.map, false, moves);
   b.epsilon = detail::kInf;

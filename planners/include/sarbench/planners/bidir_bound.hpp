@@ -16,6 +16,7 @@
 // Dijkstra's front end expands) and a sort of the candidates.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "sarbench/planners/grid_search.hpp"
@@ -49,8 +50,10 @@ struct BidirBound {
 };
 
 /// The bound for one query (its start and goal snapped as the grid searches snap them). `termination`
-/// bounds the two searches' time.
+/// bounds the searches' time. `known_cost`: C*, when the caller has solved the query optimally already (with
+/// the same grid options); otherwise an A* search finds it.
 BidirBound bidirectional_lower_bound(const PlanningProblem& problem, const BidirBoundOptions& options,
-                                     const Termination& termination = Termination());
+                                     const Termination& termination = Termination(),
+                                     std::optional<double> known_cost = std::nullopt);
 
 }  // namespace sarbench::planners
