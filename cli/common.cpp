@@ -103,6 +103,7 @@ eval::QuerySpec QueryOptions::spec(const std::string& command) const {
     throw UsageError(command, "give --queries FILE, --random-queries N or --local-queries N with --world");
   }
   q.stride = stride;
+  q.sample = sample;
   q.max = max;
   return q;
 }
@@ -128,7 +129,10 @@ void add_query_options(CLI::App& cmd, QueryOptions& q, const std::string& group)
           ->capture_default_str(),
       cmd.add_option("--query-stride", q.stride, "Use every k-th query")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber)};
+          ->check(CLI::PositiveNumber),
+      cmd.add_option("--query-sample", q.sample,
+                     "Use a uniform sample of N of the (strided) queries, in file order, drawn with --seed")
+          ->check(CLI::NonNegativeNumber)};
   if (!group.empty())
     for (CLI::Option* o : added) o->group(group);
 }

@@ -77,7 +77,7 @@ struct QueryOptions {
   int random = 0, local = 0;
   double min_distance_m = 0.0, max_distance_m = 1e300;
   double length_m = 7.5, height_m = 1.0;
-  int max = -1, stride = 1;
+  int max = -1, stride = 1, sample = -1;
 
   /// The spec; UsageError naming `command` when none of --queries, --random-queries, --local-queries is
   /// given.
@@ -85,7 +85,8 @@ struct QueryOptions {
 };
 
 /// Adds --queries, --map-id, --random-queries, --min-distance, --max-distance, --local-queries,
-/// --query-length, --query-height, --max-queries and --query-stride (in `group` when not empty).
+/// --query-length, --query-height, --max-queries, --query-stride and --query-sample (in `group` when not
+/// empty).
 void add_query_options(CLI::App& cmd, QueryOptions& q, const std::string& group = "");
 
 /// Adds --resolution, --margin, --memory-budget (and, with `planning`, --inflate, --kernel, --unknown).

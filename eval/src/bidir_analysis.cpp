@@ -57,6 +57,7 @@ nlohmann::json analyse_query(const maps::CollisionMap& map, const Query& q, std:
                         {"goal", vec3_json(q.goal)},
                         {"status", planners::kBidirBoundStatuses.name(b.status)},
                         {"message", b.message}};
+  if (q.source_line > 0) rec["source_line"] = q.source_line;
   if (b.status != planners::BidirBoundStatus::kComputed) return rec;
   rec["cost"] = b.cost;
   rec["epsilon"] = b.epsilon;
@@ -199,7 +200,8 @@ nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions&
           {"kind", "bidir_bound"},
           {"world", info},
           {"options",
-           {{"planners", opts.planners},
+           {{"queries", queries_json(world.queries, opts.seed)},
+            {"planners", opts.planners},
             {"settings", opts.settings},
             {"connectivity", opts.bound.grid.connectivity},
             {"corner_cutting", opts.bound.grid.corner_cutting},

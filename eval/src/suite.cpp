@@ -10,6 +10,7 @@
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/input_file.hpp"
+#include "sarbench/core/rng.hpp"
 #include "sarbench/eval/report.hpp"
 #include "sarbench/maps/generators.hpp"
 
@@ -209,6 +210,8 @@ QuerySpec parse_queries(const nlohmann::json& j, const std::string& where, const
   }
   q.stride = static_cast<int>(f.integer("stride", 1));
   if (q.stride < 1) throw InputError(f.path("stride"), "expected a positive integer");
+  q.sample = static_cast<int>(f.integer("sample", -1));
+  if (q.sample < -1) throw InputError(f.path("sample"), "expected -1 (all) or a count >= 0");
   q.max = static_cast<int>(f.integer("max", -1));
   f.done();
   return q;
@@ -257,6 +260,8 @@ PlannerConfig parse_config(const nlohmann::json& j, const std::string& where,
   return c;
 }
 
+}  // namespace
+
 nlohmann::json queries_json(const QuerySpec& q, std::uint64_t suite_seed) {
   nlohmann::json j;
   switch (q.kind) {
@@ -275,14 +280,37 @@ nlohmann::json queries_json(const QuerySpec& q, std::uint64_t suite_seed) {
       break;
   }
   j["stride"] = q.stride;
+  if (q.sample >= 0) {
+    j["sample"] = q.sample;
+    j["seed"] = q.seed.value_or(suite_seed);
+  }
   j["max"] = q.max;
   return j;
 }
 
+namespace {
+
 std::size_t apply_stride(std::size_t n, const QuerySpec& q) {
   std::size_t k = (n + static_cast<std::size_t>(q.stride) - 1) / static_cast<std::size_t>(q.stride);
+  if (q.sample >= 0) k = std::min(k, static_cast<std::size_t>(q.sample));
   if (q.max >= 0) k = std::min(k, static_cast<std::size_t>(q.max));
   return k;
+}
+
+// k of the queries chosen uniformly (a partial Fisher-Yates shuffle of their indices: one Rng::below draw
+// per chosen query, from the first position on), returned in their original order.
+std::vector<Query> sample_in_order(std::vector<Query> all, std::size_t k, std::uint64_t seed) {
+  if (k >= all.size()) return all;
+  std::vector<std::size_t> idx(all.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  Rng rng(mix_seed(seed, fnv1a("query sample")));
+  for (std::size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + rng.below(idx.size() - i)]);
+  idx.resize(k);
+  std::sort(idx.begin(), idx.end());
+  std::vector<Query> out;
+  out.reserve(k);
+  for (const std::size_t i : idx) out.push_back(std::move(all[i]));
+  return out;
 }
 
 }  // namespace
@@ -732,10 +760,10 @@ std::vector<Query> make_queries(const WorldSpec& spec, const maps::CollisionMap&
       break;
   }
   std::vector<Query> picked;
-  for (std::size_t i = 0; i < all.size(); i += static_cast<std::size_t>(q.stride)) {
-    if (q.max >= 0 && static_cast<int>(picked.size()) >= q.max) break;
-    picked.push_back(all[i]);
-  }
+  for (std::size_t i = 0; i < all.size(); i += static_cast<std::size_t>(q.stride)) picked.push_back(all[i]);
+  if (q.sample >= 0) picked = sample_in_order(std::move(picked), static_cast<std::size_t>(q.sample), seed);
+  if (q.max >= 0 && picked.size() > static_cast<std::size_t>(q.max))
+    picked.resize(static_cast<std::size_t>(q.max));
   return picked;
 }
 

@@ -109,6 +109,8 @@ sarbench_cli_test(detect_eval_voc EXIT 0 STDOUT "mAP \\(VOC all-point, IoU >= 0\
 # The bidirectional lower bound (sarbench analyze bidir).
 sarbench_cli_test(analyze_bidir EXIT 0 FILE ${OUT}/bidir.json STDOUT "5 of 5 queries analysed.*mm: expansions / A\\* median"
   ARGS analyze bidir --world ${SMALL} --random-queries 5 --min-distance 4 --planners bidir_astar,mm --param mm.fraction=0.4 -o ${OUT}/bidir.json)
+sarbench_cli_test(analyze_bidir_query_sample EXIT 0 FILE ${OUT}/bidir_sample.json STDOUT "3 of 3 queries analysed"
+  ARGS analyze bidir --world ${SMALL} --random-queries 10 --min-distance 4 --query-sample 3 --seed 5 --planners mm -o ${OUT}/bidir_sample.json)
 sarbench_cli_test(analyze_bidir_not_optimal EXIT 2 STDERR "--planners: 'kino_astar' is not an optimal grid search" NO_FILE ${OUT}/bidir_kino.json
   ARGS analyze bidir --world ${SMALL} --random-queries 5 --planners kino_astar -o ${OUT}/bidir_kino.json)
 sarbench_cli_test(analyze_bidir_no_queries EXIT 2 STDERR "analyze bidir: give --queries FILE"

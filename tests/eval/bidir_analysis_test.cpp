@@ -49,6 +49,31 @@ TEST(BidirAnalysis, RecordedSettingsReachTheSearches) {
             mm["queries"][0]["planners"]["mm"]["cost"].get<double>());
 }
 
+// The recorded query block is the one that ran: parsed back as a suite's, it gives the same queries; its seed
+// draws them.
+TEST(BidirAnalysis, RecordedQueriesReplay) {
+  BidirAnalysisOptions o;
+  o.planners = {"bidir_astar"};
+  o.seed = 4;
+  const nlohmann::json r = analyze_bidir(small_forest(), o);
+  const nlohmann::json& block = r["options"]["queries"];
+  EXPECT_EQ(block["random"], 6);
+  EXPECT_EQ(block["seed"], 4);
+  const Suite s =
+      parse_suite({{"worlds", {{{"name", "f"}, {"source", small_forest().source}, {"queries", block}}}},
+                   {"planners", {{{"planner", "astar"}}}}},
+                  "replay");
+  o.seed = 99;  // the block's own seed decides
+  const nlohmann::json again = analyze_bidir(s.worlds[0], o);
+  ASSERT_EQ(again["queries"].size(), r["queries"].size());
+  for (std::size_t i = 0; i < r["queries"].size(); ++i) {
+    EXPECT_EQ(again["queries"][i]["start"], r["queries"][i]["start"]);
+    EXPECT_EQ(again["queries"][i]["planners"], r["queries"][i]["planners"]);
+  }
+  const nlohmann::json other = analyze_bidir(small_forest(), o);
+  EXPECT_NE(other["queries"][0]["start"], r["queries"][0]["start"]);
+}
+
 TEST(BidirAnalysis, RefusesSearchesWithoutTheBoundsGuarantees) {
   BidirAnalysisOptions o;
   o.planners = {"kino_astar"};

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -189,6 +190,54 @@ TEST(Suite, QueryCountsAreKnownBeforeLoading) {
   const LoadedSuiteWorld w = load_suite_world(s.worlds[0]);
   EXPECT_EQ(make_queries(s.worlds[0], *w.map, s.seed).size(), 2U);
   EXPECT_EQ(w.info["name"], "m");
+}
+
+TEST(Suite, QuerySampleIsASeededSubsetInOrderAndReplays) {
+  const std::filesystem::path csv = std::filesystem::temp_directory_path() / "sarbench_sample_queries.csv";
+  {
+    std::ofstream out(csv);
+    out << "sx,sy,sz,gx,gy,gz\n";
+    for (int i = 0; i < 40; ++i) out << i * 0.1 << ",0,0," << i * 0.1 << ",1,0\n";
+  }
+  Suite s = parse_suite(minimal(), "s.json");
+  WorldSpec& spec = s.worlds[0];
+  spec.queries.kind = QuerySpec::Kind::kFile;
+  spec.queries.file = csv.string();
+  spec.queries.stride = 2;  // lines 2, 4, ..., 40: 20 queries
+  spec.queries.sample = 8;
+  EXPECT_EQ(count_queries(spec), 8U);
+  const LoadedSuiteWorld w = load_suite_world(spec);
+  const auto lines = [&](const WorldSpec& ws, std::uint64_t suite_seed) {
+    std::vector<int> at;
+    for (const Query& q : make_queries(ws, *w.map, suite_seed)) at.push_back(q.source_line);
+    return at;
+  };
+  const std::vector<int> a = lines(spec, 1);
+  ASSERT_EQ(a.size(), 8U);
+  EXPECT_TRUE(std::is_sorted(a.begin(), a.end()));
+  EXPECT_EQ(std::adjacent_find(a.begin(), a.end()), a.end());  // no query twice
+  for (const int line : a) EXPECT_EQ(line % 2, 0) << "line " << line << " is not one of the strided queries";
+  EXPECT_EQ(lines(spec, 1), a);
+  EXPECT_NE(lines(spec, 2), a);  // the suite seed draws the sample
+  spec.queries.seed = 1;
+  EXPECT_EQ(lines(spec, 2), a);  // unless the queries have their own
+  spec.queries.max = 3;
+  EXPECT_EQ(lines(spec, 1), std::vector<int>(a.begin(), a.begin() + 3));
+  spec.queries.max = -1;
+  spec.queries.sample = 100;  // more than there are: all of them
+  EXPECT_EQ(lines(spec, 1).size(), 20U);
+  // The report's suite block replays the same sample, with the seed it was drawn with.
+  spec.queries.seed.reset();
+  spec.queries.sample = 8;
+  s.seed = 1;
+  const nlohmann::json input = suite_json(s)["input"];
+  EXPECT_EQ(input["worlds"][0]["queries"]["seed"], 1);
+  const Suite back = parse_suite(input, "r.json");
+  EXPECT_EQ(lines(back.worlds[0], 999), a);
+  nlohmann::json bad = minimal();
+  bad["worlds"][0]["queries"]["sample"] = -2;
+  EXPECT_EQ(error_of(bad), "s.json.worlds[0].queries.sample: expected -1 (all) or a count >= 0");
+  std::filesystem::remove(csv);
 }
 
 }  // namespace

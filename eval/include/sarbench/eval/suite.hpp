@@ -29,7 +29,10 @@ struct QuerySpec {
   double length_m = 7.5, height_m = 1.0;                ///< kLocal
   std::optional<std::uint64_t> seed;                    ///< kRandom, kLocal; default: the suite seed
   int stride = 1;                                       ///< every k-th query
-  int max = -1;                                         ///< at most this many (-1: all)
+  /// A seeded uniform sample of this many of the strided queries, kept in their order (-1: all); the
+  /// seed is `seed` (default: the suite seed), so a file's sample is reproducible.
+  int sample = -1;
+  int max = -1;  ///< at most this many (-1: all), after stride and sample
 };
 
 struct WorldSpec {
@@ -97,6 +100,10 @@ Suite builtin_suite(const std::string& name);
 /// configuration list keeps none are dropped, and ratios lose any side that was removed. Throws
 /// UsageError naming `where` for a label the suite does not have, or an empty list.
 Suite select_configs(Suite s, const std::vector<std::string>& labels, const std::string& where);
+
+/// A world's query block as suite files write it (the kind's fields, seed where it draws, stride, sample,
+/// max): recorded in reports, parsed back by parse_suite.
+nlohmann::json queries_json(const QuerySpec& q, std::uint64_t suite_seed);
 
 /// The effective suite as JSON (every default written out): recorded in reports and journals.
 nlohmann::json suite_json(const Suite& s);
