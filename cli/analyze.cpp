@@ -18,6 +18,8 @@ struct AnalyzeArgs {
   QueryOptions queries;
   std::string planners = "astar,bidir_astar,mm,nbs,dibbs", output;
   std::vector<std::string> params;
+  std::string segments_of, init = "frontend";
+  std::vector<std::string> segment_params;
   eval::BidirAnalysisOptions o;
 };
 
@@ -27,6 +29,13 @@ std::string summary_text(const nlohmann::json& report) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(3);
+  if (report.contains("replans")) {
+    std::int64_t ok = 0;
+    for (const auto& r : report["replans"]) ok += r["success"].get<bool>();
+    os << " the segment searches of " << report["options"]["segments_of"]["label"].get<std::string>()
+       << "'s optimizer on " << report["replans"].size() << " world queries (" << ok
+       << " successful replans)\n";
+  }
   const auto median = [](const nlohmann::json& x) {
     return x["n"].get<std::size_t>() ? x["median"].get<double>() : 0.0;
   };
@@ -45,6 +54,26 @@ std::string summary_text(const nlohmann::json& report) {
   return os.str();
 }
 
+// The configuration whose optimizer's segment searches are analysed: --segments-of, --init, and
+// --segment-param for the front end (NAME.param=value) and the optimizer (ego.name=value).
+eval::PlannerConfig segments_config(const AnalyzeArgs& a) {
+  eval::PlannerConfig c;
+  c.name = c.label = a.segments_of;
+  c.optimizer = eval::OptimizerKind::kEgo;
+  c.init = eval::kEgoInits.parse<UsageError>(a.init, "--init");
+  for (const std::string& p : a.segment_params) {
+    const std::string prefix = p.substr(0, p.find('.'));
+    if (prefix == "ego")
+      c.ego_settings.push_back(p);
+    else if (prefix == c.name)
+      c.settings.push_back(p);
+    else
+      throw UsageError("--segment-param " + p, "expected ego.name=value or " + c.name + ".param=value");
+  }
+  eval::validate_config(c);
+  return c;
+}
+
 void run_analyze_bidir(AnalyzeArgs& a) {
   check_outputs({a.output});
   eval::WorldSpec w = a.world.spec();
@@ -59,6 +88,10 @@ void run_analyze_bidir(AnalyzeArgs& a) {
     if (std::find(a.o.planners.begin(), a.o.planners.end(), prefix) == a.o.planners.end())
       throw UsageError("--param " + p, "names no planner of --planners");
   }
+  if (!a.segments_of.empty())
+    a.o.segments_of = segments_config(a);
+  else if (!a.segment_params.empty() || a.init != "frontend")
+    throw UsageError(a.segment_params.empty() ? "--init" : "--segment-param", "needs --segments-of");
   a.o.progress = [](std::size_t done, std::size_t total) {
     if (done == total || done % 50 == 0) spdlog::info("analyze bidir: {}/{} queries", done, total);
   };
@@ -98,6 +131,18 @@ void register_analyze_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", a->o.seed, "Random and local queries; bootstrap intervals")
       ->capture_default_str();
+  cmd->add_option("--segments-of", a->segments_of,
+                  "Analyse the EGO optimizer's own segment searches instead: run this front end and the "
+                  "optimizer on every query and record each segment search")
+      ->group("Segment searches");
+  cmd->add_option("--init", a->init,
+                  "With --segments-of: the optimizer's initial curve, frontend or polynomial")
+      ->capture_default_str()
+      ->group("Segment searches");
+  cmd->add_option("--segment-param", a->segment_params,
+                  "With --segments-of: ego.name=value for the optimizer (e.g. ego.smoothness=paper) or "
+                  "FRONT.param=value for its front end")
+      ->group("Segment searches");
   cmd->add_option("--jobs", a->o.jobs, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -157,6 +157,73 @@ nlohmann::json summarise(const nlohmann::json& records, const BidirAnalysisOptio
           {"planners", per}};
 }
 
+// Runs fn(state, i) for i in [0, n) over `jobs` threads, each with its own state from make(); the first
+// exception stops the others and is rethrown. Results go where fn puts them, by index.
+template <class Make, class Fn>
+void parallel_for(std::size_t n, int jobs, Make make, Fn fn) {
+  std::atomic<std::size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    try {
+      auto state = make();
+      for (std::size_t i; (i = next++) < n;) fn(state, i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+// A segment search of the optimizer, as a query: the voxel centres it used, where it came from, and what
+// the optimizer's search expanded.
+struct Segment {
+  Query query;
+  bool valid = false;  // its endpoints resolved (else it is recorded, not analysed)
+  nlohmann::json origin;
+};
+
+// The world query `i` through front end -> EGO: its segment searches, and the replan's record.
+std::vector<Segment> record_segments(const LoadedSuiteWorld& w, const Query& q, std::size_t i,
+                                     const BidirAnalysisOptions& o, planners::Planner& front,
+                                     planners::trajopt::EgoOptimizer& ego, nlohmann::json& replan) {
+  std::vector<Segment> out;
+  const std::string search = ego.options().segment_search;
+  ego.set_segment_observer([&](const planners::PlanningProblem& p, const planners::PlanResult& r) {
+    Segment s;
+    s.valid =
+        r.status != planners::PlanStatus::kStartInvalid && r.status != planners::PlanStatus::kGoalInvalid;
+    s.query.start = s.valid ? r.start_used : p.start;
+    s.query.goal = s.valid ? r.goal_used : p.goal;
+    s.origin = {{"query", i},
+                {"segment", out.size()},
+                {"search", search},
+                {"status", planners::to_string(r.status)},
+                {"expansions", r.counters.expansions}};
+    out.push_back(std::move(s));
+  });
+  planners::PlanningProblem prob{w.map.get(), q.start, q.goal};
+  prob.seed = mix_seed(o.seed, i);
+  const PipelineResult pr =
+      run_pipeline(o.segments_of->polynomial() ? nullptr : &front, ego, prob, w.world.grid.occupied_bits(),
+                   planners::Termination::after_seconds(o.time_limit_s));
+  ego.set_segment_observer({});
+  replan = {{"query", i},
+            {"start", vec3_json(q.start)},
+            {"goal", vec3_json(q.goal)},
+            {"status", pr.status()},
+            {"success", pr.success},
+            {"segment_searches", out.size()}};
+  if (q.source_line > 0) replan["source_line"] = q.source_line;
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions& o) {
@@ -164,52 +231,78 @@ nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions&
   if (std::find(opts.planners.begin(), opts.planners.end(), "astar") == opts.planners.end())
     opts.planners.insert(opts.planners.begin(), "astar");
   make_planners(opts);  // refuses bad names and settings before the world loads
+  if (opts.segments_of) {
+    if (!opts.segments_of->ego())
+      throw UsageError("--segments-of", "'" + opts.segments_of->label + "' has no EGO optimizer");
+    validate_config(*opts.segments_of);
+  }
   const LoadedSuiteWorld w = load_suite_world(world);
-  const std::vector<Query> queries = make_queries(world, *w.map, opts.seed);
+  const std::vector<Query> world_queries = make_queries(world, *w.map, opts.seed);
+  std::vector<Query> queries;
+  std::vector<nlohmann::json> origins;  // with segments_of: each query's origin
+  nlohmann::json replans = nlohmann::json::array();
+  if (opts.segments_of) {
+    std::vector<std::vector<Segment>> per_query(world_queries.size());
+    std::vector<nlohmann::json> replan(world_queries.size());
+    struct Pipeline {
+      std::unique_ptr<planners::Planner> front;
+      std::unique_ptr<planners::trajopt::EgoOptimizer> ego;
+    };
+    parallel_for(
+        world_queries.size(), opts.jobs,
+        [&] {
+          return Pipeline{make_planner(*opts.segments_of), make_ego(*opts.segments_of)};
+        },
+        [&](Pipeline& p, std::size_t i) {
+          per_query[i] = record_segments(w, world_queries[i], i, opts, *p.front, *p.ego, replan[i]);
+        });
+    for (std::size_t i = 0; i < world_queries.size(); ++i) {
+      replans.push_back(std::move(replan[i]));
+      for (Segment& s : per_query[i]) {
+        if (!s.valid) continue;
+        queries.push_back(s.query);
+        origins.push_back(std::move(s.origin));
+      }
+    }
+  } else {
+    queries = world_queries;
+  }
   std::vector<nlohmann::json> records(queries.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      auto searches = make_planners(opts);
-      for (std::size_t i; (i = next++) < queries.size();) {
+  parallel_for(
+      queries.size(), opts.jobs, [&] { return make_planners(opts); },
+      [&](std::vector<std::unique_ptr<planners::Planner>>& searches, std::size_t i) {
         records[i] = analyse_query(*w.map, queries[i], i, opts, searches);
+        if (!origins.empty()) records[i]["origin"] = origins[i];
         const std::size_t d = ++done;
         if (opts.progress) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
           opts.progress(d, queries.size());
         }
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      if (!failure) failure = std::current_exception();
-      next = queries.size();
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::max(1, opts.jobs); ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+      });
   nlohmann::json recs = nlohmann::json::array();
   for (auto& r : records) recs.push_back(std::move(r));
   nlohmann::json info = w.info;
   info["name"] = world.name;
-  return {{"schema_version", 1},
-          {"kind", "bidir_bound"},
-          {"world", info},
-          {"options",
-           {{"queries", queries_json(world.queries, opts.seed)},
-            {"planners", opts.planners},
-            {"settings", opts.settings},
-            {"connectivity", opts.bound.grid.connectivity},
-            {"corner_cutting", opts.bound.grid.corner_cutting},
-            {"max_nodes", opts.bound.max_nodes},
-            {"time_limit_s", opts.time_limit_s},
-            {"seed", opts.seed}}},
-          {"queries", recs},
-          {"summary", summarise(recs, opts)}};
+  nlohmann::json options = {{"queries", queries_json(world.queries, opts.seed)},
+                            {"planners", opts.planners},
+                            {"settings", opts.settings},
+                            {"connectivity", opts.bound.grid.connectivity},
+                            {"corner_cutting", opts.bound.grid.corner_cutting},
+                            {"max_nodes", opts.bound.max_nodes},
+                            {"time_limit_s", opts.time_limit_s},
+                            {"seed", opts.seed},
+                            {"segments_of", nullptr}};
+  nlohmann::json report = {{"schema_version", 1}, {"kind", "bidir_bound"}, {"world", info}};
+  if (opts.segments_of) {
+    options["segments_of"] = config_json(*opts.segments_of);
+    report["replans"] = std::move(replans);
+  }
+  report["options"] = std::move(options);
+  report["queries"] = recs;
+  report["summary"] = summarise(recs, opts);
+  return report;
 }
 
 }  // namespace sarbench::eval

@@ -111,6 +111,12 @@ sarbench_cli_test(analyze_bidir EXIT 0 FILE ${OUT}/bidir.json STDOUT "5 of 5 que
   ARGS analyze bidir --world ${SMALL} --random-queries 5 --min-distance 4 --planners bidir_astar,mm --param mm.fraction=0.4 -o ${OUT}/bidir.json)
 sarbench_cli_test(analyze_bidir_query_sample EXIT 0 FILE ${OUT}/bidir_sample.json STDOUT "3 of 3 queries analysed"
   ARGS analyze bidir --world ${SMALL} --random-queries 10 --min-distance 4 --query-sample 3 --seed 5 --planners mm -o ${OUT}/bidir_sample.json)
+sarbench_cli_test(analyze_bidir_segments EXIT 0 FILE ${OUT}/bidir_segments.json STDOUT "segment searches of astar's optimizer on 4 world queries"
+  ARGS analyze bidir --world ${SMALL} --inflate 0.099 --local-queries 4 --segments-of astar --init polynomial --segment-param ego.max_vel=1.5 --planners mm -o ${OUT}/bidir_segments.json)
+sarbench_cli_test(analyze_bidir_segment_param_alone EXIT 2 STDERR "--segment-param: needs --segments-of"
+  ARGS analyze bidir --world ${SMALL} --local-queries 2 --segment-param ego.max_vel=1.5)
+sarbench_cli_test(analyze_bidir_segment_param_prefix EXIT 2 STDERR "--segment-param mm.fraction=0.3: expected ego.name=value or astar.param=value"
+  ARGS analyze bidir --world ${SMALL} --local-queries 2 --segments-of astar --segment-param mm.fraction=0.3)
 sarbench_cli_test(analyze_bidir_not_optimal EXIT 2 STDERR "--planners: 'kino_astar' is not an optimal grid search" NO_FILE ${OUT}/bidir_kino.json
   ARGS analyze bidir --world ${SMALL} --random-queries 5 --planners kino_astar -o ${OUT}/bidir_kino.json)
 sarbench_cli_test(analyze_bidir_no_queries EXIT 2 STDERR "analyze bidir: give --queries FILE"

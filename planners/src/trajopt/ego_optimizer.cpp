@@ -96,9 +96,16 @@ struct EgoOptimizer::Impl {
   const PlannerRegistry* registry;
   std::unique_ptr<Planner> search;
   std::string search_name;
+  SegmentObserver observer;
 };
 
 namespace {
+
+// The segment search and who watches it (EgoOptimizer::set_segment_observer; may be empty).
+struct SegmentSearch {
+  Planner& planner;
+  const SegmentObserver& observer;
+};
 
 // Every option as a named parameter with its range: the optimizer's ParamSet and EgoOptions::validate.
 void declare_params(ParamSet& ps, EgoOptions& o, const PlannerRegistry& registry) {
@@ -205,7 +212,8 @@ namespace {
 // State of one optimize() call.
 class Run {
  public:
-  Run(const EgoOptions& o, const EgoProblem& p, Planner& search, const Termination& term, EgoStats& stats)
+  Run(const EgoOptions& o, const EgoProblem& p, SegmentSearch search, const Termination& term,
+      EgoStats& stats)
       : o_(o), map_(*p.map), search_(search), term_(term), stats_(stats), res_(map_.geometry().resolution) {}
 
   bool blocked(const Vec3& x) const { return map_.blocked_at(x); }
@@ -248,7 +256,9 @@ class Run {
     sp.start = a;
     sp.goal = b;
     sp.snap_radius_m = o_.segment_snap_m;
-    PlanResult path = search_.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
+    PlanResult path =
+        search_.planner.solve(sp, Termination::after_seconds(std::max(1e-3, term_.seconds_left())));
+    if (search_.observer) search_.observer(sp, path);
     ++stats_.segment_searches;
     stats_.segment_expansions += path.counters.expansions;
     stats_.segment_search_s += since(t0);
@@ -482,7 +492,7 @@ class Run {
  private:
   const EgoOptions& o_;
   const maps::CollisionMap& map_;
-  Planner& search_;
+  SegmentSearch search_;
   const Termination& term_;
   EgoStats& stats_;
   double res_;
@@ -718,7 +728,8 @@ EgoResult EgoOptimizer::optimize(const EgoProblem& problem, const Termination& t
   // the initial curve.
   EgoStats& fs = first.stats;
   std::optional<std::vector<Vec3>> path =
-      Run(o, problem, segment_search_planner(), termination, fs).search_segment(problem.start, problem.goal);
+      Run(o, problem, {segment_search_planner(), impl_->observer}, termination, fs)
+          .search_segment(problem.start, problem.goal);
   if (!path || path->size() < 2) {
     fs.total_s = since(t0);
     return first;
@@ -763,7 +774,8 @@ struct Ended {
 // running when the attempt ends is timed too (a failed plan reports its rebound time).
 class Attempt {
  public:
-  Attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o, Planner& search)
+  Attempt(const EgoProblem& problem, const Termination& termination, const EgoOptions& o,
+          SegmentSearch search)
       : t0_(Clock::now()),
         p_(problem),
         term_(termination),
@@ -972,7 +984,7 @@ class Attempt {
   const Termination& term_;
   const EgoOptions& o_;
   const maps::CollisionMap& map_;
-  Planner& search_;
+  SegmentSearch search_;
   const FeasibilityLimits lim_;
   const bool at_rest_;
   EgoResult r_;
@@ -986,7 +998,11 @@ class Attempt {
 
 EgoResult EgoOptimizer::attempt(const EgoProblem& problem, const Termination& termination,
                                 const EgoOptions& o) {
-  return Attempt(problem, termination, o, segment_search_planner()).run();
+  return Attempt(problem, termination, o, {segment_search_planner(), impl_->observer}).run();
+}
+
+void EgoOptimizer::set_segment_observer(SegmentObserver observer) {
+  impl_->observer = std::move(observer);
 }
 
 }  // namespace sarbench::planners::trajopt

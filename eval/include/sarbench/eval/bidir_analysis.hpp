@@ -5,11 +5,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "sarbench/eval/benchmark.hpp"
 #include "sarbench/eval/suite.hpp"
 #include "sarbench/planners/bidir_bound.hpp"
 
@@ -23,12 +25,19 @@ struct BidirAnalysisOptions {
   double time_limit_s = 60.0;         ///< per query and search
   int jobs = 1;
   std::uint64_t seed = 1;  ///< random and local queries; the bootstrap intervals
+  /// When set (an EGO configuration), the queries analysed are this optimizer's own segment searches: the
+  /// pipeline (front end -> optimizer, without snapping, under time_limit_s) runs on every world query, and
+  /// each segment search it makes is recorded with the voxel centres it started and ended at.
+  std::optional<PlannerConfig> segments_of;
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
-/// Loads `world`, makes its queries and analyses each (in parallel over `jobs` threads; the result does not
-/// depend on them). The report: schema_version, kind "bidir_bound", world (its info), options, queries
-/// (one record each, failures as data) and summary. Provenance is the caller's.
+/// Loads `world`, makes its queries (or, with segments_of, records the optimizer's segment searches on
+/// them) and analyses each (in parallel over `jobs` threads; the result does not depend on them). The
+/// report: schema_version, kind "bidir_bound", world (its info), options, queries (one record each,
+/// failures as data; a segment's origin and what the optimizer's own search expanded), replans (with
+/// segments_of: each world query's pipeline status and its number of segment searches) and summary.
+/// Provenance is the caller's.
 nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions& options);
 
 }  // namespace sarbench::eval

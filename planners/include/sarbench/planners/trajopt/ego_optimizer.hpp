@@ -3,6 +3,7 @@
 // with the collision-resolving search replaceable: bidirectional A* (the seed paper, default), A* (EGO) or
 // any registered grid front end. Specification: ego-planner-reference.md section 1.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -133,6 +134,9 @@ struct EgoResult {
   bool ok() const { return status == EgoStatus::kSuccess; }
 };
 
+/// Sees one segment search of the optimizer: its problem and its result.
+using SegmentObserver = std::function<void(const PlanningProblem& problem, const PlanResult& result)>;
+
 class EgoOptimizer {
  public:
   /// Segment searches come from `registry` (which must outlive the optimizer).
@@ -151,6 +155,9 @@ class EgoOptimizer {
   /// parameters here (e.g. apply_setting(ego.segment_search_planner(), "bidir_astar.alternation=lower_f")).
   /// Choosing another segment search replaces it with a default-configured one.
   Planner& segment_search_planner();
+  /// Called after every segment search with the problem it solved (endpoints, snap radius) and its result:
+  /// how `sarbench analyze bidir --segments-of` records the optimizer's own searches. Empty: none.
+  void set_segment_observer(SegmentObserver observer);
 
  private:
   struct Impl;
