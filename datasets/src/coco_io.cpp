@@ -190,25 +190,84 @@ CocoGroundTruth load_coco_ground_truth(const std::string& path) {
   return gt;
 }
 
-std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
-                                         ResultsReport& report) {
+namespace {
+
+// What the results entries are joined with: images by file name or stem, categories by name, the ids the
+// ground truth knows. One add() per entry, in file order, whatever parsed it.
+class ResultsJoin {
+ public:
+  ResultsJoin(const CocoGroundTruth& gt, ResultsReport& report)
+      : report_(report),
+        images_(gt.image_ids.begin(), gt.image_ids.end()),
+        cats_(gt.category_ids.begin(), gt.category_ids.end()) {
+    for (const auto& [id, name] : gt.image_files) {
+      by_name_.emplace(name, id);
+      by_stem_.emplace(stem_of(name), id);
+    }
+    for (const auto& [id, name] : gt.category_names) category_by_name_.emplace(name, id);
+  }
+
+  // Entry `index` (1-based) with its image id, score and box read; `category_id(name_given)` reads the
+  // category id, called only when the category name does not settle it (so a missing id is an error only
+  // then, as the entry is read field by field).
+  template <class CategoryId>
+  void add(Detection d, std::int64_t index, std::string_view category_name, std::string_view file_name,
+           const CategoryId& category_id, std::vector<Detection>& out) {
+    d.id = index;
+    d.area = d.bbox.w * d.bbox.h;
+    ++report_.read;
+    if (!category_name.empty()) {
+      name_.assign(category_name);
+      const auto it = category_by_name_.find(name_);
+      if (it != category_by_name_.end()) {
+        d.category_id = it->second;
+        ++report_.mapped_by_category_name;
+      } else {
+        d.category_id = category_id(true);
+      }
+    } else {
+      d.category_id = category_id(false);
+    }
+    if (!file_name.empty()) {
+      name_.assign(file_name);
+      std::int64_t joined = d.image_id;
+      if (const auto it = by_name_.find(name_); it != by_name_.end())
+        joined = it->second;
+      else if (const auto st = by_stem_.find(stem_of(name_)); st != by_stem_.end())
+        joined = st->second;
+      if (joined != d.image_id) {
+        if (report_.joined_by_file_name++ == 0)
+          report_.first_joined_by_file_name = "[" + std::to_string(index - 1) + "]: '" + name_ +
+                                              "' is image " + std::to_string(joined) + ", not " +
+                                              std::to_string(d.image_id);
+        d.image_id = joined;
+      }
+    }
+    if (!images_.count(d.image_id)) {
+      ++report_.unknown_image;
+      return;
+    }
+    if (!cats_.count(d.category_id)) ++report_.unknown_category;
+    out.push_back(d);
+  }
+
+ private:
+  ResultsReport& report_;
+  std::unordered_map<std::string, std::int64_t> by_name_, by_stem_, category_by_name_;
+  std::unordered_set<std::int64_t> images_, cats_;
+  std::string name_;
+};
+
+// The full reader: every entry through the DOM, every field checked with a message naming it.
+std::vector<Detection> load_results_dom(const std::string& path, ResultsJoin& join) {
   dom::parser parser;
   const dom::element doc = parse_file(parser, path);
   dom::array list;
   if (doc.get_array().get(list))
     throw InputError(path, "expected a COCO results list [{image_id, category_id, bbox, score}]");
-  std::unordered_map<std::string, std::int64_t> by_name, by_stem, category_by_name;
-  for (const auto& [id, name] : gt.image_files) {
-    by_name.emplace(name, id);
-    by_stem.emplace(stem_of(name), id);
-  }
-  for (const auto& [id, name] : gt.category_names) category_by_name.emplace(name, id);
-  const std::unordered_set<std::int64_t> images(gt.image_ids.begin(), gt.image_ids.end());
-  const std::unordered_set<std::int64_t> cats(gt.category_ids.begin(), gt.category_ids.end());
   std::vector<Detection> out;
   out.reserve(list.size());
   std::int64_t index = 0;
-  std::string name;
   for (dom::element e : list) {
     ++index;
     // The entry's position is only spelled out when something is wrong with it.
@@ -216,46 +275,23 @@ std::vector<Detection> load_coco_results(const std::string& path, const CocoGrou
     dom::object r;
     if (e.get_object().get(r)) throw InputError(where(), "expected an object");
     Detection d;
-    d.id = index;
     d.image_id = integer_id(r, "image_id", where);
     d.score = number(r, "score", where);
     d.bbox = box(r, where);
-    d.area = d.bbox.w * d.bbox.h;
-    ++report.read;
-    if (const auto cn = text(r, "category_name"); !cn.empty()) {
-      name.assign(cn);
-      const auto it = category_by_name.find(name);
-      if (it != category_by_name.end()) {
-        d.category_id = it->second;
-        ++report.mapped_by_category_name;
-      } else {
-        d.category_id = has(r, "category_id") ? integer_id(r, "category_id", where) : -1;
-      }
-    } else {
-      d.category_id = integer_id(r, "category_id", where);
-    }
-    if (const auto fn = text(r, "file_name"); !fn.empty()) {
-      name.assign(fn);
-      std::int64_t joined = d.image_id;
-      if (const auto it = by_name.find(name); it != by_name.end())
-        joined = it->second;
-      else if (const auto st = by_stem.find(stem_of(name)); st != by_stem.end())
-        joined = st->second;
-      if (joined != d.image_id) {
-        if (report.joined_by_file_name++ == 0)
-          report.first_joined_by_file_name = "[" + std::to_string(index - 1) + "]: '" + name + "' is image " +
-                                             std::to_string(joined) + ", not " + std::to_string(d.image_id);
-        d.image_id = joined;
-      }
-    }
-    if (!images.count(d.image_id)) {
-      ++report.unknown_image;
-      continue;
-    }
-    if (!cats.count(d.category_id)) ++report.unknown_category;
-    out.push_back(d);
+    const auto category_id = [&](bool name_given) {
+      return !name_given || has(r, "category_id") ? integer_id(r, "category_id", where) : std::int64_t{-1};
+    };
+    join.add(d, index, text(r, "category_name"), text(r, "file_name"), category_id, out);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
+                                         ResultsReport& report) {
+  ResultsJoin join(gt, report);
+  return load_results_dom(path, join);
 }
 
 }  // namespace sarbench::datasets
