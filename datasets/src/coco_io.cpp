@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <unordered_map>
@@ -286,10 +287,106 @@ std::vector<Detection> load_results_dom(const std::string& path, ResultsJoin& jo
   return out;
 }
 
+// The fast reader, for files in the canonical form (each entry an object of image_id and category_id as
+// integers, score and four finite bbox numbers with w, h >= 0, optionally category_name and file_name as
+// strings, each key once, nothing else): simdjson's On-Demand API reads the entries straight from the
+// text, without DOM's tape (about four times the file), and validates every value it keeps. Anything else,
+// malformed JSON included, returns nullopt, and the DOM reader reads the file again and says what is
+// wrong, so both give the same detections and the same errors.
+std::optional<std::vector<Detection>> load_results_on_demand(const std::string& path, ResultsJoin& join) {
+  namespace od = simdjson::ondemand;
+  simdjson::padded_string json;
+  od::parser parser;
+  od::document doc;
+  od::array list;
+  if (simdjson::padded_string::load(path).get(json) || parser.iterate(json).get(doc) ||
+      doc.get_array().get(list))
+    return std::nullopt;
+  struct NotCanonical {};
+  std::vector<Detection> out;
+  out.reserve(json.size() / 80);  // about 90 bytes per entry in the files of detectors and scripts
+  std::int64_t index = 0;
+  const auto fail = [](bool e) {
+    if (e) throw NotCanonical{};
+  };
+  try {
+    for (auto item : list) {
+      ++index;
+      od::object o;
+      fail(item.get_object().get(o));
+      Detection d;
+      std::int64_t category = 0;
+      std::string_view category_name, file_name;
+      unsigned seen = 0;
+      for (auto field : o) {
+        std::string_view key;
+        fail(field.unescaped_key().get(key));
+        od::value v = field.value();
+        const auto once = [&](unsigned bit) {
+          fail(seen & bit);
+          seen |= bit;
+        };
+        if (key == "image_id") {
+          once(1);
+          fail(v.get_int64().get(d.image_id));
+        } else if (key == "category_id") {
+          once(2);
+          fail(v.get_int64().get(category));
+        } else if (key == "score") {
+          once(4);
+          fail(v.get_double().get(d.score) || !std::isfinite(d.score));
+        } else if (key == "bbox") {
+          once(8);
+          od::array a;
+          fail(v.get_array().get(a));
+          double* f[4] = {&d.bbox.x, &d.bbox.y, &d.bbox.w, &d.bbox.h};
+          int k = 0;
+          for (auto x : a) {
+            fail(k == 4);
+            fail(x.get_double().get(*f[k]) || !std::isfinite(*f[k]));
+            ++k;
+          }
+          fail(k != 4 || d.bbox.w < 0 || d.bbox.h < 0);
+        } else if (key == "category_name") {
+          once(16);
+          fail(v.get_string().get(category_name));
+        } else if (key == "file_name") {
+          once(32);
+          fail(v.get_string().get(file_name));
+        } else {
+          throw NotCanonical{};
+        }
+      }
+      fail((seen & 13) != 13);  // image_id, score and bbox
+      const auto category_id = [&](bool name_given) {
+        if (seen & 2) return category;
+        fail(!name_given);  // the DOM reader's "missing 'category_id'"
+        return std::int64_t{-1};
+      };
+      join.add(d, index, category_name, file_name, category_id, out);
+    }
+    const char* rest = nullptr;
+    fail(!doc.current_location().get(rest));  // in bounds after the list: trailing content
+  } catch (const NotCanonical&) {
+    return std::nullopt;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Detection> load_coco_results(const std::string& path, const CocoGroundTruth& gt,
                                          ResultsReport& report) {
+  require_regular_file(path, "COCO JSON file");
+  {
+    ResultsReport fast_report;
+    ResultsJoin join(gt, fast_report);
+    if (std::optional<std::vector<Detection>> out = load_results_on_demand(path, join)) {
+      report = fast_report;
+      report.read_on_demand = true;
+      return std::move(*out);
+    }
+  }
   ResultsJoin join(gt, report);
   return load_results_dom(path, join);
 }

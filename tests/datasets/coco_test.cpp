@@ -313,5 +313,69 @@ TEST(CocoLoad, IdsAreExactIntegers) {
       "number overflow parsing '1e999'");
 }
 
+// The canonical form is read by the on-demand reader, anything else by the DOM reader: an extra key sends
+// the same entries through the DOM reader, which must read them alike (joins, names, unknown ids, counts).
+TEST(CocoLoad, BothReadersGiveTheSameDetections) {
+  test::TempDir tmp;
+  const CocoGroundTruth gt =
+      load_coco_ground_truth(SARBENCH_SOURCE_DIR "/tests/data/tiny_coco_gt.json");  // 1: a.jpg, 2: b.jpg
+  const std::vector<std::string> entries = {
+      R"({"image_id":1,"category_id":1,"bbox":[10,10,20,40],"score":0.9})",
+      R"({"score":0.25,"bbox":[1.5,2,3e1,4],"category_id":1,"image_id":2})",  // any key order
+      R"({"image_id":0,"file_name":"dir/b.png","category_id":1,"bbox":[50,20,30,30],"score":0.8})",
+      R"({"image_id":2,"category_name":"person","bbox":[0,0,5,5],"score":0.7})",
+      R"({"image_id":2,"category_name":"cat","category_id":9,"bbox":[0,0,5,5],"score":0.6})",
+      R"({"image_id":2,"category_name":"dog","bbox":[0,0,5,5],"score":0.5})",
+      R"({"image_id":77,"category_id":1,"bbox":[0,0,5,5],"score":0.4})",
+      R"({"image_id":1,"category_id":1,"bbox":[0,0,0,0],"score":-3,"file_name":"a\u002ejpg"})"};
+  const auto write = [&](const std::string& name, const std::string& extra) {
+    std::ofstream out(tmp.file(name));
+    out << "[\n";
+    for (std::size_t i = 0; i < entries.size(); ++i)
+      out << (i ? ",\n" : "") << entries[i].substr(0, entries[i].size() - 1) << (i == 3 ? extra : "") << "}";
+    out << "]\n";
+  };
+  write("canonical.json", "");
+  write("extra_key.json", R"(,"id":4)");
+  ResultsReport a, b;
+  const std::vector<Detection> fast = load_coco_results(tmp.file("canonical.json"), gt, a);
+  const std::vector<Detection> dom = load_coco_results(tmp.file("extra_key.json"), gt, b);
+  EXPECT_TRUE(a.read_on_demand);
+  EXPECT_FALSE(b.read_on_demand);
+  ASSERT_EQ(fast.size(), 7U);  // image 77 dropped
+  ASSERT_EQ(fast.size(), dom.size());
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    EXPECT_EQ(fast[i].id, dom[i].id);
+    EXPECT_EQ(fast[i].image_id, dom[i].image_id);
+    EXPECT_EQ(fast[i].category_id, dom[i].category_id);
+    EXPECT_EQ(fast[i].score, dom[i].score);
+    EXPECT_EQ(fast[i].area, dom[i].area);
+    EXPECT_EQ(fast[i].bbox.x, dom[i].bbox.x);
+    EXPECT_EQ(fast[i].bbox.w, dom[i].bbox.w);
+  }
+  EXPECT_EQ(fast[1].bbox.w, 30.0);
+  EXPECT_EQ(fast[2].image_id, 2);      // joined by stem
+  EXPECT_EQ(fast[3].category_id, 1);   // by name
+  EXPECT_EQ(fast[4].category_id, 9);   // unknown name: the id
+  EXPECT_EQ(fast[5].category_id, -1);  // unknown name, no id
+  EXPECT_EQ(fast[6].id, 8);            // ids count the dropped entry too
+  for (const ResultsReport* r : {&a, &b}) {
+    EXPECT_EQ(r->read, 8);
+    EXPECT_EQ(r->unknown_image, 1);
+    EXPECT_EQ(r->unknown_category, 2);
+    EXPECT_EQ(r->mapped_by_category_name, 1);
+    EXPECT_EQ(r->joined_by_file_name, 1);
+    EXPECT_EQ(r->first_joined_by_file_name, "[2]: 'dir/b.png' is image 2, not 0");
+  }
+  // What the DOM reader refuses, the fast one does not let through: a missing id, a duplicate key that
+  // disagrees, trailing content.
+  std::ofstream(tmp.file("no_id.json")) << R"([{"category_id":1,"bbox":[1,1,1,1],"score":1}])";
+  std::ofstream(tmp.file("trailing.json"))
+      << R"([{"image_id":1,"category_id":1,"bbox":[1,1,1,1],"score":1}] [])";
+  ResultsReport c;
+  EXPECT_THROW(load_coco_results(tmp.file("no_id.json"), gt, c), InputError);
+  EXPECT_THROW(load_coco_results(tmp.file("trailing.json"), gt, c), InputError);
+}
+
 }  // namespace
 }  // namespace sarbench::datasets

@@ -54,12 +54,16 @@ struct ResultsReport {
   std::int64_t joined_by_file_name = 0;      ///< entries whose file_name named another image than image_id
   std::string first_joined_by_file_name;     ///< the first of them, e.g. "[3]: 'b.jpg' is image 7, not 2"
   std::int64_t mapped_by_category_name = 0;  ///< `category_name` given and found among the categories
+  /// Read by the on-demand reader (canonical entries only) rather than the DOM one; speed only, the
+  /// detections are the same.
+  bool read_on_demand = false;
 };
 
 /// Throws InputError naming the file and the entry for malformed JSON, missing fields, negative box sizes,
 /// non-finite values or duplicate ids.
 CocoGroundTruth load_coco_ground_truth(const std::string& path);
-/// Results list [{image_id, category_id, bbox, score}] (parsed with simdjson). An entry with a `file_name`
+/// Results list [{image_id, category_id, bbox, score}] (parsed with simdjson: On-Demand for canonical files,
+/// else the DOM, which names what is wrong). An entry with a `file_name`
 /// that names a ground-truth image (by file name, else by file stem) is joined to it whatever its image_id
 /// (PaddleDetection's infer.py numbers images by list position); an entry with a `category_name` found among
 /// the categories takes that category's id (class mapping by name).
