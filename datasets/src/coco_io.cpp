@@ -1,6 +1,10 @@
 // COCO ground truth and results files, parsed with simdjson (on demand, at parse speed);
 // a malformed file is parsed again with nlohmann::json only to say at which line and column it breaks.
+#include <fcntl.h>
 #include <simdjson.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -287,6 +291,42 @@ std::vector<Detection> load_results_dom(const std::string& path, ResultsJoin& jo
   return out;
 }
 
+// A file mapped read-only with simdjson's padding after it (the pages past its end are anonymous zeros), so
+// that the parser reads the page cache instead of a copy. False on any failure: read it the usual way.
+// (A file truncated by another process while it is read would end the process with SIGBUS.)
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      size_ = static_cast<std::size_t>(st.st_size);
+      const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+      length_ = (size_ + simdjson::SIMDJSON_PADDING + page - 1) / page * page;
+      void* base = ::mmap(nullptr, length_, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (base != MAP_FAILED) {
+        if (::mmap(base, size_, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0) != MAP_FAILED)
+          data_ = static_cast<char*>(base);
+        else
+          ::munmap(base, length_);
+      }
+    }
+    ::close(fd);
+  }
+  ~MappedFile() {
+    if (data_) ::munmap(data_, length_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  explicit operator bool() const { return data_ != nullptr; }
+  simdjson::padded_string_view view() const { return simdjson::padded_string_view(data_, size_, length_); }
+
+ private:
+  char* data_ = nullptr;
+  std::size_t size_ = 0, length_ = 0;
+};
+
 // The fast reader, for files in the canonical form (each entry an object of image_id and category_id as
 // integers, score and four finite bbox numbers with w, h >= 0, optionally category_name and file_name as
 // strings, each key once, nothing else): simdjson's On-Demand API reads the entries straight from the
@@ -295,13 +335,19 @@ std::vector<Detection> load_results_dom(const std::string& path, ResultsJoin& jo
 // wrong, so both give the same detections and the same errors.
 std::optional<std::vector<Detection>> load_results_on_demand(const std::string& path, ResultsJoin& join) {
   namespace od = simdjson::ondemand;
-  simdjson::padded_string json;
+  const MappedFile mapped(path);
+  simdjson::padded_string copy;
+  simdjson::padded_string_view json;
+  if (mapped)
+    json = mapped.view();
+  else if (simdjson::padded_string::load(path).get(copy))
+    return std::nullopt;
+  else
+    json = copy;
   od::parser parser;
   od::document doc;
   od::array list;
-  if (simdjson::padded_string::load(path).get(json) || parser.iterate(json).get(doc) ||
-      doc.get_array().get(list))
-    return std::nullopt;
+  if (parser.iterate(json).get(doc) || doc.get_array().get(list)) return std::nullopt;
   struct NotCanonical {};
   std::vector<Detection> out;
   out.reserve(json.size() / 80);  // about 90 bytes per entry in the files of detectors and scripts

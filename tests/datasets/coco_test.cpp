@@ -367,6 +367,17 @@ TEST(CocoLoad, BothReadersGiveTheSameDetections) {
     EXPECT_EQ(r->joined_by_file_name, 1);
     EXPECT_EQ(r->first_joined_by_file_name, "[2]: 'dir/b.png' is image 2, not 0");
   }
+  // A file whose size is a multiple of the page size: the parser's padding lies past the mapped file.
+  {
+    std::string page = "[";
+    for (int i = 0; i < 60; ++i) page += std::string(i ? "," : "") + entries[0];
+    page += "]";
+    page.resize(8192, ' ');
+    std::ofstream(tmp.file("page.json")) << page;
+    ResultsReport p;
+    EXPECT_EQ(load_coco_results(tmp.file("page.json"), gt, p).size(), 60U);
+    EXPECT_TRUE(p.read_on_demand);
+  }
   // What the DOM reader refuses, the fast one does not let through: a missing id, a duplicate key that
   // disagrees, trailing content.
   std::ofstream(tmp.file("no_id.json")) << R"([{"category_id":1,"bbox":[1,1,1,1],"score":1}])";
