@@ -224,6 +224,37 @@ std::vector<Segment> record_segments(const LoadedSuiteWorld& w, const Query& q, 
   return out;
 }
 
+// With segments_of: every world query replanned, its valid segment searches as the queries to analyse
+// (their origins beside them), each replan's record in `replans`.
+std::vector<Query> segment_queries(const LoadedSuiteWorld& w, const std::vector<Query>& world_queries,
+                                   const BidirAnalysisOptions& o, std::vector<nlohmann::json>& origins,
+                                   nlohmann::json& replans) {
+  std::vector<std::vector<Segment>> per_query(world_queries.size());
+  std::vector<nlohmann::json> replan(world_queries.size());
+  struct Pipeline {
+    std::unique_ptr<planners::Planner> front;
+    std::unique_ptr<planners::trajopt::EgoOptimizer> ego;
+  };
+  parallel_for(
+      world_queries.size(), o.jobs,
+      [&] {
+        return Pipeline{make_planner(*o.segments_of), make_ego(*o.segments_of)};
+      },
+      [&](Pipeline& p, std::size_t i) {
+        per_query[i] = record_segments(w, world_queries[i], i, o, *p.front, *p.ego, replan[i]);
+      });
+  std::vector<Query> queries;
+  for (std::size_t i = 0; i < world_queries.size(); ++i) {
+    replans.push_back(std::move(replan[i]));
+    for (Segment& s : per_query[i]) {
+      if (!s.valid) continue;
+      queries.push_back(s.query);
+      origins.push_back(std::move(s.origin));
+    }
+  }
+  return queries;
+}
+
 }  // namespace
 
 nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions& o) {
@@ -238,35 +269,10 @@ nlohmann::json analyze_bidir(const WorldSpec& world, const BidirAnalysisOptions&
   }
   const LoadedSuiteWorld w = load_suite_world(world);
   const std::vector<Query> world_queries = make_queries(world, *w.map, opts.seed);
-  std::vector<Query> queries;
+  std::vector<Query> queries = world_queries;
   std::vector<nlohmann::json> origins;  // with segments_of: each query's origin
   nlohmann::json replans = nlohmann::json::array();
-  if (opts.segments_of) {
-    std::vector<std::vector<Segment>> per_query(world_queries.size());
-    std::vector<nlohmann::json> replan(world_queries.size());
-    struct Pipeline {
-      std::unique_ptr<planners::Planner> front;
-      std::unique_ptr<planners::trajopt::EgoOptimizer> ego;
-    };
-    parallel_for(
-        world_queries.size(), opts.jobs,
-        [&] {
-          return Pipeline{make_planner(*opts.segments_of), make_ego(*opts.segments_of)};
-        },
-        [&](Pipeline& p, std::size_t i) {
-          per_query[i] = record_segments(w, world_queries[i], i, opts, *p.front, *p.ego, replan[i]);
-        });
-    for (std::size_t i = 0; i < world_queries.size(); ++i) {
-      replans.push_back(std::move(replan[i]));
-      for (Segment& s : per_query[i]) {
-        if (!s.valid) continue;
-        queries.push_back(s.query);
-        origins.push_back(std::move(s.origin));
-      }
-    }
-  } else {
-    queries = world_queries;
-  }
+  if (opts.segments_of) queries = segment_queries(w, world_queries, opts, origins, replans);
   std::vector<nlohmann::json> records(queries.size());
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
