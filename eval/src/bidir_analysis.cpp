@@ -185,7 +185,7 @@ void parallel_for(std::size_t n, int jobs, Make make, Fn fn) {
 // the optimizer's search expanded.
 struct Segment {
   Query query;
-  bool valid = false;  // its endpoints resolved (else it is recorded, not analysed)
+  bool valid = false;  // its endpoints resolved (else it is counted in its replan, not analysed)
   nlohmann::json origin;
 };
 
@@ -219,7 +219,9 @@ std::vector<Segment> record_segments(const LoadedSuiteWorld& w, const Query& q, 
             {"goal", vec3_json(q.goal)},
             {"status", pr.status()},
             {"success", pr.success},
-            {"segment_searches", out.size()}};
+            {"segment_searches", out.size()},
+            {"segment_searches_not_analysed",
+             std::count_if(out.begin(), out.end(), [](const Segment& s) { return !s.valid; })}};
   if (q.source_line > 0) replan["source_line"] = q.source_line;
   return out;
 }
