@@ -129,7 +129,7 @@ void register_analyze_command(CLI::App& app) {
   cmd->add_option("--time-limit", a->o.time_limit_s, "Per query and search, seconds (else status timeout)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", a->o.seed, "Random and local queries; bootstrap intervals")
+  cmd->add_option("--seed", a->o.seed, "Random and local queries, query samples, bootstrap intervals")
       ->capture_default_str();
   cmd->add_option("--segments-of", a->segments_of,
                   "Analyse the EGO optimizer's own segment searches instead: run this front end and the "

@@ -362,10 +362,10 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--table2", a->table2,
                   "Also write the Table II Markdown here (and the CSV beside it, .csv)");
   cmd->add_flag("--no-progress", a->no_progress, "No progress on stderr");
-  cmd->add_option("--seed", a->seed,
-                  "Suite seed (random queries and every run's seed); when given, overrides the suite's (a "
-                  "suite file's own "
-                  "seed wins over this default)")
+  cmd->add_option(
+         "--seed", a->seed,
+         "Suite seed (random queries, query samples and every run's seed); when given, overrides the "
+         "suite's (a suite file's own seed wins over this default)")
       ->capture_default_str();
   cmd->add_option("--trials", a->trials, "Trials per query and planner; when given, overrides the suite's")
       ->capture_default_str()

@@ -24,7 +24,7 @@ struct BidirAnalysisOptions {
   planners::BidirBoundOptions bound;  ///< its grid options (connectivity, corner cutting) are every planner's
   double time_limit_s = 60.0;         ///< per query and search
   int jobs = 1;
-  std::uint64_t seed = 1;  ///< random and local queries; the bootstrap intervals
+  std::uint64_t seed = 1;  ///< random and local queries, query samples; the bootstrap intervals
   /// When set (an EGO configuration), the queries analysed are this optimizer's own segment searches: the
   /// pipeline (front end -> optimizer, without snapping, under time_limit_s) runs on every world query, and
   /// each segment search it makes is recorded with the voxel centres it started and ended at.
