@@ -26,6 +26,7 @@ namespace sarbench::datasets {
 namespace {
 
 namespace dom = simdjson::dom;
+using namespace std::string_view_literals;
 
 dom::element parse_file(dom::parser& parser, const std::string& path) {
   require_regular_file(path, "COCO JSON file");
@@ -364,24 +365,27 @@ std::optional<std::vector<Detection>> load_results_on_demand(const std::string& 
       std::int64_t category = 0;
       std::string_view category_name, file_name;
       unsigned seen = 0;
-      for (auto field : o) {
-        std::string_view key;
-        fail(field.unescaped_key().get(key));
+      for (auto item_field : o) {
+        od::field field;
+        fail(std::move(item_field).get(field));
+        // The key as written (no unescaping into the parser's buffer): a key spelled with escapes is not
+        // one of these, so such a file goes to the DOM reader.
+        const od::raw_json_string key = field.key();
         od::value v = field.value();
         const auto once = [&](unsigned bit) {
           fail(seen & bit);
           seen |= bit;
         };
-        if (key == "image_id") {
+        if (key.unsafe_is_equal("image_id"sv)) {
           once(1);
           fail(v.get_int64().get(d.image_id));
-        } else if (key == "category_id") {
+        } else if (key.unsafe_is_equal("category_id"sv)) {
           once(2);
           fail(v.get_int64().get(category));
-        } else if (key == "score") {
+        } else if (key.unsafe_is_equal("score"sv)) {
           once(4);
           fail(v.get_double().get(d.score) || !std::isfinite(d.score));
-        } else if (key == "bbox") {
+        } else if (key.unsafe_is_equal("bbox"sv)) {
           once(8);
           od::array a;
           fail(v.get_array().get(a));
@@ -393,10 +397,10 @@ std::optional<std::vector<Detection>> load_results_on_demand(const std::string& 
             ++k;
           }
           fail(k != 4 || d.bbox.w < 0 || d.bbox.h < 0);
-        } else if (key == "category_name") {
+        } else if (key.unsafe_is_equal("category_name"sv)) {
           once(16);
           fail(v.get_string().get(category_name));
-        } else if (key == "file_name") {
+        } else if (key.unsafe_is_equal("file_name"sv)) {
           once(32);
           fail(v.get_string().get(file_name));
         } else {

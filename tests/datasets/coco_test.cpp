@@ -378,6 +378,12 @@ TEST(CocoLoad, BothReadersGiveTheSameDetections) {
     EXPECT_EQ(load_coco_results(tmp.file("page.json"), gt, p).size(), 60U);
     EXPECT_TRUE(p.read_on_demand);
   }
+  // A key spelled with an escape is the same key, read by the DOM reader.
+  std::ofstream(tmp.file("escaped_key.json"))
+      << R"([{"image\u005fid":1,"category_id":1,"bbox":[1,1,1,1],"score":1}])";
+  ResultsReport e;
+  ASSERT_EQ(load_coco_results(tmp.file("escaped_key.json"), gt, e).size(), 1U);
+  EXPECT_FALSE(e.read_on_demand);
   // What the DOM reader refuses, the fast one does not let through: a missing id, a duplicate key that
   // disagrees, trailing content.
   std::ofstream(tmp.file("no_id.json")) << R"([{"category_id":1,"bbox":[1,1,1,1],"score":1}])";
