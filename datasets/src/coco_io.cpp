@@ -322,105 +322,171 @@ class MappedFile {
   MappedFile& operator=(const MappedFile&) = delete;
   explicit operator bool() const { return data_ != nullptr; }
   simdjson::padded_string_view view() const { return simdjson::padded_string_view(data_, size_, length_); }
+  /// Gives back the whole pages before byte `offset` (they are not read again).
+  void release_before(std::size_t offset) const {
+    const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t bytes = std::min(offset, size_) / page * page;
+    if (bytes > released_) ::madvise(data_ + released_, bytes - released_, MADV_DONTNEED);
+    released_ = std::max(released_, bytes);
+  }
 
  private:
   char* data_ = nullptr;
   std::size_t size_ = 0, length_ = 0;
+  mutable std::size_t released_ = 0;
 };
 
 // The fast reader, for files in the canonical form (each entry an object of image_id and category_id as
 // integers, score and four finite bbox numbers with w, h >= 0, optionally category_name and file_name as
-// strings, each key once, nothing else): simdjson's On-Demand API reads the entries straight from the
-// text, without DOM's tape (about four times the file), and validates every value it keeps. Anything else,
-// malformed JSON included, returns nullopt, and the DOM reader reads the file again and says what is
-// wrong, so both give the same detections and the same errors.
-std::optional<std::vector<Detection>> load_results_on_demand(const std::string& path, ResultsJoin& join) {
+// strings, each key once as written, nothing else): simdjson's On-Demand API reads the entries straight from
+// the text, without DOM's tape (about four times the file), and validates every value it keeps. Anything
+// else, malformed JSON included, throws NotCanonical, and the DOM reader reads the file again and says what
+// is wrong, so both give the same detections and the same errors.
+struct NotCanonical {};
+void fail(bool e) {
+  if (e) throw NotCanonical{};
+}
+
+// One entry of the list, the `index`-th (1-based).
+void read_entry(simdjson::ondemand::value item, std::int64_t index, ResultsJoin& join,
+                std::vector<Detection>& out) {
   namespace od = simdjson::ondemand;
-  const MappedFile mapped(path);
-  simdjson::padded_string copy;
-  simdjson::padded_string_view json;
-  if (mapped)
-    json = mapped.view();
-  else if (simdjson::padded_string::load(path).get(copy))
-    return std::nullopt;
-  else
-    json = copy;
-  od::parser parser;
+  od::object o;
+  fail(item.get_object().get(o));
+  Detection d;
+  std::int64_t category = 0;
+  std::string_view category_name, file_name;
+  unsigned seen = 0;
+  const auto once = [&](unsigned bit) {
+    fail(seen & bit);
+    seen |= bit;
+  };
+  for (auto item_field : o) {
+    od::field field;
+    fail(std::move(item_field).get(field));
+    // The key as written (no unescaping into the parser's buffer): a key spelled with escapes is not one of
+    // these, so such a file goes to the DOM reader.
+    const od::raw_json_string key = field.key();
+    od::value v = field.value();
+    if (key.unsafe_is_equal("image_id"sv)) {
+      once(1);
+      fail(v.get_int64().get(d.image_id));
+    } else if (key.unsafe_is_equal("category_id"sv)) {
+      once(2);
+      fail(v.get_int64().get(category));
+    } else if (key.unsafe_is_equal("score"sv)) {
+      once(4);
+      fail(v.get_double().get(d.score) || !std::isfinite(d.score));
+    } else if (key.unsafe_is_equal("bbox"sv)) {
+      once(8);
+      od::array a;
+      fail(v.get_array().get(a));
+      double* f[4] = {&d.bbox.x, &d.bbox.y, &d.bbox.w, &d.bbox.h};
+      int k = 0;
+      for (auto x : a) {
+        fail(k == 4);
+        fail(x.get_double().get(*f[k]) || !std::isfinite(*f[k]));
+        ++k;
+      }
+      fail(k != 4 || d.bbox.w < 0 || d.bbox.h < 0);
+    } else if (key.unsafe_is_equal("category_name"sv)) {
+      once(16);
+      fail(v.get_string().get(category_name));
+    } else if (key.unsafe_is_equal("file_name"sv)) {
+      once(32);
+      fail(v.get_string().get(file_name));
+    } else {
+      throw NotCanonical{};
+    }
+  }
+  fail((seen & 13) != 13);  // image_id, score and bbox
+  const auto category_id = [&](bool name_given) {
+    if (seen & 2) return category;
+    fail(!name_given);  // the DOM reader's "missing 'category_id'"
+    return std::int64_t{-1};
+  };
+  join.add(d, index, category_name, file_name, category_id, out);
+}
+
+// The entries of one JSON list document (nothing after it).
+void read_list(simdjson::ondemand::parser& parser, simdjson::padded_string_view json, std::int64_t& index,
+               ResultsJoin& join, std::vector<Detection>& out) {
+  namespace od = simdjson::ondemand;
   od::document doc;
   od::array list;
-  if (parser.iterate(json).get(doc) || doc.get_array().get(list)) return std::nullopt;
-  struct NotCanonical {};
+  fail(parser.iterate(json).get(doc) || doc.get_array().get(list));
+  for (auto item : list) {
+    od::value v;
+    fail(item.get(v));
+    read_entry(v, ++index, join, out);
+  }
+  const char* rest = nullptr;
+  fail(!doc.current_location().get(rest));  // in bounds after the list: trailing content
+}
+
+// The list read in pieces of about kPiece bytes, each cut after an entry's closing brace and its comma and
+// parsed as a list of its own from a reused copy: simdjson's index (four bytes per token) is then the
+// piece's, not the file's, and the mapped pages behind the piece are given back. A cut that falls inside a
+// string leaves that piece with an unterminated string, which the parser refuses (the file then goes to
+// the DOM reader), so a piece always holds whole entries.
+constexpr std::size_t kPiece = std::size_t{8} << 20;
+
+std::vector<Detection> read_pieces(const MappedFile& mapped, ResultsJoin& join) {
+  const std::string_view text = mapped.view();
+  const auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  std::size_t b = 0, e = text.size();
+  while (b < e && ws(text[b])) ++b;
+  while (e > b && ws(text[e - 1])) --e;
+  fail(e - b < 2 || text[b] != '[' || text[e - 1] != ']');
+  const std::size_t end = e - 1;  // the list's closing bracket
   std::vector<Detection> out;
-  out.reserve(json.size() / 80);  // about 90 bytes per entry in the files of detectors and scripts
+  out.reserve(text.size() / 80);  // about 90 bytes per entry in the files of detectors and scripts
+  simdjson::ondemand::parser parser;
+  std::vector<char> piece;
   std::int64_t index = 0;
-  const auto fail = [](bool e) {
-    if (e) throw NotCanonical{};
-  };
-  try {
-    for (auto item : list) {
-      ++index;
-      od::object o;
-      fail(item.get_object().get(o));
-      Detection d;
-      std::int64_t category = 0;
-      std::string_view category_name, file_name;
-      unsigned seen = 0;
-      for (auto item_field : o) {
-        od::field field;
-        fail(std::move(item_field).get(field));
-        // The key as written (no unescaping into the parser's buffer): a key spelled with escapes is not
-        // one of these, so such a file goes to the DOM reader.
-        const od::raw_json_string key = field.key();
-        od::value v = field.value();
-        const auto once = [&](unsigned bit) {
-          fail(seen & bit);
-          seen |= bit;
-        };
-        if (key.unsafe_is_equal("image_id"sv)) {
-          once(1);
-          fail(v.get_int64().get(d.image_id));
-        } else if (key.unsafe_is_equal("category_id"sv)) {
-          once(2);
-          fail(v.get_int64().get(category));
-        } else if (key.unsafe_is_equal("score"sv)) {
-          once(4);
-          fail(v.get_double().get(d.score) || !std::isfinite(d.score));
-        } else if (key.unsafe_is_equal("bbox"sv)) {
-          once(8);
-          od::array a;
-          fail(v.get_array().get(a));
-          double* f[4] = {&d.bbox.x, &d.bbox.y, &d.bbox.w, &d.bbox.h};
-          int k = 0;
-          for (auto x : a) {
-            fail(k == 4);
-            fail(x.get_double().get(*f[k]) || !std::isfinite(*f[k]));
-            ++k;
-          }
-          fail(k != 4 || d.bbox.w < 0 || d.bbox.h < 0);
-        } else if (key.unsafe_is_equal("category_name"sv)) {
-          once(16);
-          fail(v.get_string().get(category_name));
-        } else if (key.unsafe_is_equal("file_name"sv)) {
-          once(32);
-          fail(v.get_string().get(file_name));
-        } else {
-          throw NotCanonical{};
-        }
+  std::size_t pos = b + 1;
+  while (pos < end && ws(text[pos])) ++pos;
+  while (pos < end) {
+    std::size_t cut = end, next = end;
+    for (std::size_t at = pos + kPiece; at < end;) {
+      const std::size_t brace = text.find('}', at);
+      if (brace == std::string_view::npos || brace >= end) break;
+      std::size_t c = brace + 1;
+      while (c < end && ws(text[c])) ++c;
+      if (c < end && text[c] == ',') {
+        cut = brace + 1;
+        next = c + 1;
+        break;
       }
-      fail((seen & 13) != 13);  // image_id, score and bbox
-      const auto category_id = [&](bool name_given) {
-        if (seen & 2) return category;
-        fail(!name_given);  // the DOM reader's "missing 'category_id'"
-        return std::int64_t{-1};
-      };
-      join.add(d, index, category_name, file_name, category_id, out);
+      at = brace + 1;
     }
-    const char* rest = nullptr;
-    fail(!doc.current_location().get(rest));  // in bounds after the list: trailing content
+    piece.resize(cut - pos + 2 + simdjson::SIMDJSON_PADDING);
+    piece[0] = '[';
+    std::copy(text.begin() + static_cast<std::ptrdiff_t>(pos),
+              text.begin() + static_cast<std::ptrdiff_t>(cut), piece.begin() + 1);
+    piece[cut - pos + 1] = ']';
+    read_list(parser, simdjson::padded_string_view(piece.data(), cut - pos + 2, piece.size()), index, join,
+              out);
+    mapped.release_before(next);
+    pos = next;
+  }
+  return out;
+}
+
+std::optional<std::vector<Detection>> load_results_on_demand(const std::string& path, ResultsJoin& join) {
+  try {
+    const MappedFile mapped(path);
+    if (mapped) return read_pieces(mapped, join);
+    simdjson::padded_string copy;
+    if (simdjson::padded_string::load(path).get(copy)) return std::nullopt;
+    simdjson::ondemand::parser parser;
+    std::vector<Detection> out;
+    std::int64_t index = 0;
+    read_list(parser, copy, index, join, out);
+    return out;
   } catch (const NotCanonical&) {
     return std::nullopt;
   }
-  return out;
 }
 
 }  // namespace

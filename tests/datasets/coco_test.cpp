@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include <tbb/global_control.h>
@@ -392,6 +393,61 @@ TEST(CocoLoad, BothReadersGiveTheSameDetections) {
   ResultsReport c;
   EXPECT_THROW(load_coco_results(tmp.file("no_id.json"), gt, c), InputError);
   EXPECT_THROW(load_coco_results(tmp.file("trailing.json"), gt, c), InputError);
+}
+
+// A results file of several pieces (the On-Demand reader cuts the list every 8 MiB after an entry): the
+// same detections as the DOM reader; a cut that would fall inside a string sends the file to the DOM reader.
+TEST(CocoLoad, LargeFilesReadInPiecesAlikeAndCutsInsideStringsFallBack) {
+  test::TempDir tmp;
+  const CocoGroundTruth gt =
+      load_coco_ground_truth(SARBENCH_SOURCE_DIR "/tests/data/tiny_coco_gt.json");  // 1: a.jpg, 2: b.jpg
+  const int n = 250000;                                                             // about 20 MB
+  const auto write = [&](const std::string& name, const std::string& at_middle) {
+    std::ofstream out(tmp.file(name));
+    out << "[";
+    for (int i = 0; i < n; ++i) {
+      out << (i ? ",\n" : "") << R"({"image_id":)" << 1 + i % 2 << R"(,"category_id":1,"bbox":[)" << i % 97
+          << ",2," << 1 + i % 13 << R"(,4],"score":)" << (i % 1000) / 1000.0;
+      if (i == n / 2) out << at_middle;
+      out << "}";
+    }
+    out << "]\n";
+  };
+  write("pieces.json", "");
+  write("pieces_dom.json", R"(,"id":7)");
+  // A file name of braces and commas 2 MB long around the 8 MiB mark: the first cut lands inside it.
+  std::string braces;
+  while (braces.size() < (2U << 20)) braces += "},{";
+  const auto with_file_name = [&](const std::string& name, const std::string& file_name) {
+    std::ifstream in(tmp.file("pieces.json"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t at = text.rfind('}', (8U << 20) - (1U << 20));  // an entry's end 1 MB before the mark
+    text.insert(at, R"(,"file_name":")" + file_name + R"(")");
+    std::ofstream(tmp.file(name)) << text;
+  };
+  with_file_name("braces.json", braces);
+  with_file_name("control.json", "x},{y");  // the same entry with a short name: read on demand
+  ResultsReport a, b, c;
+  const std::vector<Detection> fast = load_coco_results(tmp.file("pieces.json"), gt, a);
+  const std::vector<Detection> dom = load_coco_results(tmp.file("pieces_dom.json"), gt, b);
+  EXPECT_TRUE(a.read_on_demand);
+  EXPECT_FALSE(b.read_on_demand);
+  ASSERT_EQ(fast.size(), static_cast<std::size_t>(n));
+  ASSERT_EQ(dom.size(), fast.size());
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    ASSERT_EQ(fast[i].id, dom[i].id) << i;
+    ASSERT_EQ(fast[i].image_id, dom[i].image_id) << i;
+    ASSERT_EQ(fast[i].bbox.x, dom[i].bbox.x) << i;
+    ASSERT_EQ(fast[i].bbox.w, dom[i].bbox.w) << i;
+    ASSERT_EQ(fast[i].score, dom[i].score) << i;
+  }
+  EXPECT_EQ(fast.back().id, n);
+  const std::vector<Detection> braced = load_coco_results(tmp.file("braces.json"), gt, c);
+  EXPECT_FALSE(c.read_on_demand);
+  EXPECT_EQ(braced.size(), fast.size());
+  ResultsReport d;
+  EXPECT_EQ(load_coco_results(tmp.file("control.json"), gt, d).size(), fast.size());
+  EXPECT_TRUE(d.read_on_demand);
 }
 
 }  // namespace
