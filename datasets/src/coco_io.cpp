@@ -468,7 +468,13 @@ std::vector<Detection> read_pieces(const MappedFile& mapped, ResultsJoin& join) 
     read_list(parser, simdjson::padded_string_view(piece.data(), cut - pos + 2, piece.size()), index, join,
               out);
     mapped.release_before(next);
-    pos = next;
+    if (cut < end) {  // cut at a comma: an entry must follow (a trailing comma is malformed)
+      pos = next;
+      while (pos < end && ws(text[pos])) ++pos;
+      fail(pos == end);
+    } else {
+      pos = end;
+    }
   }
   return out;
 }

@@ -448,6 +448,16 @@ TEST(CocoLoad, LargeFilesReadInPiecesAlikeAndCutsInsideStringsFallBack) {
   ResultsReport d;
   EXPECT_EQ(load_coco_results(tmp.file("control.json"), gt, d).size(), fast.size());
   EXPECT_TRUE(d.read_on_demand);
+  // A trailing comma right after the first cut leaves an empty last piece: still malformed.
+  {
+    std::ifstream in(tmp.file("pieces.json"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t cut = text.find("},", 8U << 20);
+    text = text.substr(0, cut + 2) + "]\n";
+    std::ofstream(tmp.file("trailing_comma.json")) << text;
+  }
+  ResultsReport t;
+  EXPECT_THROW(load_coco_results(tmp.file("trailing_comma.json"), gt, t), InputError);
 }
 
 }  // namespace
