@@ -59,16 +59,11 @@ BidirectionalAStarPlanner::~BidirectionalAStarPlanner() = default;
 PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  Index3 s, g;
-  if (!detail::prepare(problem, options_.grid, r, s, g)) {
-    r.wall_seconds = detail::seconds_since(t0);
-    return r;
-  }
   auto& F = impl_->fwd;
   auto& B = impl_->bwd;
-  const detail::SearchConfig cfg = detail::make_config(options_.grid, *problem.map, true, impl_->moves);
-  F.start(cfg, s, g);
-  B.start(cfg, g, s);
+  const auto start = detail::start_bidirectional(problem, options_.grid, impl_->moves, F, B, r, t0);
+  if (!start) return r;
+  const Index3 s = start->s, g = start->g;
 
   detail::Meeting meet(s, g);  // mu and the meeting node
   const bool first_meet = options_.stop == BidirectionalStop::kFirstMeet;
@@ -106,8 +101,7 @@ PlanResult BidirectionalAStarPlanner::solve(const PlanningProblem& problem, cons
     else
       expand(B, F);
   }
-  detail::finish_bidirectional(r, F, B, meet, peak_open, problem.map->geometry());
-  r.wall_seconds = detail::seconds_since(t0);
+  detail::finish_bidirectional(r, F, B, meet, peak_open, problem.map->geometry(), t0);
   return r;
 }
 

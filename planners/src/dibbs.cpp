@@ -37,15 +37,10 @@ DibbsPlanner::~DibbsPlanner() = default;
 PlanResult DibbsPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  Index3 s, g;
-  if (!detail::prepare(problem, options_, r, s, g)) {
-    r.wall_seconds = detail::seconds_since(t0);
-    return r;
-  }
   Impl& m = *impl_;
-  const detail::SearchConfig cfg = detail::make_config(options_, *problem.map, true, m.moves);
-  m.fwd.start(cfg, s, g);
-  m.bwd.start(cfg, g, s);
+  const auto start = detail::start_bidirectional(problem, options_, m.moves, m.fwd, m.bwd, r, t0);
+  if (!start) return r;
+  const Index3 s = start->s, g = start->g;
   detail::Meeting meet(s, g);  // U and the meeting node
   std::int64_t peak_open = 0;
   std::uint32_t slot;
@@ -64,8 +59,7 @@ PlanResult DibbsPlanner::solve(const PlanningProblem& problem, const Termination
     else
       expand(m.bwd, m.fwd);
   }
-  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
-  r.wall_seconds = detail::seconds_since(t0);
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry(), t0);
   return r;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Pieces A*, Dijkstra and bidirectional A* share: parameter declarations, engine set-up, results.
+// Pieces the grid searches share: parameter declarations, engine set-up, results.
 
 #include <chrono>
+#include <optional>
 #include <vector>
 
 #include "grid_engine.hpp"
@@ -39,6 +40,35 @@ inline bool should_stop(const Termination& t, std::int64_t expansions, PlanResul
   return false;
 }
 
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Where a bidirectional search runs: its endpoints' voxels and the engine configuration of both sides.
+struct BidirectionalStart {
+  Index3 s, g;
+  SearchConfig cfg;
+};
+
+/// The set-up every bidirectional search shares: resolves the endpoints (nullopt when one is invalid, with r
+/// filled and timed from t0), configures the engine, and starts the forward side from s and the backward side
+/// from g.
+template <class Forward, class Backward>
+std::optional<BidirectionalStart> start_bidirectional(const PlanningProblem& problem,
+                                                      const GridSearchOptions& o, MoveTable& moves,
+                                                      Forward& fwd, Backward& bwd, PlanResult& r,
+                                                      std::chrono::steady_clock::time_point t0) {
+  BidirectionalStart b;
+  if (!prepare(problem, o, r, b.s, b.g)) {
+    r.wall_seconds = seconds_since(t0);
+    return std::nullopt;
+  }
+  b.cfg = make_config(o, *problem.map, true, moves);
+  fwd.start(b.cfg, b.s, b.g);
+  bwd.start(b.cfg, b.g, b.s);
+  return b;
+}
+
 /// The best s-t path a bidirectional search has seen: its cost (U, or mu) and the node where its two sides
 /// meet on it.
 struct Meeting {
@@ -57,10 +87,12 @@ struct Meeting {
 };
 
 /// A bidirectional search's result, unless a termination stop set it: the path through the meeting node
-/// (the forward side's path to it, then the backward side's reversed) or no_path; the two sides' counters.
+/// (the forward side's path to it, then the backward side's reversed) or no_path; the two sides' counters;
+/// the wall time since t0.
 template <class Forward, class Backward>
 void finish_bidirectional(PlanResult& r, Forward& fwd, Backward& bwd, const Meeting& meet,
-                          std::int64_t peak_open, const GridGeometry& geo) {
+                          std::int64_t peak_open, const GridGeometry& geo,
+                          std::chrono::steady_clock::time_point t0) {
   if (r.message.empty()) {
     if (meet.cost < kInf) {
       const Index3& m = meet.node;
@@ -79,10 +111,7 @@ void finish_bidirectional(PlanResult& r, Forward& fwd, Backward& bwd, const Meet
   r.counters.reexpansions = fwd.reexpansions() + bwd.reexpansions();
   r.counters.peak_open = peak_open;
   r.counters.peak_memory_bytes = fwd.memory_bytes() + bwd.memory_bytes();
-}
-
-inline double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_seconds = seconds_since(t0);
 }
 
 }  // namespace sarbench::planners::detail

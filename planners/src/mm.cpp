@@ -83,24 +83,19 @@ MmPlanner::~MmPlanner() = default;
 PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  Index3 s, g;
-  if (!detail::prepare(problem, options_.grid, r, s, g)) {
-    r.wall_seconds = detail::seconds_since(t0);
-    return r;
-  }
   Impl& m = *impl_;
-  const detail::SearchConfig cf = detail::make_config(options_.grid, *problem.map, true, m.moves);
   m.fwd.set_g_scale(1.0 / options_.fraction);
   m.bwd.set_g_scale(1.0 / (1.0 - options_.fraction));
-  m.fwd.start(cf, s, g);
-  m.bwd.start(cf, g, s);
+  const auto start = detail::start_bidirectional(problem, options_.grid, m.moves, m.fwd, m.bwd, r, t0);
+  if (!start) return r;
+  const Index3 s = start->s, g = start->g;
   for (OpenMinimum* q : {&m.fmin_fwd, &m.fmin_bwd, &m.gmin_fwd, &m.gmin_bwd}) q->clear();
   m.fmin_fwd.push(m.fwd.h(s.x(), s.y(), s.z()), 0.0, s);
   m.gmin_fwd.push(0.0, 0.0, s);
   m.fmin_bwd.push(m.bwd.h(g.x(), g.y(), g.z()), 0.0, g);
   m.gmin_bwd.push(0.0, 0.0, g);
   double epsilon = detail::kInf;  // the cheapest move
-  for (const detail::Move& mv : *cf.moves) epsilon = std::min(epsilon, mv.cost);
+  for (const detail::Move& mv : *start->cfg.moves) epsilon = std::min(epsilon, mv.cost);
 
   detail::Meeting meet(s, g);  // U and the meeting node
   std::int64_t peak_open = 0;
@@ -127,8 +122,7 @@ PlanResult MmPlanner::solve(const PlanningProblem& problem, const Termination& t
     else
       expand(m.bwd, m.fwd, m.fmin_bwd, m.gmin_bwd);
   }
-  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
-  r.wall_seconds = detail::seconds_since(t0);
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry(), t0);
   return r;
 }
 

@@ -84,15 +84,11 @@ NbsPlanner::~NbsPlanner() = default;
 PlanResult NbsPlanner::solve(const PlanningProblem& problem, const Termination& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  Index3 s, g;
-  if (!detail::prepare(problem, options_, r, s, g)) {
-    r.wall_seconds = detail::seconds_since(t0);
-    return r;
-  }
   Impl& m = *impl_;
-  const detail::SearchConfig cfg = detail::make_config(options_, *problem.map, true, m.moves);
-  m.fwd.start(cfg, s, g);
-  m.bwd.start(cfg, g, s);
+  const auto start = detail::start_bidirectional(problem, options_, m.moves, m.fwd, m.bwd, r, t0);
+  if (!start) return r;
+  const Index3 s = start->s, g = start->g;
+  const detail::SearchConfig& cfg = start->cfg;
   m.ready_fwd.clear();
   m.ready_bwd.clear();
   double epsilon = detail::kInf;
@@ -134,8 +130,7 @@ PlanResult NbsPlanner::solve(const PlanningProblem& problem, const Termination& 
   strict_expansions_ =
       2 * static_cast<std::int64_t>(std::lower_bound(pair_bounds.begin(), pair_bounds.end(), strict) -
                                     pair_bounds.begin());
-  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry());
-  r.wall_seconds = detail::seconds_since(t0);
+  detail::finish_bidirectional(r, m.fwd, m.bwd, meet, peak_open, problem.map->geometry(), t0);
   return r;
 }
 
