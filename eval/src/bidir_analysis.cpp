@@ -3,7 +3,10 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "sarbench/core/error.hpp"
 #include "sarbench/core/rng.hpp"
@@ -157,28 +160,20 @@ nlohmann::json summarise(const nlohmann::json& records, const BidirAnalysisOptio
           {"planners", per}};
 }
 
-// Runs fn(state, i) for i in [0, n) over `jobs` threads, each with its own state from make(); the first
-// exception stops the others and is rethrown. Results go where fn puts them, by index.
+// Runs fn(state, i) for i in [0, n) on at most `jobs` threads, one index per task, each thread with its own
+// state from make() (as the benchmark runner does); the first exception is rethrown. Results go where fn
+// puts them, by index, so they do not depend on the threads.
 template <class Make, class Fn>
 void parallel_for(std::size_t n, int jobs, Make make, Fn fn) {
-  std::atomic<std::size_t> next{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      auto state = make();
-      for (std::size_t i; (i = next++) < n;) fn(state, i);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  tbb::enumerable_thread_specific<decltype(make())> per_thread(make);
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(std::max(1, jobs)));
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) fn(per_thread.local(), i);
+      },
+      tbb::simple_partitioner());
 }
 
 // A segment search of the optimizer, as a query: the voxel centres it used, where it came from, and what
